@@ -1,7 +1,7 @@
 # IMU calibration artefacts (thesis chapter 2). Each is keyed on its configs and the sources.
 CAL_DIR       := $(RUNS)/calibration
 CAL_SCHEDULES := $(wildcard configs/calibration/*.yaml)
-REAL_DATA     := ../shared/data/real
+REAL_DATA     := configs/real
 
 # The accuracy study (Fig. 1 scheme, Tables 1 and 2): per-run Parquet + summary YAML, both
 # written by one command (a two-target pattern rule: one recipe run makes both files).

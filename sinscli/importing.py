@@ -10,7 +10,7 @@ mapping are relative to the mapping file. Example (``configs/real/ferraris_mappi
     gyro_unit: deg/s
     accel_unit: m/s^2
     sample_rate_hz: 102.4
-    sections_json: ../../../shared/data/real/example_ferraris_session_list.json
+    sections_json: example_ferraris_session_list.json
     schedule: ../calibration/ferraris.yaml
 
 Units: gyro ``rad/s``, ``deg/s`` (rates), ``rad``, ``deg`` (angle increments per sample) or

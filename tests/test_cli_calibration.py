@@ -11,7 +11,7 @@ from sinscli.cli.main import cli
 
 REPO = Path(__file__).resolve().parents[1]
 CAL = REPO / "configs" / "calibration"
-REAL = REPO.parent / "shared" / "data" / "real"
+REAL = REPO / "configs" / "real"
 
 
 def run(*args):
@@ -112,7 +112,7 @@ def test_study_cli(tmp_path):
 
 
 @pytest.mark.skipif(not (REAL / "example_ferraris_session.csv").exists(),
-                    reason="../shared/data/real not present")
+                    reason="configs/real data not present")
 def test_import_and_calibrate_real(tmp_path):
     out = tmp_path / "f.parquet"
     res = run("import", REAL / "example_ferraris_session.csv", "--map",

@@ -15,10 +15,10 @@ from sinscli.importing import import_csv, read_sections_json
 from sinscli.io import read_table, write_table
 
 REPO = Path(__file__).resolve().parents[1]
-REAL = REPO.parent / "shared" / "data" / "real"
+REAL = REPO / "configs" / "real"
 CSV = REAL / "example_ferraris_session.csv"
 MAPPING = REPO / "configs" / "real" / "ferraris_mapping.yaml"
-needs_real = pytest.mark.skipif(not CSV.exists(), reason="../shared/data/real not present")
+needs_real = pytest.mark.skipif(not CSV.exists(), reason="configs/real data not present")
 
 
 def _write(tmp_path, name, text):
@@ -96,7 +96,7 @@ def test_sections_json_checks(tmp_path):
 @pytest.fixture(scope="module")
 def real():
     if not CSV.exists():
-        pytest.skip("../shared/data/real not present")
+        pytest.skip("configs/real data not present")
     from sinscli.io.parquet import Table
 
     data, units, meta = import_csv(CSV, MAPPING)

@@ -3,7 +3,7 @@
 # turn clockwise seen from above about the vertical k axis in the k_p pose, i.e. -360 deg
 # about +k. Accelerometers: six-position closed form on the holds; gyros: bias from the holds,
 # matrix from the integrated rotations. The section names match the real recording in
-# ../shared/data/real (see configs/real/ferraris_mapping.yaml).
+# configs/real (see configs/real/ferraris_mapping.yaml).
 #
 #   sinscli simulate calibration --config configs/calibration/ferraris.yaml --seed 1 -o s.parquet
 name: ferraris

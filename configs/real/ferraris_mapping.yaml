@@ -1,19 +1,19 @@
 # Mapping of the real Ferraris-style session (a BMI160-class MEMS IMU moved by hand; data
-# from the imucal project, MIT, copied to ../shared/data/real — see its README) into the
-# IMU Parquet schema. Paths are relative to this file (the repo's ../shared beside it).
+# from the imucal project, MIT, shipped beside this file — see README.md here) into the
+# IMU Parquet schema. Paths are relative to this file.
 #
-#   sinscli import ../shared/data/real/example_ferraris_session.csv \
+#   sinscli import configs/real/example_ferraris_session.csv \
 #       --map configs/real/ferraris_mapping.yaml -o session.parquet
 #   sinscli calibrate session.parquet -o calibration.yaml
 description: imucal example_ferraris_session (hand-held MEMS IMU, 102.4 Hz)
-source: ../../../shared/data/real/example_ferraris_session.csv
+source: example_ferraris_session.csv
 columns:
   gyro: [gyr_x, gyr_y, gyr_z]
   accel: [acc_x, acc_y, acc_z]
 gyro_unit: deg/s
 accel_unit: m/s^2            # already converted upstream with nominal sensitivities, g = 9.81
-sample_rate_hz: 102.4         # not stored in the CSV; from the data README
-sections_json: ../../../shared/data/real/example_ferraris_session_list.json
+sample_rate_hz: 102.4         # not stored in the CSV; see README.md here
+sections_json: example_ferraris_session_list.json
 schedule: ../calibration/ferraris.yaml
 schedule_overrides:
   sample_rate_hz: 102.4

@@ -25,7 +25,7 @@ def import_cmd(recording, mapping, output, force, quiet):
 
     \b
     Example:
-      sinscli import ../shared/data/real/example_ferraris_session.csv \\
+      sinscli import configs/real/example_ferraris_session.csv \\
           --map configs/real/ferraris_mapping.yaml -o runs/ferraris_session.parquet
     """
     from sinscli.importing import import_csv
