@@ -18,10 +18,6 @@ def test_version(run):
 
 @pytest.mark.parametrize("name", ["", *[c for c in COMMANDS]])
 def test_every_command_has_help_with_example(run, name):
-    import importlib.util
-
-    if name and importlib.util.find_spec(COMMANDS[name][0]) is None:
-        pytest.skip(f"{name} not built yet")
     r = run(*([name] if name else []), "--help")
     assert r.exit_code == 0, r.output
     assert "Example" in r.output
@@ -152,7 +148,7 @@ def test_bad_value_names_key(run, tmp_path):
     assert r.exit_code == 1 and "key 'motion.theta_m_deg' must be <=" in r.output
 
 
-def test_no_partial_file_on_failure(tmp_path, monkeypatch):
+def test_no_partial_file_on_failure(tmp_path):
     from sinscli.io import atomic_path
 
     target = tmp_path / "a.bin"

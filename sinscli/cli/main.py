@@ -16,20 +16,12 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "simulate": ("sinscli.cli.simulate", "simulate", "Generate IMU recordings with exact truth."),
     "import": ("sinscli.cli.import_cmd", "import_cmd", "Turn a CSV recording into an IMU Parquet."),
     "calibrate": ("sinscli.cli.calibrate", "calibrate", "Estimate calibration coefficients."),
-    "align": ("sinscli.cli.align", "align", "Initial DCM by leveling and gyrocompassing."),
     "integrate": ("sinscli.cli.integrate", "integrate", "Attitude from gyro data by a chosen method."),
     "sweep-coning": ("sinscli.cli.sweep", "sweep_coning", "Coning-drift sweeps with model fits."),
     "report": ("sinscli.cli.report", "report", "Figures and tables from artefacts."),
     "methods": ("sinscli.cli.methods", "methods", "List the integration methods."),
     "info": ("sinscli.cli.info", "info", "Show an artefact's schema, metadata and columns."),
 }
-
-
-def _available(commands: dict[str, tuple[str, str, str]]) -> dict[str, tuple[str, str, str]]:
-    """Commands whose module exists (so work in progress never breaks the group)."""
-    import importlib.util
-
-    return {k: v for k, v in commands.items() if importlib.util.find_spec(v[0]) is not None}
 
 
 class DomainFailure(click.ClickException):
@@ -46,17 +38,19 @@ class LazyGroup(click.Group):
         self.lazy_commands = COMMANDS if lazy_commands is None else lazy_commands
 
     def list_commands(self, ctx):
-        return sorted(_available(self.lazy_commands))
+        return sorted(self.lazy_commands)
 
     def get_command(self, ctx, name):
-        spec = _available(self.lazy_commands).get(name)
+        # a table entry whose module is missing fails loudly here (and in
+        # tests/test_cli_contract.py), it is never hidden from the user
+        spec = self.lazy_commands.get(name)
         if spec is None:
             return None
         module = importlib.import_module(spec[0])
         return getattr(module, spec[1])
 
     def format_commands(self, ctx, formatter):
-        rows = [(name, spec[2]) for name, spec in sorted(_available(self.lazy_commands).items())]
+        rows = [(name, spec[2]) for name, spec in sorted(self.lazy_commands.items())]
         if rows:
             with formatter.section("Commands"):
                 formatter.write_dl(rows)
