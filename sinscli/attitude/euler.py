@@ -14,7 +14,7 @@ import numpy as np
 from .conventions import Convention, get_convention
 from .rotations import _last, elementary_dcm
 
-__all__ = ["dcm_from_euler", "euler_from_dcm"]
+__all__ = ["dcm_from_euler", "euler_from_dcm", "yaw_from_elements"]
 
 # cos(pitch) at or below which yaw and roll are taken as not separable. Roll then
 # becomes 0 (it would be rounding noise); forcing it costs at most ~pi * this in the DCM.
@@ -91,3 +91,22 @@ def euler_from_dcm(c, convention: str | Convention = "enu-rfu") -> np.ndarray:
     p, q = (i + 1) % 3, (i + 2) % 3
     yaw = np.arctan2(m[..., q, p] - m[..., p, q], m[..., p, p] + m[..., q, q])
     return np.stack([_wrap(yaw), pitch, _wrap(roll)], axis=-1)
+
+
+def yaw_from_elements(c: np.ndarray, convention: str = "enu-rfu") -> np.ndarray:
+    """Yaw (rad) from DCM elements, also for a DCM that is not orthonormal.
+
+    For the sequence (i, j, k) the yaw axis is e_i and C e_k is, at zero yaw, in the plane
+    of e_j and e_k with no e_j… component out of it; yaw is the angle of C e_k's
+    projection on the plane ⊥ e_i, from e_k, right-handed about e_i:
+    ψ = atan2(e_i·(e_k × C e_k), e_k·C e_k). For enu-rfu (z→x→y) this is the classic
+    ψ = atan2(−C₀₁, C₁₁). Poisson methods' DCMs lose orthonormality; reading their yaw
+    from elements (as an on-board program would) keeps that error visible.
+    """
+    conv = get_convention(convention)
+    i, _, k = conv.sequence
+    col = c[..., :, k]
+    e_i = np.eye(3)[i]
+    e_k = np.eye(3)[k]
+    num = np.einsum("j,...j->...", e_i, np.cross(e_k, col))
+    return np.arctan2(num, col[..., k])

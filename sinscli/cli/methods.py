@@ -5,11 +5,39 @@ from __future__ import annotations
 import click
 
 
+class _RegistryEquations(click.Choice):
+    """The kinematic equations of the registered methods, read when first needed (so
+    ``sinscli --help`` does not import the registry)."""
+
+    def __init__(self):
+        super().__init__([])
+
+    @property
+    def choices(self):
+        from sinscli.integrators import equations
+
+        return tuple(equations())
+
+    @choices.setter
+    def choices(self, value):
+        pass
+
+
 @click.command(name="methods")
-@click.option("--equation", type=click.Choice(["poisson", "bortz", "quaternion"]),
-              help="Only methods for this kinematic equation.")
+@click.option("--equation", type=_RegistryEquations(),
+              help="Only methods for this kinematic equation (those of the registry).")
 def methods(equation):
-    """List integration methods: name, equation, samples per update, order, input.
+    """List integration methods: name, equation, gyro samples per update, order, input.
+
+    \b
+    The 'order' column counts a different thing per kind of method; the column
+    'order counts' says which:
+      approximations  Picard methods: successive approximations n kept
+      rule order      Runge–Kutta, trapezoids, Heun, rectangles: order of the rule
+      coning order    rotation-vector coning algorithms: power of μ in their coning
+                      drift under classical coning
+    'samples' is the number of gyro samples an update advances (update interval
+    T = samples · h).
 
     \b
     Example:
@@ -17,10 +45,13 @@ def methods(equation):
     """
     from sinscli.integrators import REGISTRY
 
-    click.echo(f"{'name':<26} {'equation':<10} {'samples':>7} {'order':>5}  {'input':<9} description")
+    click.echo(f"{'name':<26} {'equation':<10} {'samples':>7} {'order':>5}  {'input':<9} "
+               f"{'order counts':<15} description")
     for m in REGISTRY.values():
         if equation and m.equation != equation:
             continue
         alias = f" [alias {', '.join(m.aliases)}]" if m.aliases else ""
         click.echo(f"{m.name:<26} {m.equation:<10} {m.span:>7} {m.order or '-':>5}  "
-                   f"{m.input:<9} {m.description}{alias}")
+                   f"{m.input:<9} {m.order_means:<15} "
+                   f"{m.description}{alias}")
+

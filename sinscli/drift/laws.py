@@ -30,101 +30,29 @@ So   δ = [½F sin ε Σγ_ij sin Δ_ij − ½ sin ε (κ − sin κ) + ½(|ĝ|�
 For Poisson Picard with n = 3 the second-order defect vanishes and the leading cos ε
 term is of fourth order, −mean(|Φ|²Φ_xΦ_y)/24 per update: δ₃ = −¼(θ_m² + φ_m²)
 sin⁴(κ/2) cos ε / κ, added here; it is why odd orders peak at ε = 0.
+
+Each method's α, γ and node times are given where it is registered
+(:class:`sinscli.integrators.SecondOrderForm`, the modules of
+:mod:`sinscli.integrators.methods`); this module only evaluates the law.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
 from sinscli.errors import SinsError
 
 
-@dataclass(frozen=True)
-class SecondOrderForm:
-    """A method's transition to second order in its data (see the module docstring)."""
-
-    tau: np.ndarray        # (p,) node times in units of h from the update start
-    alpha: np.ndarray      # (p,)
-    gamma: np.ndarray      # (p, p)
-    data: str              # "rate" (v = h w) or "increment"
-    symmetric_defect: bool  # Poisson DCM methods keep S; rotations/quaternions do not
-
-
-def _from_fit(fit):
-    from sinscli.integrators import polynomial as poly
-
-    L = poly.as_array(fit)
-    alpha = np.array([sum(L[m, j] / (m + 1) for m in range(L.shape[0])) for j in range(L.shape[1])])
-    gamma = poly.as_array(poly.second_order_weights(fit))
-    return alpha, gamma
-
-
-def _coning_gamma(s, coeffs):
-    """γ of φ = Σv + Σ_{i<j} k_ij v_i×v_j: Ψ₂ = ½Σγ v×v, so γ_ij = 2 k_ij."""
-    g = np.zeros((s, s))
-    for (i, j), v in coeffs.items():
-        g[i, j] = 2.0 * float(v)
-    return g
-
-
-def second_order_form(method) -> SecondOrderForm:
-    """α, γ and node times of a registered method, written out from its definition."""
-    from sinscli.integrators import polynomial as poly
-
-    name, s, fam = method.name, method.span, method.family
-    poisson = method.equation == "poisson"
-    if method.input == "increment":
-        tau = np.arange(s) + 0.5
-        if fam in ("poisson-picard", "quaternion", "bortz-picard"):
-            alpha, gamma = _from_fit(poly.increment_fit(s))
-            if method.order == 1:
-                gamma = np.zeros((s, s))
-            return SecondOrderForm(tau, alpha, gamma, "increment", poisson)
-        if name == "bortz-1sample-prev":
-            return SecondOrderForm(np.array([-0.5, 0.5]), np.array([0.0, 1.0]),
-                                   np.array([[0.0, 2.0 / 12.0], [0.0, 0.0]]), "increment", False)
-        if name == "bortz-1sample":
-            return SecondOrderForm(tau, np.ones(1), np.zeros((1, 1)), "increment", False)
-        if name.startswith("bortz-opt-"):
-            return SecondOrderForm(tau, np.ones(s), _coning_gamma(
-                s, poly.optimized_coning_coefficients(s)), "increment", False)
-        if name == "bortz-2sample" or name.startswith("bortz-poly-"):
-            return SecondOrderForm(tau, np.ones(s), _coning_gamma(
-                s, poly.coning_coefficients(poly.increment_fit(s))), "increment", False)
-    tau = np.asarray(method.nodes, dtype=float)
-    if fam == "poisson-picard-rate":
-        alpha, gamma = _from_fit(poly.rate_fit(tuple(int(x) for x in tau), s))
-        if method.order == 1:
-            gamma = np.zeros_like(gamma)
-        return SecondOrderForm(tau, alpha, gamma, "rate", True)
-    if name == "poisson-rect":
-        return SecondOrderForm(tau, np.ones(1), np.zeros((1, 1)), "rate", True)
-    if name == "poisson-trap":     # (I + ½V0)(I − ½V1)⁻¹ = I + ½V0 + ½V1 + ¼V0V1 + ¼V1² + …
-        return SecondOrderForm(tau, np.array([0.5, 0.5]), np.array([[0, 0.25], [0, 0.25]]),
-                               "rate", True)
-    if name == "poisson-heun":     # I + ½V0 + ½(I + V0)V1
-        return SecondOrderForm(tau, np.array([0.5, 0.5]), np.array([[0, 0.5], [0, 0]]),
-                               "rate", True)
-    if name == "poisson-rk4-hold":  # all nodes at the step start: A = Σ_{j≤4} V0^j/j!
-        return SecondOrderForm(tau, np.ones(1), np.full((1, 1), 0.5), "rate", True)
-    if name in ("poisson-rk4", "quat-rk4", "poisson-rk4-exact"):
-        # RK4 on a linear equation: M1 = (W0 + 4Wm + W1)/6, M2 = (W0Wm + WmWm + WmW1)/6,
-        # W = T·w = (T/h)·v at the nodes
-        c = 1.0 if name == "poisson-rk4-exact" else 2.0
-        alpha = c * np.array([1.0, 4.0, 1.0]) / 6.0
-        gamma = c * c * np.array([[0, 1.0, 0], [0, 1.0, 1.0], [0, 0, 0]]) / 6.0
-        return SecondOrderForm(tau, alpha, gamma, "rate", method.equation == "poisson")
-    raise SinsError(f"no second-order form is written out for method {name!r}")
+def second_order_form(method):
+    """The method's :class:`~sinscli.integrators.SecondOrderForm`, given where it is
+    registered; SinsError if it has none."""
+    if method.law is None:
+        raise SinsError(f"no second-order form is written out for method {method.name!r}")
+    return method.law
 
 
 def has_law(method) -> bool:
-    try:
-        second_order_form(method)
-        return True
-    except SinsError:
-        return False
+    return method.law is not None
 
 
 def small_amplitude_delta(method, mu, epsilon, theta_m: float = 0.0, phi_m: float = 0.0):
@@ -146,10 +74,10 @@ def small_amplitude_delta(method, mu, epsilon, theta_m: float = 0.0, phi_m: floa
     if form.symmetric_defect:
         sym = form.gamma - 0.5 * np.outer(form.alpha, form.alpha)
         delta = delta - 0.5 * np.cos(epsilon) * np.sum(F * sym * np.cos(d), axis=(-2, -1))
-        if method.family in ("poisson-picard", "poisson-picard-rate") and method.order == 3:
-            # |Φ|⁴ of the method's own first-order increment: exact one times |ĝ|⁴
-            delta = delta - 0.25 * (theta_m ** 2 + phi_m ** 2) * np.sin(kappa / 2) ** 4 \
-                * np.cos(epsilon) * gain2 ** 2
+    if form.quartic_cos:
+        # |Φ|⁴ of the method's own first-order increment: exact one times |ĝ|⁴
+        delta = delta - form.quartic_cos * (theta_m ** 2 + phi_m ** 2) \
+            * np.sin(kappa / 2) ** 4 * np.cos(epsilon) * gain2 ** 2
     return delta / kappa
 
 

@@ -14,27 +14,6 @@ import numpy as np
 from sinscli.errors import SinsError
 
 
-def yaw_from_elements(c: np.ndarray, convention: str = "enu-rfu") -> np.ndarray:
-    """Yaw (rad) from DCM elements, also for a DCM that is not orthonormal.
-
-    For the sequence (i, j, k) the yaw axis is e_i and C e_k is, at zero yaw, in the plane
-    of e_j and e_k with no e_j… component out of it; yaw is the angle of C e_k's
-    projection on the plane ⊥ e_i, from e_k, right-handed about e_i:
-    ψ = atan2(e_i·(e_k × C e_k), e_k·C e_k). For enu-rfu (z→x→y) this is the classic
-    ψ = atan2(−C₀₁, C₁₁). Poisson methods' DCMs lose orthonormality; reading their yaw
-    from elements (as an on-board program would) keeps that error visible.
-    """
-    from sinscli.attitude import get_convention
-
-    conv = get_convention(convention)
-    i, _, k = conv.sequence
-    col = c[..., :, k]
-    e_i = np.eye(3)[i]
-    e_k = np.eye(3)[k]
-    num = np.einsum("j,...j->...", e_i, np.cross(e_k, col))
-    return np.arctan2(num, col[..., k])
-
-
 def drift_slope(t: np.ndarray, err: np.ndarray, period: float | None,
                 harmonics: int = 3, max_points: int = 4000) -> tuple[float, float]:
     """LS slope (rad/s) of ``err`` over whole periods from t[0], and its standard error.
@@ -102,6 +81,12 @@ def samples_needed(method, n_updates: int) -> int:
     return (n_updates - 1) * method.span + int(max(method.nodes)) + 1
 
 
+def updates_for(method, period_s: float, h: float, periods: int) -> int:
+    """Updates of ``method`` (update interval span·h, h in s) that cover ``periods``
+    oscillation periods of ``period_s`` s; at least 3, the fewest a slope fit takes."""
+    return max(int(np.ceil(periods * period_s / (method.span * h) - 1e-9)), 3)
+
+
 def gyro_for(method, motion, h: float, n_updates: int, cache: dict | None = None):
     """The gyro data a method needs for ``n_updates`` updates of an analytic motion.
 
@@ -130,16 +115,13 @@ def coning_drift(method, theta_m: float, phi_m: float, omega: float, epsilon: fl
     The initial attitude is the exact one; the true yaw is 0, so the computed yaw is the
     error. ``gyro`` may pass precomputed data (as :func:`gyro_for` makes them).
     """
-    from sinscli.attitude import orthonormality_error
+    from sinscli.attitude import orthonormality_error, yaw_from_elements
     from sinscli.integrators import get_method, integrate
     from sinscli.motion import ThesisConing
 
     m = get_method(method) if isinstance(method, str) else method
     motion = ThesisConing(theta_m, phi_m, omega, epsilon)
-    T = m.span * h
-    n_updates = int(np.ceil(periods * motion.period_s / T - 1e-9))
-    if n_updates < 3:
-        n_updates = 3
+    n_updates = updates_for(m, motion.period_s, h, periods)
     data = gyro_for(m, motion, h, n_updates) if gyro is None else gyro
     hist = integrate(data, h, m, m.input, initial_dcm=motion.dcm(0.0))
     yaw = yaw_from_elements(hist.dcm)

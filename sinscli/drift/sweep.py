@@ -106,7 +106,7 @@ def run_sweep(cfg: SweepConfig, progress=None):
     import pandas as pd
 
     from sinscli.drift.laws import has_law, small_amplitude_delta
-    from sinscli.drift.measure import coning_drift, gyro_for
+    from sinscli.drift.measure import coning_drift, gyro_for, updates_for
     from sinscli.motion import ThesisConing
 
     methods = cfg.method_list()
@@ -116,9 +116,7 @@ def run_sweep(cfg: SweepConfig, progress=None):
         motion = ThesisConing(a, a, w, eps)
         cache = {}
         for m in methods:
-            n_updates = int(np.ceil(cfg.periods * motion.period_s / (m.span * h) - 1e-9))
-            n_updates = max(n_updates, 3)
-            data = gyro_for(m, motion, h, n_updates, cache)
+            data = gyro_for(m, motion, h, updates_for(m, motion.period_s, h, cfg.periods), cache)
             r = coning_drift(m, a, a, w, eps, h, cfg.periods, gyro=data)
             law = (float(small_amplitude_delta(m, r.mu, eps, a, a))
                    if has_law(m) else float("nan"))

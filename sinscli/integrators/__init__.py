@@ -1,7 +1,10 @@
-"""Attitude integration: the method family behind one interface and one registry."""
+"""Attitude integration: the method families behind one interface and one registry."""
 
 from sinscli.integrators.integrate import AttitudeHistory, integrate, windows
-from sinscli.integrators.registry import REGISTRY, Method, get_method, method_names
+from sinscli.integrators.method import Method, SecondOrderForm
+from sinscli.integrators.registry import REGISTRY, equations, get_method, load_methods, method_names
 
-__all__ = ["AttitudeHistory", "integrate", "windows", "REGISTRY", "Method", "get_method",
-           "method_names"]
+load_methods()
+
+__all__ = ["AttitudeHistory", "integrate", "windows", "REGISTRY", "Method", "SecondOrderForm",
+           "equations", "get_method", "load_methods", "method_names"]

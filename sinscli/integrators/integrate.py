@@ -7,7 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from sinscli.errors import SinsError
-from sinscli.integrators.registry import Method, get_method
+from sinscli.integrators.method import Method
+from sinscli.integrators.registry import get_method
 
 
 @dataclass

@@ -17,16 +17,6 @@ _JIT = dict(cache=True, nogil=True, fastmath={"contract", "arcp", "nsz"})
 
 
 @nb.njit(**_JIT)
-def _right_skew(m, c, out):
-    """out = m @ [c×] (each row r of m becomes r × c)."""
-    for r in range(3):
-        a0, a1, a2 = m[r, 0], m[r, 1], m[r, 2]
-        out[r, 0] = a1 * c[2] - a2 * c[1]
-        out[r, 1] = a2 * c[0] - a0 * c[2]
-        out[r, 2] = a0 * c[1] - a1 * c[0]
-
-
-@nb.njit(**_JIT)
 def _poly_coeffs(v, L, c):
     """c[m] = Σ_i L[m, i] v[i] (rate polynomial per unit of normalised time)."""
     p, s = L.shape

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 from functools import lru_cache
-from math import comb
+from math import factorial
 
 import numpy as np
 
@@ -105,12 +105,12 @@ def optimized_separation_sums(s: int) -> tuple[Fraction, ...]:
     def sin_coef(k: int, a: Fraction) -> Fraction:  # coefficient of μ^k in sin(aμ)
         if k % 2 == 0:
             return Fraction(0)
-        return (-1) ** ((k - 1) // 2) * a ** k / Fraction(_fact(k))
+        return (-1) ** ((k - 1) // 2) * a ** k / Fraction(factorial(k))
 
     def sin2half_coef(k: int) -> Fraction:          # 4 sin²(μ/2) = 2 − 2 cos μ
         if k == 0 or k % 2:
             return Fraction(0)
-        return Fraction(-2 * (-1) ** (k // 2), _fact(k))
+        return Fraction(-2 * (-1) ** (k // 2), factorial(k))
 
     rows, rhs = [], []
     for r in range(n):
@@ -122,19 +122,15 @@ def optimized_separation_sums(s: int) -> tuple[Fraction, ...]:
     return tuple(row[0] for row in sol)
 
 
-def _fact(k: int) -> int:
-    out = 1
-    for i in range(2, k + 1):
-        out *= i
-    return out
-
-
-def optimized_coning_coefficients(s: int) -> dict[tuple[int, int], Fraction]:
-    """k_ij of the optimised s-sample algorithm, K_d spread evenly over pairs j−i = d."""
+def evenly_spread_coning_coefficients(s: int) -> dict[tuple[int, int], Fraction]:
+    """k_ij with the optimal separation sums K_d (:func:`optimized_separation_sums`)
+    spread evenly over the s − d pairs j − i = d. Any split of a K_d has the same
+    small-amplitude law under classical coning; for s = 4 the published optimal set
+    splits K_1 unevenly (see :mod:`sinscli.integrators.methods.bortz`)."""
     sums = optimized_separation_sums(s)
     return {(i, j): sums[j - i - 1] / (s - (j - i)) for i in range(s) for j in range(i + 1, s)}
 
 
 __all__ = ["increment_fit", "rate_fit", "as_array", "second_order_weights",
-           "coning_coefficients", "optimized_separation_sums", "optimized_coning_coefficients",
-           "comb"]
+           "coning_coefficients", "optimized_separation_sums",
+           "evenly_spread_coning_coefficients"]

@@ -34,8 +34,8 @@ def integrate_record(table, method: str, initial_dcm: np.ndarray, frame_rate=Non
     """
     import pandas as pd
 
-    from sinscli.attitude import dcm_from_quat, euler_from_dcm, orthonormalize, quat_from_dcm
-    from sinscli.drift.measure import yaw_from_elements
+    from sinscli.attitude import (dcm_from_quat, euler_from_dcm, orthonormalize, quat_from_dcm,
+                                  yaw_from_elements)
     from sinscli.integrators import get_method, integrate
     from sinscli.io.schemas import GYRO, T, TRUTH_Q
 
