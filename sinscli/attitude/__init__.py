@@ -5,7 +5,7 @@ Euler sequences) are documented in :mod:`sinscli.attitude.conventions`.
 """
 
 from .conventions import CONVENTIONS, Convention, get_convention
-from .euler import dcm_from_euler, euler_from_dcm
+from .euler import dcm_from_euler, euler_from_dcm, yaw_from_elements
 from .rotations import (
     dcm_from_quat,
     dcm_from_rotvec,
@@ -30,6 +30,7 @@ __all__ = [
     "get_convention",
     "dcm_from_euler",
     "euler_from_dcm",
+    "yaw_from_elements",
     "dcm_from_quat",
     "dcm_from_rotvec",
     "elementary_dcm",
