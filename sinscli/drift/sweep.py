@@ -9,7 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from sinscli.config import spec
+from sinscli.drift.models import model11, model13, resolved
 from sinscli.errors import ConfigError
+from sinscli.io.schemas import Column, Schema, register_schema
 
 
 @dataclass(frozen=True)
@@ -129,10 +131,20 @@ def run_sweep(cfg: SweepConfig, progress=None):
     return pd.DataFrame(rows)
 
 
-SWEEP_UNITS = {"method": "-", "equation": "-", "amplitude": "rad", "epsilon": "rad",
-               "omega": "rad/s", "frequency_hz": "Hz", "h": "s", "mu": "rad", "drift": "rad/s",
-               "drift_deg_h": "deg/h", "drift_stderr": "rad/s", "delta": "-",
-               "delta_law": "-", "orthonormality": "-", "updates": "-"}
+#: rows of a coning-drift sweep (`sinscli sweep-coning`), one per method and grid point
+SWEEP = register_schema(Schema(
+    name="coning_sweep",
+    version=1,
+    columns=(Column("method", ("-",), kind="str"), Column("equation", ("-",), kind="str"),
+             Column("amplitude", ("rad",)), Column("epsilon", ("rad",)),
+             Column("omega", ("rad/s",)), Column("frequency_hz", ("Hz",)), Column("h", ("s",)),
+             Column("mu", ("rad",)), Column("drift", ("rad/s",)),
+             Column("drift_deg_h", ("deg/h",)), Column("drift_stderr", ("rad/s",)),
+             Column("delta", ("-",)), Column("delta_law", ("-",)),
+             Column("orthonormality", ("-",)), Column("updates", ("-",), kind="int")),
+    nan_ok=("delta_law",),
+))
+SWEEP_UNITS = SWEEP.units()
 
 
 def fit_models(df, fit: FitConfig) -> dict:
@@ -144,8 +156,8 @@ def fit_models(df, fit: FitConfig) -> dict:
     for (name, a, eps), g in df.groupby(["method", "amplitude", "epsilon"], sort=False):
         g = g.sort_values("mu")
         mu, d = g["mu"].to_numpy(), g["delta"].to_numpy()
-        resolved = (np.abs(d) > fit.floor) & (np.abs(g["drift"]) > 3 * g["drift_stderr"])
-        sel = resolved & (mu >= fit.mu_min) & (mu <= fit.mu_max)
+        ok = resolved(d, g["drift"], g["drift_stderr"], fit.floor)
+        sel = ok & (mu >= fit.mu_min) & (mu <= fit.mu_max)
         entry = {"method": name, "amplitude": float(a), "epsilon": float(eps),
                  "fit_range_mu": [float(fit.mu_min), float(fit.mu_max)],
                  "points_used": int(sel.sum())}
@@ -160,13 +172,12 @@ def fit_models(df, fit: FitConfig) -> dict:
             # g fitted by least squares to the relative residual over the whole grid
             Ni = int(round(N))
             k11 = entry["k"]
-            allsel = resolved
-            if allsel.sum() >= 3:
-                m_all, d_all = mu[allsel], d[allsel]
-                base = k11 * m_all ** Ni
+            if ok.sum() >= 3:
+                m_all, d_all = mu[ok], d[ok]
+                base = model11(m_all, k11, Ni)
                 x13 = m_all ** (Ni + 2) / np.abs(d_all)
                 g13 = float(np.dot(x13, (d_all - base) / np.abs(d_all)) / np.dot(x13, x13))
-                rel = (base + g13 * m_all ** (Ni + 2) - d_all) / d_all
+                rel = (model13(m_all, k11, Ni, g13) - d_all) / d_all
                 rel11 = (base - d_all) / d_all
                 entry["model13"] = {"N": Ni, "k": k11, "g": g13,
                                     "max_rel_residual": float(np.max(np.abs(rel))),

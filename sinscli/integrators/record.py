@@ -5,6 +5,24 @@ from __future__ import annotations
 import numpy as np
 
 from sinscli.errors import SinsError
+from sinscli.io.schemas import Column, Schema, register_schema
+
+ERRORS = ("err_yaw", "err_pitch", "err_roll")
+DCM = tuple(f"c{i}{j}" for i in range(3) for j in range(3))
+
+#: attitude time series written by `sinscli integrate`: orthonormalised attitude as a
+#: quaternion, Euler–Krylov angles, the method's raw DCM and, for a record with truth,
+#: the angle errors (computed minus true)
+ATTITUDE = register_schema(Schema(
+    name="attitude",
+    version=1,
+    columns=(Column("t", ("s",)),
+             *(Column(f"q{i}", ("-",)) for i in range(4)),
+             Column("yaw", ("rad",)), Column("pitch", ("rad",)), Column("roll", ("rad",)),
+             *(Column(c, ("-",)) for c in DCM),
+             *(Column(c, ("rad",), required=False) for c in ERRORS)),
+    time_column="t",
+))
 
 
 def initial_from_truth(table) -> np.ndarray:
@@ -68,11 +86,8 @@ def integrate_record(table, method: str, initial_dcm: np.ndarray, frame_rate=Non
     q = quat_from_dcm(ortho) if hist.quat is None else hist.quat / np.linalg.norm(hist.quat, axis=1)[:, None]
     cols = {T: hist.t, "q0": q[:, 0], "q1": q[:, 1], "q2": q[:, 2], "q3": q[:, 3],
             "yaw": euler[:, 0], "pitch": euler[:, 1], "roll": euler[:, 2]}
-    for i in range(3):
-        for j in range(3):
-            cols[f"c{i}{j}"] = c[:, i, j]
-    units = {k: "-" for k in cols}
-    units.update({T: "s", "yaw": "rad", "pitch": "rad", "roll": "rad"})
+    for name, value in zip(DCM, c.reshape(-1, 9).T):
+        cols[name] = value
     if all(col in data.columns for col in TRUTH_Q):
         # truth at the update instants: the record's samples at the same times
         tq = data[list(TRUTH_Q)].to_numpy(dtype=float)
@@ -91,8 +106,7 @@ def integrate_record(table, method: str, initial_dcm: np.ndarray, frame_rate=Non
         err = np.angle(np.exp(1j * (euler - true_e)))
         keep = ok
         cols = {k: v[keep] for k, v in cols.items()}
-        for i, name in enumerate(("err_yaw", "err_pitch", "err_roll")):
+        for i, name in enumerate(ERRORS):
             cols[name] = err[keep, i]
-            units[name] = "rad"
-    return pd.DataFrame(cols), units, {"method": m.name, "frame": conv,
+    return pd.DataFrame(cols), ATTITUDE.units(), {"method": m.name, "frame": conv,
                                        "update_interval_s": m.span * h}

@@ -72,13 +72,20 @@ def validate(data: pd.DataFrame, meta: dict, schema: Schema, where: str) -> None
         if col.kind in ("float", "int") and not numeric:
             raise ArtefactError(f"{where}: column {col.name!r} holds {values.dtype} values, "
                                 "expected numbers")
+        if col.kind == "int" and not pd.api.types.is_integer_dtype(values):
+            raise ArtefactError(f"{where}: column {col.name!r} holds {values.dtype} values, "
+                                "expected integers")
+        if col.kind == "str" and not (pd.api.types.is_string_dtype(values)
+                                      or pd.api.types.is_object_dtype(values)):
+            raise ArtefactError(f"{where}: column {col.name!r} holds {values.dtype} values, "
+                                "expected text")
         unit = units.get(col.name)
         if unit not in col.units:
             raise ArtefactError(f"{where}: column {col.name!r} has units {unit!r}, expected "
                                 f"{' or '.join(map(repr, col.units))}")
     known = {c.name for c in schema.columns}
     for name in data.columns:
-        if name not in known and not name.startswith(schema.extra_prefixes or ("\0",)):
+        if name not in known:
             raise ArtefactError(f"{where}: unexpected column {name!r} for schema {schema.name!r}")
         if name not in units:
             raise ArtefactError(f"{where}: column {name!r} has no units in the metadata")

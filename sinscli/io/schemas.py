@@ -1,6 +1,9 @@
-"""Table schemas: column names, allowed units, and cross-checks on the metadata.
+"""Table schemas: column names, dtypes, allowed units, and cross-checks on the metadata.
 
-Column names are constants here so every module spells them the same way.
+Each schema is declared once, completely, beside the code that produces it: the IMU
+record here (simulation, import and calibration sessions all write it), the others in
+the modules of :data:`SCHEMA_MODULES`, which register theirs when imported. A table may
+hold only its schema's columns.
 """
 
 from __future__ import annotations
@@ -16,6 +19,10 @@ ACCEL = ("accel_x", "accel_y", "accel_z")
 SECTION = "section"
 #: truth attitude of simulated records: quaternion body -> reference, scalar first
 TRUTH_Q = ("truth_q0", "truth_q1", "truth_q2", "truth_q3")
+#: true angular rate (rad/s) and specific force (m/s^2) of simulated calibration sessions,
+#: IMU axes
+TRUTH_GYRO = ("truth_gyro_x", "truth_gyro_y", "truth_gyro_z")
+TRUTH_ACCEL = ("truth_accel_x", "truth_accel_y", "truth_accel_z")
 
 GYRO_UNITS = {"rate": "rad/s", "increment": "rad", "raw": "raw"}
 ACCEL_UNITS = {"specific_force": "m/s^2", "increment": "m/s", "raw": "raw"}
@@ -37,12 +44,12 @@ class Schema:
     version: int
     columns: tuple[Column, ...]
     time_column: str | None = None
-    extra_prefixes: tuple[str, ...] = ()     # optional extra columns allowed by prefix
     nan_ok: tuple[str, ...] = ()             # columns where NaN means "not available"
     check: Callable[[dict, str], None] | None = field(default=None, compare=False)
 
-    def column(self, name: str) -> Column | None:
-        return next((c for c in self.columns if c.name == name), None)
+    def units(self) -> dict[str, str]:
+        """Column -> unit for the columns that admit exactly one unit."""
+        return {c.name: c.units[0] for c in self.columns if len(c.units) == 1}
 
 
 def _check_imu(meta: dict, where: str) -> None:
@@ -70,34 +77,27 @@ IMU = Schema(
              *(Column(c, ("rad/s", "rad", "raw")) for c in GYRO),
              *(Column(c, ("m/s^2", "m/s", "raw"), required=False) for c in ACCEL),
              Column(SECTION, ("-",), required=False, kind="str"),
-             *(Column(c, ("-",), required=False) for c in TRUTH_Q)),
+             *(Column(c, ("-",), required=False) for c in TRUTH_Q),
+             *(Column(c, ("rad/s",), required=False) for c in TRUTH_GYRO),
+             *(Column(c, ("m/s^2",), required=False) for c in TRUTH_ACCEL)),
     time_column=T,
-    extra_prefixes=("truth_",),
     check=_check_imu,
 )
 
-#: attitude time series written by `sinscli integrate`
-ATTITUDE = Schema(
-    name="attitude",
-    version=1,
-    columns=(Column(T, ("s",)),
-             Column("q0", ("-",)), Column("q1", ("-",)), Column("q2", ("-",)), Column("q3", ("-",)),
-             Column("yaw", ("rad",)), Column("pitch", ("rad",)), Column("roll", ("rad",))),
-    time_column=T,
-    extra_prefixes=("truth_", "err_", "c"),
-)
-
-SCHEMAS: dict[str, Schema] = {s.name: s for s in (IMU, ATTITUDE)}
+SCHEMAS: dict[str, Schema] = {IMU.name: IMU}
 
 
 def register_schema(schema: Schema) -> Schema:
-    """Add a schema (used by the modules that own a table layout)."""
+    """Add a schema (called by the module that produces the table); a name registered
+    twice is refused."""
+    if schema.name in SCHEMAS and SCHEMAS[schema.name] != schema:
+        raise ValueError(f"table schema {schema.name!r} is already registered")
     SCHEMAS[schema.name] = schema
     return schema
 
 
 #: modules that register further schemas when imported (read lazily: they pull numpy)
-SCHEMA_MODULES = ("sinscli.calibration.tables",)
+SCHEMA_MODULES = ("sinscli.calibration.tables", "sinscli.drift.sweep", "sinscli.integrators.record")
 
 
 def get_schema(name: str) -> Schema:
@@ -110,13 +110,3 @@ def get_schema(name: str) -> Schema:
         return SCHEMAS[name]
     except KeyError:
         raise ArtefactError(f"unknown schema {name!r}; known: {sorted(SCHEMAS)}") from None
-
-#: rows of a coning-drift sweep (`sinscli sweep-coning`)
-SWEEP = register_schema(Schema(
-    name="coning_sweep",
-    version=1,
-    columns=(Column("method", ("-",), kind="str"), Column("mu", ("rad",)),
-             Column("delta", ("-",)), Column("drift", ("rad/s",))),
-    extra_prefixes=("",),
-    nan_ok=("delta_law",),
-))
