@@ -97,3 +97,24 @@ def test_seed_reproducible():
     a = run_study(cfg, ACCEL, np.random.default_rng(9))[0]
     b = run_study(cfg, ACCEL, np.random.default_rng(9))[0]
     assert a.equals(b)
+
+
+def test_study_returns_the_units_of_its_table(tmp_path):
+    """The per-run table comes with its units: the triad's error unit on the error
+    columns, dimensionless coefficient errors; a table the study writes reads back."""
+    from sinscli.io import read_table, write_table
+
+    for path, unit in ((ACCEL, "m/s^2"), (GYRO, "rad/s")):
+        cfg = load_study(path, {"runs": 2, "factors": ["noise"]})
+        result = run_study(cfg, path, np.random.default_rng(1))
+        runs, _ = result
+        assert set(result.units) == set(runs.columns)
+        assert {c for c, u in result.units.items() if u == unit} == {
+            "err_mean", "err_std", "err_rms", "err_max", "bias_err_x", "bias_err_y",
+            "bias_err_z", "check_rms"}
+        assert {c for c, u in result.units.items() if u != unit} == {
+            "triad", "method", "factor", "run", "scale_err_x", "scale_err_y", "scale_err_z",
+            "cross_err_rms"}
+        out = write_table(tmp_path / f"{cfg.triad}.parquet", runs, "calibration_study_runs",
+                          result.units)
+        assert read_table(out).units == result.units

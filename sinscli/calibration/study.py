@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -39,10 +40,55 @@ from sinscli.config import load_config, spec, to_dict
 from sinscli.errors import ConfigError
 from sinscli.sensors.models import SENSOR_FACTORS, AccelSpec, GyroSpec, averaged_output
 
+if TYPE_CHECKING:
+    import pandas as pd
+
 ALL_FACTORS = STAND_FACTORS + SENSOR_FACTORS
 #: the sensor factors of the thesis's Tables 1 and 2 (their geometric sum is its "total")
 THESIS_FACTORS = ("bias_instability", "scale_factor_instability", "noise")
+#: unit of the method error (and of the bias and check errors) per triad
 UNITS = {"accel": "m/s^2", "gyro": "rad/s"}
+
+
+def runs_units(triad: str) -> dict[str, str]:
+    """Unit of every column of the per-run table (schema ``calibration_study_runs``).
+
+    Parameters
+    ----------
+    triad : ``"accel"`` (errors in m/s^2) or ``"gyro"`` (errors in rad/s).
+
+    Returns
+    -------
+    dict
+        Column -> unit; labels, run numbers, scale-factor and cross-coupling errors are
+        dimensionless (``"-"``).
+    """
+    e = UNITS[triad]
+    return {"triad": "-", "method": "-", "factor": "-", "run": "-",
+            **{c: e for c in ("err_mean", "err_std", "err_rms", "err_max")},
+            **{f"bias_err_{a}": e for a in "xyz"},
+            **{f"scale_err_{a}": "-" for a in "xyz"},
+            "cross_err_rms": "-", "check_rms": e}
+
+
+class StudyResult(NamedTuple):
+    """What :func:`run_study` returns: ``runs, summary = run_study(...)``.
+
+    Attributes
+    ----------
+    runs : pandas.DataFrame
+        One row per Monte Carlo run (schema ``calibration_study_runs``).
+    summary : dict
+        The body of the ``calibration_study`` YAML artefact.
+    """
+
+    runs: pd.DataFrame
+    summary: dict
+
+    @property
+    def units(self) -> dict[str, str]:
+        """Unit of every column of :attr:`runs` (see :func:`runs_units`)."""
+        return {c: runs_units(self.summary["triad"])[c] for c in self.runs.columns}
 
 
 @dataclass(frozen=True)
@@ -178,7 +224,8 @@ def _geometric(values) -> float:
     return float(math.sqrt(sum(v * v for v in values)))
 
 
-def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator, progress=None):
+def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator,
+              progress=None) -> StudyResult:
     """Run the whole study.
 
     Parameters
@@ -191,8 +238,10 @@ def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator, pro
 
     Returns
     -------
-    runs : pandas.DataFrame (schema ``calibration_study_runs``)
-    summary : dict (the body of the ``calibration_study`` YAML artefact)
+    StudyResult
+        ``(runs, summary)``: the per-run table (schema ``calibration_study_runs``) and the
+        body of the ``calibration_study`` YAML artefact; ``.units`` gives the table's
+        column units.
     """
     import pandas as pd
 
@@ -268,7 +317,7 @@ def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator, pro
         "cases": names, "methods": summary_methods,
         "reference": cfg.reference,
     }
-    return runs, summary
+    return StudyResult(runs, summary)
 
 
 def format_table(summary: dict, metric: str = "rms", scale: float | None = None,
