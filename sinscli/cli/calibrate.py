@@ -24,7 +24,8 @@ from sinscli.cli.options import config_option, force_option, output_option, quie
 @click.option("--study", is_flag=True,
               help="Run the Monte Carlo accuracy study described by --config.")
 @click.option("--summary", type=click.Path(dir_okay=False, path_type=Path),
-              help="With --study: summary YAML (default: OUTPUT with .summary.yaml).")
+              help="With --study: summary YAML [default: OUTPUT with .summary.yaml in "
+                   "place of .parquet].")
 @config_option
 @seed_option
 @set_option
@@ -61,10 +62,10 @@ def calibrate(session, output, method, schedule, no_static_check, study, summary
     if config is not None or summary is not None or overrides:
         raise click.UsageError("--config, --summary and --set apply to --study only.")
     from sinscli.calibration.calibrate import calibrate_table
-    from sinscli.io import check_output, distinct, read_table, write_yaml_artefact
+    from sinscli.cli.outputs import prepare_outputs
+    from sinscli.io import read_table, write_yaml_artefact
 
-    distinct(session, output)
-    check_output(output, force)
+    prepare_outputs([output], [session, schedule], force)
     table = read_table(session, "imu")
     sched = None
     if schedule is not None:
@@ -91,31 +92,23 @@ def _fmt(values) -> str:
 
 
 def _study(config, output, summary, seed, overrides, force, quiet):
-    import numpy as np
-
     from sinscli.calibration.study import format_table, load_study, run_study
     from sinscli.cli.options import parse_set
+    from sinscli.cli.outputs import prepare_outputs, seeded, sibling
     from sinscli.config import to_dict
-    from sinscli.io import check_output, distinct, write_table, write_yaml_artefact
+    from sinscli.io import write_table, write_yaml_artefact
 
-    summary = summary or output.with_name(output.name.removesuffix(".parquet") + ".summary.yaml")
-    distinct(output, summary)
-    check_output(output, force)
-    check_output(summary, force)
-    if seed is None:
-        seed = int(np.random.SeedSequence().entropy % 2**32)
+    summary = summary or sibling(output, ".summary.yaml")
+    prepare_outputs([output, summary], [config], force)
+    rng, seed_meta = seeded(seed)
     cfg = load_study(config, parse_set(overrides))
-    runs, body = run_study(cfg, config, np.random.default_rng(seed))
-    units = {c: "-" for c in ("triad", "method", "factor", "run", "cross_err_rms")}
-    err_unit = body["units"]["error"]
-    units.update({c: err_unit for c in runs.columns if c.startswith(("err_", "bias_err", "check"))})
-    units.update({c: "-" for c in runs.columns if c.startswith("scale_err")})
-    meta = {"command": "calibrate --study", "config_file": str(config), "seed": seed,
-            "config": to_dict(cfg)}
-    write_table(output, runs, "calibration_study_runs", units, meta, force=force)
+    result = run_study(cfg, config, rng)
+    runs, body = result
+    common = {"command": "calibrate --study", "config_file": str(config), **seed_meta}
+    write_table(output, runs, "calibration_study_runs", result.units,
+                {**common, "config": to_dict(cfg)}, force=force)
     write_yaml_artefact(summary, "calibration_study", body, force=force,
-                        meta={"command": "calibrate --study", "config_file": str(config),
-                              "seed": seed, "runs_file": str(output)})
+                        meta={**common, "runs_file": str(output)})
     if not quiet:
         click.echo(format_table(body))
         click.echo("")

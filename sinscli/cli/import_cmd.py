@@ -28,11 +28,11 @@ def import_cmd(recording, mapping, output, force, quiet):
       sinscli import configs/real/example_ferraris_session.csv \\
           --map configs/real/ferraris_mapping.yaml -o runs/ferraris_session.parquet
     """
+    from sinscli.cli.outputs import prepare_outputs
     from sinscli.importing import import_csv
-    from sinscli.io import check_output, distinct, write_table
+    from sinscli.io import write_table
 
-    distinct(recording, mapping, output)
-    check_output(output, force)
+    prepare_outputs([output], [recording, mapping], force)
     data, units, meta = import_csv(recording, mapping)
     write_table(output, data, "imu", units, {**meta, "command": "import"}, force=force)
     if not quiet:

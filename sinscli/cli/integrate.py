@@ -35,9 +35,8 @@ def integrate(record, output, method, initial, initial_euler_deg, earth_rate, la
     from sinscli.attitude import dcm_from_euler
     from sinscli.integrators import get_method
     from sinscli.integrators.record import initial_from_truth, integrate_record
-    from sinscli.io import check_output, read_table, write_table
-
-    from sinscli.io import distinct
+    from sinscli.cli.outputs import prepare_outputs
+    from sinscli.io import read_table, write_table
 
     get_method(method)  # an unknown method fails before any reading
     if initial is not None and initial_euler_deg is not None:
@@ -50,8 +49,7 @@ def integrate(record, output, method, initial, initial_euler_deg, earth_rate, la
         raise click.BadParameter("used only with --earth-rate", param_hint="'--latitude-deg'")
     if latitude_deg is not None and not np.isfinite(latitude_deg):
         raise click.BadParameter("must be finite", param_hint="'--latitude-deg'")
-    distinct(record, output)
-    check_output(output, force)
+    prepare_outputs([output], [record], force)
     table = read_table(record, "imu")
     conv = table.meta.get("frame", "enu-rfu")
     if initial_euler_deg is not None:

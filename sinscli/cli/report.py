@@ -26,6 +26,10 @@ def report(run_dir, output, items, force):
     Example:
       sinscli report runs/thesis -o runs/thesis/report --force
     """
+    from sinscli.cli.outputs import refuse_shared
+
+    # whether the folder may be written (empty, or --force) is build_report's check
+    refuse_shared([output], [run_dir])
     from sinscli.report.build import build_report
 
     summary = build_report(run_dir, output, force=force, items=list(items) or None)

@@ -16,7 +16,8 @@ SIMULATIONS = {
 
 @click.group(cls=LazyGroup, lazy_commands=SIMULATIONS)
 def simulate():
-    """Generate IMU recordings with exact truth from a YAML config and a seed.
+    """Generate IMU recordings with exact truth from a YAML config (and a seed where
+    noise is simulated).
 
     \b
     Example:

@@ -15,7 +15,8 @@ from sinscli.cli.options import config_option, force_option, output_option, quie
 @seed_option
 @output_option(help="Session to write (IMU Parquet with section labels).")
 @click.option("--stand-states", "stand_states", type=click.Path(dir_okay=False, path_type=Path),
-              help="Stand states to write (default: OUTPUT with .stand.parquet).")
+              help="Stand states to write [default: OUTPUT with .stand.parquet in place "
+                   "of .parquet].")
 @set_option
 @force_option
 @quiet_option
@@ -33,24 +34,19 @@ def calibration(config, seed, output, stand_states, overrides, force, quiet):
     if config is None:
         raise click.UsageError("Missing option '--config' (a schedule YAML, e.g. "
                                "configs/calibration/spatial.yaml).")
-    import numpy as np
-
     from sinscli.calibration.schedules import ScheduleSpec
     from sinscli.calibration.session import simulate_session
     from sinscli.cli.options import parse_set
+    from sinscli.cli.outputs import prepare_outputs, seeded, sibling
     from sinscli.config import load_config
-    from sinscli.io import check_output, distinct, write_table
+    from sinscli.io import write_table
 
-    if seed is None:
-        seed = int(np.random.SeedSequence().entropy % 2**32)
+    rng, seed_meta = seeded(seed)
     spec = load_config(config, ScheduleSpec, parse_set(overrides))
-    states_path = stand_states or output.with_name(output.name.removesuffix(".parquet")
-                                                   + ".stand.parquet")
-    distinct(output, states_path)
-    check_output(output, force)
-    check_output(states_path, force)
-    sim = simulate_session(spec, np.random.default_rng(seed), str(config))
-    common = {"command": "simulate calibration", "config_file": str(config), "seed": seed}
+    states_path = stand_states or sibling(output, ".stand.parquet")
+    prepare_outputs([output, states_path], [config], force)
+    sim = simulate_session(spec, rng, str(config))
+    common = {"command": "simulate calibration", "config_file": str(config), **seed_meta}
     write_table(states_path, sim.stand_states, "calibration_stand_states", sim.stand_units,
                 {**common, "session": str(output)}, force=force)
     write_table(output, sim.data, "imu", sim.units, {**sim.meta, **common,
@@ -58,5 +54,5 @@ def calibration(config, seed, output, stand_states, overrides, force, quiet):
                 force=force)
     if not quiet:
         click.echo(f"{output}: {len(sim.data)} samples, {len(sim.schedule.positions)} positions "
-                   f"({spec.name}, method {spec.method}), seed {seed}; stand states in "
-                   f"{states_path}")
+                   f"({spec.name}, method {spec.method}), seed {seed_meta['seed']}; stand "
+                   f"states in {states_path}")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
 
 from sinscli.cli.options import (config_option, force_option, output_option, progress,
@@ -11,8 +13,10 @@ from sinscli.cli.options import (config_option, force_option, output_option, pro
 @click.command(name="sweep-coning")
 @config_option
 @output_option(help="Parquet of drift results, one row per case.")
-@click.option("--fits", "fits_path", type=click.Path(dir_okay=False), default=None,
-              help="YAML of model fits (11)-(13) [default: OUTPUT with .fits.yaml].")
+@click.option("--fits", "fits_path", type=click.Path(dir_okay=False, path_type=Path),
+              default=None,
+              help="YAML of model fits (11)-(13) [default: OUTPUT with .fits.yaml in place "
+                   "of .parquet].")
 @click.option("--method", "methods", multiple=True, help="Method(s), overriding 'methods'.")
 @set_option
 @force_option
@@ -26,21 +30,18 @@ def sweep_coning(config, output, fits_path, methods, overrides, force, quiet):
       sinscli sweep-coning -c configs/thesis/fig5.yaml --method SAKS3h4 \\
           --set mu.points=21 -o runs/saks.parquet
     """
-    from pathlib import Path
-
     from sinscli.cli.options import parse_set
+    from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.config import load_config, merge, to_dict
     from sinscli.drift.sweep import SWEEP_UNITS, SweepConfig, fit_models, run_sweep
-    from sinscli.io import check_output, distinct, write_table, write_yaml_artefact
+    from sinscli.io import write_table, write_yaml_artefact
 
     extra = parse_set(overrides)
     if methods:
         extra = merge(extra, {"methods": list(methods)})
     cfg = load_config(config, SweepConfig, extra)
-    fits_path = Path(fits_path) if fits_path else output.with_suffix(".fits.yaml")
-    distinct(output, fits_path)
-    check_output(output, force)
-    check_output(fits_path, force)
+    fits_path = fits_path or sibling(output, ".fits.yaml")
+    prepare_outputs([output, fits_path], [config], force)
 
     def bar(items):
         with progress(items, quiet, "sweep") as it:

@@ -23,19 +23,6 @@ def require_file(path: Path | str, expected: str, error=ArtefactError) -> Path:
     return path
 
 
-def distinct(*paths) -> None:
-    """Refuse a command whose outputs (or output and input) are one file."""
-    seen = {}
-    for p in paths:
-        if p is None:
-            continue
-        key = os.path.realpath(p)
-        if key in seen:
-            raise ArtefactError(f"{p}: the same file is given twice (an output must "
-                                "differ from the command's other files)")
-        seen[key] = p
-
-
 def check_output(path: Path | str, force: bool) -> Path:
     """Refuse an output that exists (unless ``force``) or whose folder does not exist."""
     path = Path(path)
