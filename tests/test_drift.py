@@ -59,9 +59,10 @@ def test_fitted_order_from_slope(name, order):
                                         ("poisson-heun", 2), ("poisson-rk4", 4),
                                         ("poisson-rk4-exact", 4), ("quat-rk4", 4)])
 def test_rate_methods_order_is_their_nominal_order(name, order):
-    """Rate-sample methods (no law derived here): the drift at ε = 90° falls as μ^p with
-    p the method's order of accuracy (2 for rectangles: its first-order error is
-    symmetric and only shows at ε ≠ 90°)."""
+    """Rate-sample rules, by simulation alone: the drift at ε = 90° falls as μ^p with p
+    the rule's order of accuracy (2 for rectangles: its first-order error is symmetric
+    and only shows at ε ≠ 90°). Their laws are checked in
+    test_drift_matches_closed_form_law."""
     m = get_method(name)
     d = [coning_drift(m, 1e-3, 1e-3, 1.0, np.pi / 2, mu, periods=8).delta for mu in (0.05, 0.1)]
     assert np.log2(d[1] / d[0]) == pytest.approx(order, abs=0.1)
