@@ -162,3 +162,25 @@ def test_batched_equals_single():
             one = getattr(m.estimate(Observations(d.names, d.duration_s, **{triad: u[r]}), d), triad)
             assert np.allclose(batched.bias[r], one.bias, rtol=1e-12, atol=1e-18)
             assert np.allclose(batched.matrix[r], one.matrix, rtol=1e-12, atol=1e-15)
+
+
+def test_registry_holds_exactly_the_method_names():
+    """One list of names: the registry, the command line's --method and the schedules'
+    ``method:`` all take METHOD_NAMES, and every thesis label belongs to one of them."""
+    from sinscli.calibration.estimators import METHODS
+    from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS, TRIADS
+    from sinscli.calibration.schedules import ScheduleSpec
+    from sinscli.cli.calibrate import calibrate as calibrate_command
+    from sinscli.config import build
+
+    assert tuple(METHODS) == METHOD_NAMES
+    assert all(m.name == n and set(m.triads) <= set(TRIADS) for n, m in METHODS.items())
+    assert set(THESIS_LABELS) <= set(METHOD_NAMES)
+    assert METHODS["single_axis"].thesis_label == "single-axis"
+    assert METHODS["ferraris"].thesis_label is None
+    option = next(p for p in calibrate_command.params if p.name == "method")
+    assert tuple(option.type.choices) == METHOD_NAMES
+    base = {"name": "s", "site": {"latitude_deg": 50}, "sample_rate_hz": 10,
+            "positions": [{"name": "a", "up": "+z"}]}
+    for name in METHOD_NAMES:
+        assert build(ScheduleSpec, {**base, "method": name}, "s.yaml").method == name

@@ -33,10 +33,9 @@ import numpy as np
 from sinscli.config import build, load_config, spec
 from sinscli.errors import ConfigError
 from sinscli.sensors.models import AccelSpec, GyroSpec
-from sinscli.calibration.stand import StandSpec, rotation_average
+from sinscli.calibration.names import METHOD_NAMES, TRIADS
+from sinscli.calibration.stand import StandSpec
 
-#: calibration methods (estimators) by name; see :mod:`sinscli.calibration.estimators`
-from sinscli.calibration.names import METHOD_NAMES  # noqa: E402
 _DIRECTION = re.compile(r"([+-])\s*([xyz])")
 
 
@@ -83,7 +82,7 @@ class ScheduleSpec:
     site: SiteSpec = spec()
     sample_rate_hz: float = spec(gt=0.0)
     description: str = ""
-    triads: tuple[str, ...] = spec(("accel", "gyro"), choices=("accel", "gyro"))
+    triads: tuple[str, ...] = spec(TRIADS, choices=TRIADS)
     transition_s: float = spec(0.0, ge=0.0, doc="time to move to a position (procedure time)")
     setup_s: float = spec(0.0, ge=0.0, doc="fixed time: mounting, warm-up (procedure time)")
     static_check_factor: float = spec(5.0, gt=1.0,
@@ -340,7 +339,6 @@ def schedule_from_dict(raw: dict, where: str) -> Schedule:
     return resolve(build(ScheduleSpec, raw, where), where)
 
 
-# nominal projections are a pure function of the commanded states: handy in tests
-__all__ = ["METHOD_NAMES", "SiteSpec", "PositionSpec", "SingleAxisSpec", "ScheduleSpec",
+__all__ = ["SiteSpec", "PositionSpec", "SingleAxisSpec", "ScheduleSpec",
            "Position", "Schedule", "parse_direction", "orientation_from_up_north", "resolve",
-           "load_schedule", "schedule_from_dict", "rotation_average"]
+           "load_schedule", "schedule_from_dict"]

@@ -33,6 +33,7 @@ import numpy as np
 
 from sinscli.calibration import tables  # noqa: F401  (registers the study-runs schema)
 from sinscli.calibration.estimators import Design, Observations, get_method
+from sinscli.calibration.names import TRIADS
 from sinscli.calibration.schedules import SiteSpec, load_schedule
 from sinscli.calibration.stand import STAND_FACTORS, StandSpec, actual_states, \
     draw_stand_errors, mean_inputs
@@ -102,7 +103,7 @@ class StudyMethod:
 @dataclass(frozen=True)
 class StudyConfig:
     name: str
-    triad: str = spec(choices=("accel", "gyro"))
+    triad: str = spec(choices=TRIADS)
     methods: tuple[StudyMethod, ...] = spec()
     runs: int = spec(200, ge=2, le=100000)
     description: str = ""

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from sinscli.calibration.names import METHOD_NAMES
+from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS, TRIADS
 from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
     seed_option, set_option
 
@@ -16,7 +16,9 @@ from sinscli.cli.options import config_option, force_option, output_option, quie
 @click.argument("session", required=False, type=click.Path(dir_okay=False, path_type=Path))
 @output_option(help="calibration YAML (or, with --study, the per-run Parquet).")
 @click.option("--method", type=click.Choice(METHOD_NAMES),
-              help="Estimator to use instead of the session schedule's.")
+              help="Estimator to use instead of the session schedule's (the thesis's "
+                   + ", ".join(f"{THESIS_LABELS[m]!r} is {m}" for m in METHOD_NAMES
+                               if m in THESIS_LABELS) + ").")
 @click.option("--schedule", type=click.Path(dir_okay=False, path_type=Path),
               help="Schedule YAML to use instead of the one in the session's metadata.")
 @click.option("--no-static-check", is_flag=True,
@@ -78,7 +80,7 @@ def calibrate(session, output, method, schedule, no_static_check, study, summary
                         meta={"command": "calibrate", "session": str(session)})
     if not quiet:
         click.echo(f"{output}: method {body['method']} on {len(body['positions_used'])} positions")
-        for triad in ("accel", "gyro"):
+        for triad in TRIADS:
             if triad in body:
                 t = body[triad]
                 diag = [t["matrix"][i][i] for i in range(3)]

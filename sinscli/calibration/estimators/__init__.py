@@ -1,4 +1,8 @@
-"""The calibration estimators, one registry: name -> (function, triads, description)."""
+"""The calibration estimators, one registry: name -> (function, triads, description).
+
+The names are :data:`sinscli.calibration.names.METHOD_NAMES` (which the command line reads
+without importing numpy); the registry holds exactly those, in that order.
+"""
 
 from __future__ import annotations
 
@@ -15,6 +19,7 @@ from sinscli.calibration.estimators.base import (
 from sinscli.calibration.estimators.closed_form import six_position, test_rotations
 from sinscli.calibration.estimators.ferraris import ferraris
 from sinscli.calibration.estimators.least_squares import single_axis, spatial
+from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS
 
 
 @dataclass(frozen=True)
@@ -24,8 +29,14 @@ class Method:
     triads: tuple[str, ...]
     description: str
 
+    @property
+    def thesis_label(self) -> str | None:
+        """The thesis's name of the method (Tables 1–2), None where it has none."""
+        return THESIS_LABELS.get(self.name)
 
-METHODS: dict[str, Method] = {m.name: m for m in (
+
+# ordered by METHOD_NAMES; a name missing there fails here, at import (ValueError)
+METHODS: dict[str, Method] = {m.name: m for m in sorted((
     Method("test_rotations", test_rotations, ("accel",),
            "8 static positions (two 4-position tumbles), closed form"),
     Method("six_position", six_position, ("accel", "gyro"),
@@ -36,7 +47,7 @@ METHODS: dict[str, Method] = {m.name: m for m in (
            "n stand states rotating about three axes at once, least squares (4), (5)"),
     Method("ferraris", ferraris, ("accel", "gyro"),
            "6 static holds + one rotation by a known angle about each axis"),
-)}
+), key=lambda m: METHOD_NAMES.index(m.name))}
 
 
 def get_method(name: str, where: str = "") -> Method:
