@@ -1,25 +1,35 @@
-# Coning-drift artefacts (thesis chapter 4). Each is keyed on its config and the sources.
-$(RUNS)/fig4/imu.parquet: configs/thesis/fig4.yaml $(SRC) | $(STAMP)
+# Coning-drift artefacts (thesis chapter 4). Each depends on its config (and the files that
+# names) and on the sources of the one command that writes it (see reproduce.mk).
+$(RUNS)/fig4/imu.parquet: configs/thesis/fig4.yaml $(REFS_configs/thesis/fig4.yaml) \
+		$(SRC_simulate_motion) | $(STAMP)
 	@mkdir -p $(@D)
 	$(SINS) simulate motion -c $< -o $@ --force
 
-$(RUNS)/fig4/attitude.parquet: $(RUNS)/fig4/imu.parquet $(SRC)
+$(RUNS)/fig4/attitude.parquet: $(RUNS)/fig4/imu.parquet $(SRC_integrate) | $(STAMP)
 	$(SINS) integrate $< -m poisson-rk4 --initial truth -o $@ --force
 
-$(RUNS)/fig4/attitude_hold.parquet: $(RUNS)/fig4/imu_hold.parquet $(SRC)
-	$(SINS) integrate $< -m poisson-rk4-hold --initial truth -o $@ --force
-
-$(RUNS)/fig4/imu_hold.parquet: configs/thesis/fig4_hold.yaml $(SRC) | $(STAMP)
+$(RUNS)/fig4/imu_hold.parquet: configs/thesis/fig4_hold.yaml $(REFS_configs/thesis/fig4_hold.yaml) \
+		$(SRC_simulate_motion) | $(STAMP)
 	@mkdir -p $(@D)
 	$(SINS) simulate motion -c $< -o $@ --force
 
-$(RUNS)/%/sweep.parquet: configs/thesis/%.yaml $(SRC) | $(STAMP)
-	@mkdir -p $(@D)
-	$(SINS) sweep-coning -c $< -o $@ --force --quiet
+$(RUNS)/fig4/attitude_hold.parquet: $(RUNS)/fig4/imu_hold.parquet $(SRC_integrate) | $(STAMP)
+	$(SINS) integrate $< -m poisson-rk4-hold --initial truth -o $@ --force
 
-$(RUNS)/all/sweep.parquet: configs/thesis/all_methods.yaml $(SRC) | $(STAMP)
-	@mkdir -p $(@D)
-	$(SINS) sweep-coning -c $< -o $@ --force --quiet
+# One `sinscli sweep-coning` run writes X/sweep.parquet and X/sweep.fits.yaml: a grouped
+# target (&:), so the recipe runs once for both and a missing fits file reruns it.
+# $(call sweep_rule,FOLDER,CONFIG)
+define sweep_rule
+$$(RUNS)/$(1)/sweep.parquet $$(RUNS)/$(1)/sweep.fits.yaml &: $(2) $$(REFS_$(2)) \
+		$$(SRC_sweep_coning) | $$(STAMP)
+	@mkdir -p $$(@D)
+	$$(SINS) sweep-coning -c $(2) -o $$(RUNS)/$(1)/sweep.parquet --force --quiet
+THESIS_ARTEFACTS += $$(RUNS)/$(1)/sweep.parquet $$(RUNS)/$(1)/sweep.fits.yaml
+endef
 
-THESIS_ARTEFACTS += $(RUNS)/fig4/attitude.parquet $(RUNS)/fig4/attitude_hold.parquet $(RUNS)/fig5/sweep.parquet \
-	$(RUNS)/phase/sweep.parquet $(RUNS)/fig7/sweep.parquet $(RUNS)/all/sweep.parquet
+$(eval $(call sweep_rule,fig5,configs/thesis/fig5.yaml))
+$(eval $(call sweep_rule,phase,configs/thesis/phase.yaml))
+$(eval $(call sweep_rule,fig7,configs/thesis/fig7.yaml))
+$(eval $(call sweep_rule,all,configs/thesis/all_methods.yaml))
+
+THESIS_ARTEFACTS += $(RUNS)/fig4/attitude.parquet $(RUNS)/fig4/attitude_hold.parquet
