@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 SINS   := $(BIN)/sinscli
 RUNS   := runs/thesis
 
-.PHONY: all test reproduce bench clean venv
+.PHONY: all test lint reproduce bench clean venv
 all: test
 
 $(STAMP): pyproject.toml
@@ -18,8 +18,12 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-test: $(STAMP)
+# `make test` (and CI, .ci/run) = lint, then the test suite.
+test: lint
 	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py

@@ -38,7 +38,6 @@ def python_loop_baseline(inc: np.ndarray) -> np.ndarray:
 
 def main() -> None:
     from sinscli.config import load_config
-    from sinscli.drift.measure import gyro_for
     from sinscli.drift.sweep import SweepConfig, run_sweep
     from sinscli.integrators import REGISTRY, integrate
     from sinscli.motion import ThesisConing, gyro_samples
