@@ -15,6 +15,7 @@ import numpy as np
 from .attitude.conventions import Convention, get_convention
 
 __all__ = [
+    "STANDARD_GRAVITY_M_S2",
     "EARTH_RATE_RAD_S",
     "WGS84_A_M",
     "WGS84_F",
@@ -31,6 +32,9 @@ __all__ = [
     "specific_force_at_rest_reference",
 ]
 
+STANDARD_GRAVITY_M_S2 = 9.80665
+"""Standard gravity g_n, m/s^2 (CGPM 1901; exact by definition): the conventional "g" of
+sensor units such as g, mg and ug, never the local (normal) gravity of a site."""
 EARTH_RATE_RAD_S = 7.292115e-5
 """Earth rotation rate, rad/s (WGS-84, IERS conventional value)."""
 WGS84_A_M = 6378137.0

@@ -14,8 +14,8 @@ mapping are relative to the mapping file. Example (``configs/real/ferraris_mappi
     schedule: ../calibration/ferraris.yaml
 
 Units: gyro ``rad/s``, ``deg/s`` (rates), ``rad``, ``deg`` (angle increments per sample) or
-``raw``; accelerometer ``m/s^2``, ``g``, ``mg`` (of standard gravity 9.80665) (specific
-force), ``m/s`` (velocity increments) or ``raw``. Everything is stored in SI.
+``raw``; accelerometer ``m/s^2``, ``g``, ``mg`` (of standard gravity,
+:data:`sinscli.earth.STANDARD_GRAVITY_M_S2`) (specific force), ``m/s`` (velocity increments) or ``raw``. Everything is stored in SI.
 """
 
 from __future__ import annotations
@@ -28,20 +28,23 @@ from pathlib import Path
 import numpy as np
 
 from sinscli.config import load_config, spec, to_dict
+from sinscli.earth import STANDARD_GRAVITY_M_S2 as G_N
 from sinscli.errors import ArtefactError, ConfigError
 from sinscli.io.atomic import require_file
-from sinscli.io.schemas import ACCEL, GYRO, SECTION, T
+from sinscli.io.schemas import ACCEL, ACCEL_UNITS, GYRO, GYRO_UNITS, SECTION, T
 
-G0 = 9.80665
-#: unit -> (kind, factor to SI)
-GYRO_UNITS = {"rad/s": ("rate", 1.0), "deg/s": ("rate", math.pi / 180.0),
-              "rad": ("increment", 1.0), "deg": ("increment", math.pi / 180.0),
-              "raw": ("raw", 1.0)}
-ACCEL_UNITS = {"m/s^2": ("specific_force", 1.0), "g": ("specific_force", G0),
-               "mg": ("specific_force", 1e-3 * G0), "m/s": ("increment", 1.0),
-               "raw": ("raw", 1.0)}
+#: a CSV's gyro unit (mapping ``gyro_unit``) -> (gyro kind, factor to the kind's SI unit);
+#: the SI unit of each kind is :data:`sinscli.io.schemas.GYRO_UNITS`
+CSV_GYRO_UNITS = {"rad/s": ("rate", 1.0), "deg/s": ("rate", math.pi / 180.0),
+                  "rad": ("increment", 1.0), "deg": ("increment", math.pi / 180.0),
+                  "raw": ("raw", 1.0)}
+#: a CSV's accelerometer unit (mapping ``accel_unit``) -> (accelerometer kind, factor to
+#: the kind's SI unit, :data:`sinscli.io.schemas.ACCEL_UNITS`)
+CSV_ACCEL_UNITS = {"m/s^2": ("specific_force", 1.0), "g": ("specific_force", G_N),
+                   "mg": ("specific_force", 1e-3 * G_N), "m/s": ("increment", 1.0),
+                   "raw": ("raw", 1.0)}
+#: a CSV's time unit (mapping ``time_unit``) -> factor to s
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
-_SI = {"rate": "rad/s", "increment": "rad", "specific_force": "m/s^2", "raw": "raw"}
 
 
 @dataclass(frozen=True)
@@ -55,8 +58,8 @@ class ColumnMap:
 @dataclass(frozen=True)
 class Mapping:
     columns: ColumnMap = spec()
-    gyro_unit: str = spec(choices=tuple(GYRO_UNITS))
-    accel_unit: str = spec("m/s^2", choices=tuple(ACCEL_UNITS))
+    gyro_unit: str = spec(choices=tuple(CSV_GYRO_UNITS))
+    accel_unit: str = spec("m/s^2", choices=tuple(CSV_ACCEL_UNITS))
     sample_rate_hz: float | None = spec(None, gt=0.0)
     time_unit: str = spec("s", choices=tuple(TIME_UNITS))
     sections_json: str | None = None
@@ -174,21 +177,20 @@ def import_csv(csv_path: Path | str, mapping_path: Path | str):
     else:
         dt = 1.0 / mapping.sample_rate_hz
         t = np.arange(n) * dt
-    g_kind, g_factor = GYRO_UNITS[mapping.gyro_unit]
+    g_kind, g_factor = CSV_GYRO_UNITS[mapping.gyro_unit]
     data = pd.DataFrame({T: t})
     for target, name in zip(GYRO, cols.gyro):
         data[target] = _numeric(df, name, str(csv_path)) * g_factor
-    units = {T: "s", **{c: _SI[g_kind] for c in GYRO}}
+    units = {T: "s", **{c: GYRO_UNITS[g_kind] for c in GYRO}}
     meta = {"gyro_kind": g_kind, "sample_interval_s": dt, "frame": "enu-rfu",
             "calibrated": False, "source": str(csv_path), "mapping": str(mapping_path),
             "mapping_config": to_dict(mapping)}
     a_kind = "specific_force"
     if cols.accel:
-        a_kind, a_factor = ACCEL_UNITS[mapping.accel_unit]
+        a_kind, a_factor = CSV_ACCEL_UNITS[mapping.accel_unit]
         for target, name in zip(ACCEL, cols.accel):
             data[target] = _numeric(df, name, str(csv_path)) * a_factor
-        units.update({c: {"specific_force": "m/s^2", "increment": "m/s", "raw": "raw"}[a_kind]
-                      for c in ACCEL})
+        units.update({c: ACCEL_UNITS[a_kind] for c in ACCEL})
     meta["accel_kind"] = a_kind
     if mapping.sections_json is not None:
         data[SECTION] = read_sections_json(base / mapping.sections_json, n)

@@ -24,7 +24,10 @@ TRUTH_Q = ("truth_q0", "truth_q1", "truth_q2", "truth_q3")
 TRUTH_GYRO = ("truth_gyro_x", "truth_gyro_y", "truth_gyro_z")
 TRUTH_ACCEL = ("truth_accel_x", "truth_accel_y", "truth_accel_z")
 
+#: gyro kind (metadata ``gyro_kind``) -> unit of the gyro columns; the units a CSV may
+#: hold are :data:`sinscli.importing.CSV_GYRO_UNITS`
 GYRO_UNITS = {"rate": "rad/s", "increment": "rad", "raw": "raw"}
+#: accelerometer kind (metadata ``accel_kind``) -> unit of the accelerometer columns
 ACCEL_UNITS = {"specific_force": "m/s^2", "increment": "m/s", "raw": "raw"}
 
 
