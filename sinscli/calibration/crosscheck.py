@@ -66,6 +66,12 @@ def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b)), a @ b)))
 
 
+def _rms(rows: list[dict], key: str) -> float | None:
+    """RMS of ``row[key]`` over ``rows`` (in the rows' unit); None when there are no rows."""
+    v = [r[key] for r in rows]
+    return float(np.sqrt(np.mean(np.square(v)))) if v else None
+
+
 def crosscheck(gyro, accel, dt, sections, static_names, accel_est, gyro_est, gravity,
                static_gyro_std):
     """Run both checks; returns a plain dict for the calibration artefact.
@@ -94,10 +100,6 @@ def crosscheck(gyro, accel, dt, sections, static_names, accel_est, gyro_est, gra
                           "gyro_mean_norm_before": float(np.linalg.norm(gyro[a:b].mean(axis=0))),
                           "gyro_mean_norm_after": float(np.linalg.norm(w_cal[a:b].mean(axis=0)))})
 
-    def rms(key):
-        v = [r[key] for r in norm_rows]
-        return float(np.sqrt(np.mean(np.square(v)))) if v else None
-
     holds = sorted((sections[n] for n in static_names), key=lambda r: r[0])
     names_by_start = {sections[n][0]: n for n in static_names}
     tilt_rows = []
@@ -111,23 +113,20 @@ def crosscheck(gyro, accel, dt, sections, static_names, accel_est, gyro_est, gra
                           "duration_s": (m2 - m1) * dt,
                           "tilt_error_deg_before": before, "tilt_error_deg_after": after})
 
-    def rms_t(key):
-        v = [r[key] for r in tilt_rows]
-        return float(np.sqrt(np.mean(np.square(v)))) if v else None
-
     return {
         "gravity_norm": {
             "what": "|mean calibrated specific force| - g on quiet windows outside all sections "
                     "(not used by the estimator)",
             "gyro_quiet_limit": limit, "windows": norm_rows,
-            "rms_before": rms("norm_minus_g_before"), "rms_after": rms("norm_minus_g_after"),
-            "gyro_rms_before": rms("gyro_mean_norm_before"),
-            "gyro_rms_after": rms("gyro_mean_norm_after")},
+            "rms_before": _rms(norm_rows, "norm_minus_g_before"),
+            "rms_after": _rms(norm_rows, "norm_minus_g_after"),
+            "gyro_rms_before": _rms(norm_rows, "gyro_mean_norm_before"),
+            "gyro_rms_after": _rms(norm_rows, "gyro_mean_norm_after")},
         "tilt_consistency": {
             "what": "angle between the gravity direction in a hold predicted by integrating "
                     "the gyro from the previous hold and the one measured (accelerometer "
                     "calibrated in both; transitions not used by the estimator)",
             "pairs": tilt_rows,
-            "rms_deg_before": rms_t("tilt_error_deg_before"),
-            "rms_deg_after": rms_t("tilt_error_deg_after")},
+            "rms_deg_before": _rms(tilt_rows, "tilt_error_deg_before"),
+            "rms_deg_after": _rms(tilt_rows, "tilt_error_deg_after")},
     }

@@ -8,8 +8,8 @@ Accelerometers: the six-position closed form on the holds. Gyros: the bias from 
 rotation ``k`` the integrated, bias-corrected output ``Phi_k = int (U - B) dt = S theta_k``
 with ``theta_k`` the known rotation vector (plus the Earth's rotation during it, when
 known); with the rotations as columns ``S = Phi Theta^T (Theta Theta^T)^-1``. The bias
-needs ``S`` and ``S`` the bias, so the two steps are iterated (twice; the coupling is
-through the Earth rate only). Integrating the body rate gives the rotation vector exactly
+needs ``S`` and ``S`` the bias, so the two steps are repeated three times, starting from
+``S = I`` (the coupling is through the Earth rate only, so the first pass is already close). Integrating the body rate gives the rotation vector exactly
 only for a rotation about an axis fixed in the body; for a hand-made turn about the
 vertical this holds to second order in the wobble.
 """
