@@ -93,6 +93,7 @@ class Edge:
 class Module:
     name: str
     path: Path
+    rel: str          # path relative to the repository root, as Make and messages use it
     is_package: bool
     lines: int
     edges: list[Edge] = field(default_factory=list)
@@ -285,7 +286,8 @@ def build_graph(root: Path = ROOT) -> dict[str, Module]:
     for path in paths:
         name = module_name(path, root)
         text = path.read_text(encoding="utf-8")
-        modules[name] = Module(name, path, path.name == "__init__.py", len(text.splitlines()))
+        modules[name] = Module(name, path, str(path.relative_to(root)), path.name == "__init__.py",
+                               len(text.splitlines()))
     known = set(modules)
     for mod in modules.values():
         tree = ast.parse(mod.path.read_text(encoding="utf-8"), filename=str(mod.path))
@@ -334,8 +336,8 @@ def why(modules: dict[str, Module], roots, target: str) -> list[Edge]:
     return []
 
 
-def files(modules: dict[str, Module], names, root: Path = ROOT) -> list[str]:
-    return sorted(str(modules[n].path.relative_to(root)) for n in names)
+def files(modules: dict[str, Module], names) -> list[str]:
+    return sorted(modules[n].rel for n in names)
 
 
 def entry_module(root: Path = ROOT) -> str:
@@ -480,12 +482,12 @@ def describe_cycles(modules: dict[str, Module], component: list[list[str]]) -> s
         for a, b in zip(path, path[1:]):
             e = graph[a][b]
             where = "in a function" if e.deferred else "at module level"
-            lines.append(f"    {modules[a].path.relative_to(ROOT)}:{e.line} imports {b} ({where})")
+            lines.append(f"    {modules[a].rel}:{e.line} imports {b} ({where})")
     return "\n".join(lines)
 
 
 def long_modules(modules: dict[str, Module], limit: int = 400) -> list[tuple[str, int]]:
-    return sorted(((str(m.path.relative_to(ROOT)), m.lines) for m in modules.values()
+    return sorted(((m.rel, m.lines) for m in modules.values()
                    if m.lines > limit), key=lambda t: -t[1])
 
 

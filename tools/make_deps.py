@@ -50,13 +50,13 @@ def fragment(root: Path = ROOT) -> str:
 
     for command, names in import_graph.command_closures(modules, root).items():
         out.append(f"# sinscli {command}")
-        var(import_graph.make_name(command), import_graph.files(modules, names, root))
+        var(import_graph.make_name(command), import_graph.files(modules, names))
     out.append("")
     configs = sorted(str(p.relative_to(root)) for p in (root / "configs").rglob("*.y*ml"))
     for config in configs:
         var(f"REFS_{config}", config_refs.refs(root / config, root))
     out.append("")
-    inputs = sorted({str(m.path.relative_to(root)) for m in modules.values()} | set(configs))
+    inputs = sorted({m.rel for m in modules.values()} | set(configs))
     var("DEPS_INPUTS", inputs)
     out.append("$(DEPS_INPUTS):")
     return "\n".join(out) + "\n"
