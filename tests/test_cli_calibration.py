@@ -51,14 +51,16 @@ def test_simulate_then_calibrate(tmp_path):
 
 
 def test_bad_session_exit_1_no_partial_file(tmp_path):
-    import pandas as pd
-
     from sinscli.io import read_table, write_table
 
     out = tmp_path / "s.parquet"
     assert run("simulate", "calibration", "--config", CAL / "six_position.yaml", "--seed", 1,
                "--set", "sample_rate_hz=5", "-o", out, "-q").exit_code == 0
     t = read_table(out)
+    # the session holds every position of the schedule for its whole dwell at 5 Hz
+    schedule = yaml.safe_load((CAL / "six_position.yaml").read_text())
+    assert t.data["section"].value_counts().to_dict() == {
+        p["name"]: round(5 * p["duration_s"]) for p in schedule["positions"]}
     data = t.data.copy()
     data.loc[data["section"] == "z_a", "section"] = ""
     bad = tmp_path / "bad.parquet"
@@ -70,7 +72,6 @@ def test_bad_session_exit_1_no_partial_file(tmp_path):
     assert res.output.strip() == (f"Error: {bad}: section 'z_a' missing (schedule six_position "
                                   "needs x_p, x_a, y_p, y_a, z_p, z_a)")
     assert not cal.exists() and list(tmp_path.glob(".cal.yaml*")) == []
-    assert isinstance(data, pd.DataFrame)
 
 
 def test_usage_errors_exit_2(tmp_path):
@@ -111,8 +112,6 @@ def test_study_cli(tmp_path):
     assert res.exit_code == 1 and "key 'runs' must be >= 2 (got 1)" in res.output
 
 
-@pytest.mark.skipif(not (REAL / "example_ferraris_session.csv").exists(),
-                    reason="configs/real data not present")
 def test_import_and_calibrate_real(tmp_path):
     out = tmp_path / "f.parquet"
     res = run("import", REAL / "example_ferraris_session.csv", "--map",

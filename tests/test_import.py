@@ -18,7 +18,6 @@ REPO = Path(__file__).resolve().parents[1]
 REAL = REPO / "configs" / "real"
 CSV = REAL / "example_ferraris_session.csv"
 MAPPING = REPO / "configs" / "real" / "ferraris_mapping.yaml"
-needs_real = pytest.mark.skipif(not CSV.exists(), reason="configs/real data not present")
 
 
 def _write(tmp_path, name, text):
@@ -95,8 +94,6 @@ def test_sections_json_checks(tmp_path):
 
 @pytest.fixture(scope="module")
 def real():
-    if not CSV.exists():
-        pytest.skip("configs/real data not present")
     from sinscli.io.parquet import Table
 
     data, units, meta = import_csv(CSV, MAPPING)
@@ -105,7 +102,6 @@ def real():
     return data, meta, body, est
 
 
-@needs_real
 def test_real_session_imports(real):
     data, meta, body, est = real
     assert len(data) == 10376 and meta["sample_interval_s"] == pytest.approx(1 / 102.4)
@@ -116,7 +112,6 @@ def test_real_session_imports(real):
     assert meta["calibration_session"]["schedule"]["method"] == "ferraris"
 
 
-@needs_real
 def test_real_session_calibrated(real):
     _, _, body, est = real
     assert body["method"] == "ferraris"
@@ -137,7 +132,6 @@ def test_real_session_calibrated(real):
         assert q["gyro"]["rms_after"] < 0.2 * q["gyro"]["rms_before"]
 
 
-@needs_real
 def test_real_session_cross_checks(real):
     """Independent of the fit: |f| = g on quiet windows outside all sections; the gravity
     direction carried from hold to hold by the calibrated gyro."""
