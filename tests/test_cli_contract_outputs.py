@@ -195,6 +195,12 @@ def test_study_records_its_seed_in_both_artefacts(run, tmp_path):
     assert read_yaml(tmp_path / "r.summary.yaml")["seed"] == seed
 
 
+def test_calibrating_a_session_takes_no_seed(run, tmp_path):
+    res = run("calibrate", tmp_path / "s.parquet", "-o", tmp_path / "c.yaml", "--seed", 1)
+    assert res.exit_code == 2
+    assert "Error: --config, --summary, --set and --seed apply to --study only." in res.output
+
+
 def test_simulate_motion_has_no_seed(run, tmp_path):
     """The motion is exact and deterministic: a --seed would change nothing, so there is none."""
     out = tmp_path / "m.parquet"

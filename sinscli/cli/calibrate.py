@@ -61,8 +61,9 @@ def calibrate(session, output, method, schedule, no_static_check, study, summary
         return
     if session is None:
         raise click.UsageError("Missing argument 'SESSION' (or use --study --config FILE).")
-    if config is not None or summary is not None or overrides:
-        raise click.UsageError("--config, --summary and --set apply to --study only.")
+    # calibrating a recorded session draws no random numbers: a --seed would do nothing
+    if config is not None or summary is not None or overrides or seed is not None:
+        raise click.UsageError("--config, --summary, --set and --seed apply to --study only.")
     from sinscli.calibration.calibrate import calibrate_table
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.io import read_table, write_yaml_artefact
