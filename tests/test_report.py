@@ -18,7 +18,8 @@ from sinscli.io import write_table, write_yaml_artefact
 
 FIGURES = ("fig4_yaw_error", "fig4b_yaw_error_rate_held", "fig5_delta_vs_mu", "fig6_ratio", "phase_delta_vs_epsilon",
            "fig7_drift_vs_frequency")
-TABLES = ("all_methods_fits", "table1_calibration_accelerometers", "table2_calibration_gyros")
+TABLES = ("all_methods_fits", "law_validity", "table1_calibration_accelerometers",
+          "table2_calibration_gyros")
 
 
 # --- tiny artefacts -------------------------------------------------------------------
@@ -191,7 +192,8 @@ def test_damaged_and_missing_artefacts_are_named_and_the_rest_is_built(run_dir, 
     assert "no suitable calibration_study" in status["table1_calibration_accelerometers"].reason
     assert status["table2_calibration_gyros"].status == "built"     # the other study
     assert status["fig4_yaw_error"].status == "built"
-    # fig4's optional cross-check input is the damaged sweep: it is not built without it
+    # fig4's optional cross-check input is the damaged sweep: fig4 is still built, without
+    # the cross-check
     assert (out / "fig4_yaw_error.png").stat().st_size > 1000
     html = (out / "index.html").read_text(encoding="utf-8")
     assert "Not built:" in html
@@ -210,7 +212,7 @@ def test_wrong_content_and_bug_in_one_item_do_not_stop_the_others(run_dir, tmp_p
 
     @figure("zz_test_extra", title="extra", sweep=parquet("fig7/sweep.parquet", "coning_sweep"))
     def extra(src):
-        from sinscli.report.figures_coning import new_figure
+        from sinscli.report.plotting import new_figure
 
         fig = new_figure()
         fig.subplots().plot(src.table("sweep").data["mu"])
@@ -226,20 +228,6 @@ def test_wrong_content_and_bug_in_one_item_do_not_stop_the_others(run_dir, tmp_p
     assert status["zz_test_broken"].reason == "internal error: ZeroDivisionError: boom"
     assert status["zz_test_extra"].status == "built"
     assert (tmp_path / "r" / "zz_test_extra.svg").exists()
-
-
-def test_calibration_rows_accept_a_flat_list():  # the lenient reader of other layouts
-    from sinscli.report.tables import calibration_rows
-
-    doc = {"kind": "calibration_study", "version": 1, "results": [
-        {"triad": "gyro", "method": "spatial", "factor": "random_noise", "err_mean": 0.0,
-         "err_rms": 2e-6, "units": "rad/s"},
-        {"triad": "accelerometers", "method": "test_rotations", "factor": "bias",
-         "rms": 1e-5}]}
-    rows = calibration_rows(doc)
-    assert {(r["triad"], r["method"], r["factor"]) for r in rows} == {
-        ("gyro", "spatial", "random noise"), ("accel", "test rotations", "bias instability")}
-    assert next(r for r in rows if r["triad"] == "accel")["units"] == "m/s^2"
 
 
 def test_cli_report(run_dir, tmp_path):

@@ -1,41 +1,29 @@
 """Build the report: run every registered item whose inputs exist, save its files, write
 ``index.html``. A failing item never stops the others; the index lists what is missing or
 damaged with a one-line reason.
+
+Every file is written through :func:`sinscli.io.atomic_path` (ordinary permissions, never
+half-written).
 """
 
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from sinscli.errors import ArtefactError
 from sinscli.io import atomic_path, check_output
-from sinscli.report.registry import Item, Missing, Output, Sources, load_builtin_items, resolve
+from sinscli.report import thesis
+from sinscli.report.format import markdown_table
+from sinscli.report.html import render_index
+from sinscli.report.registry import Item, Missing, Output, Sources, discover_items, resolve
 
 #: statuses of an item, in the order the summary lists them
 BUILT, MISSING, DAMAGED, FAILED = "built", "missing", "damaged", "failed"
 
 PNG_DPI = 150
-
-
-def _umask_mode() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
-_MODE = _umask_mode()
-
-
-@contextlib.contextmanager
-def _write(path: Path):
-    """atomic_path, with the permissions of an ordinary new file (mkstemp makes 0600)."""
-    with atomic_path(path, force=True) as tmp:
-        yield tmp
-        os.chmod(tmp, _MODE)
 
 
 @dataclass
@@ -75,59 +63,26 @@ def _save_figure(fig, out_dir: Path, name: str) -> list[Path]:
     for ext, kw in (("png", {"dpi": PNG_DPI, "metadata": {"Software": None}}),
                     ("svg", {"metadata": {"Date": None, "Creator": None}})):
         path = out_dir / f"{name}.{ext}"
-        with _write(path) as tmp, matplotlib.rc_context({"svg.hashsalt": name}):
+        with atomic_path(path, force=True) as tmp, matplotlib.rc_context({"svg.hashsalt": name}):
             fig.savefig(tmp, format=ext, **kw)
         files.append(path)
     return files
 
 
-def format_value(value, spec: str | None = None) -> str:
-    """A table cell as text: numbers by ``spec`` (default 4 significant digits), NaN blank."""
-    if value is None:
-        return ""
-    if isinstance(value, float) and math.isnan(value):
-        return ""
-    if isinstance(value, bool):
-        return str(value)
-    if isinstance(value, (int, float)) or hasattr(value, "dtype"):
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            return str(value)
-        if math.isnan(v):
-            return ""
-        if float(v).is_integer() and abs(v) < 1e6 and spec is None:
-            return str(int(v))
-        return format(v, spec or ".4g")
-    return str(value)
-
-
-def markdown_table(df, formats: dict[str, str] | None = None) -> str:
-    formats = formats or {}
-    cols = list(df.columns)
-    esc = lambda s: str(s).replace("|", "\\|")  # noqa: E731
-    lines = ["| " + " | ".join(esc(c) for c in cols) + " |",
-             "|" + "|".join("---" for _ in cols) + "|"]
-    for row in df.itertuples(index=False):
-        lines.append("| " + " | ".join(esc(format_value(v, formats.get(c)))
-                                       for c, v in zip(cols, row)) + " |")
-    return "\n".join(lines) + "\n"
-
-
 def _save_table(out: Output, item: Item, out_dir: Path) -> list[Path]:
     csv = out_dir / f"{item.name}.csv"
-    with _write(csv) as tmp:
+    with atomic_path(csv, force=True) as tmp:
         out.table.to_csv(tmp, index=False, float_format="%.10g")
     md = out_dir / f"{item.name}.md"
     text = f"# {item.title}\n\n"
     if item.claim:
-        text += f"Thesis: {item.claim}\n\n"
+        text += f"{thesis.CLAIM_HEADING}: {item.claim}\n\n"
     text += markdown_table(out.table, out.formats)
     if out.caption:
         text += f"\n{out.caption}\n"
     if out.measured:
         text += "\nMeasured:\n\n" + "".join(f"- {m}\n" for m in out.measured)
-    with _write(md) as tmp:
+    with atomic_path(md, force=True) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return [csv, md]
 
@@ -210,10 +165,8 @@ def build_report(run_dir: Path | str, out_dir: Path | str, force: bool = False,
     Returns a :class:`ReportSummary`; items whose inputs are missing or damaged are
     listed there and in the index, never raised.
     """
-    from sinscli.report.html import render_index
-
     run_dir, out_dir = Path(run_dir), Path(out_dir)
-    registry = load_builtin_items()
+    registry = discover_items()
     if items:
         unknown = [n for n in items if n not in registry]
         if unknown:
@@ -244,7 +197,8 @@ def build_report(run_dir: Path | str, out_dir: Path | str, force: bool = False,
             _remove_stale(item, out_dir)
         results.append(res)
     artefacts = list_artefacts(run_dir, out_dir)
-    html = render_index(run_dir, out_dir, results, artefacts)
-    with _write(index) as tmp:
+    html = render_index(run_dir, out_dir, results, artefacts, title=thesis.REPORT_TITLE,
+                        intro=thesis.REPORT_INTRO, claim_heading=thesis.CLAIM_HEADING)
+    with atomic_path(index, force=True) as tmp:
         tmp.write_text(html, encoding="utf-8")
     return ReportSummary(run_dir, out_dir, index, results)

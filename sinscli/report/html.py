@@ -1,8 +1,8 @@
 """The static ``index.html`` of a report: opens from disk, relative links only, no scripts.
 
 Figures are ``<img src>`` of their PNG (linking to the SVG), tables are HTML tables; every
-item shows the thesis's claim next to our measured values and the config that produced
-its inputs.
+item shows its claim next to our measured values and the config that produced its inputs.
+A generic renderer: the page's title and introduction come from the caller.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 
 from sinscli import __version__
+from sinscli.report.format import format_value
 
 _CSS = """
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 0 auto;
@@ -48,8 +49,8 @@ def _rel(path: Path, out_dir: Path) -> str:
 
 
 def html_table(df, formats: dict[str, str] | None = None) -> str:
-    from sinscli.report.build import format_value
-
+    """A DataFrame as an HTML table; text columns left-aligned, ``formats`` as in
+    :func:`sinscli.report.format.format_value`."""
     formats = formats or {}
     text_cols = {c for c in df.columns if df[c].dtype == object}
     head = "".join(f'<th class="{"txt" if c in text_cols else ""}">{_e(c)}</th>' for c in df.columns)
@@ -71,14 +72,14 @@ def _config_block(config) -> str:
     return f"<details><summary>Config that produced the data</summary><pre>{_e(text)}</pre></details>"
 
 
-def _item_section(res, out_dir: Path) -> str:
+def _item_section(res, out_dir: Path, claim_heading: str) -> str:
     item = res.item
     parts = [f'<h2 id="{_e(item.name)}">{_e(item.title)}</h2>']
     if res.status != "built":
         parts.append(f'<p><span class="status-{res.status}">{res.status.upper()}</span>: '
                      f"{_e(res.reason)}</p>")
         if item.claim:
-            parts.append(f"<p class='sub'>Thesis: {_e(item.claim)}</p>")
+            parts.append(f"<p class='sub'>{_e(claim_heading)}: {_e(item.claim)}</p>")
         return "\n".join(parts)
     out = res.output
     files = {p.suffix.lstrip("."): p for p in res.files}
@@ -97,7 +98,7 @@ def _item_section(res, out_dir: Path) -> str:
         parts.append(f'<p class="caption">{_e(out.caption)}</p>')
     measured = "".join(f"<li>{_e(m)}</li>" for m in out.measured) or "<li>—</li>"
     parts.append('<div class="cmp">'
-                 f'<div><h3>Thesis claims</h3><p>{_e(item.claim or "—")}</p></div>'
+                 f'<div><h3>{_e(claim_heading)}</h3><p>{_e(item.claim or "—")}</p></div>'
                  f'<div><h3>Measured here</h3><ul>{measured}</ul></div></div>')
     if out.notes:
         parts.append('<p class="notes">' + "<br>".join(_e(n) for n in out.notes) + "</p>")
@@ -108,8 +109,18 @@ def _item_section(res, out_dir: Path) -> str:
     return "\n".join(parts)
 
 
-def render_index(run_dir: Path, out_dir: Path, results, artefacts) -> str:
-    """The whole page as a string."""
+def render_index(run_dir: Path, out_dir: Path, results, artefacts, title: str = "Report",
+                 intro: str = "", claim_heading: str = "Claim") -> str:
+    """The whole page as a string.
+
+    Parameters
+    ----------
+    run_dir, out_dir : the run folder and the report folder (links are relative to it).
+    results : the :class:`sinscli.report.build.ItemResult` of every item, in page order.
+    artefacts : paths of the run folder's artefacts, listed at the end.
+    title : the page's heading; intro : one paragraph under it (plain text, escaped).
+    claim_heading : the heading of each item's claim, beside "Measured here".
+    """
     rows = []
     for r in results:
         rows.append(f'<tr><td class="txt"><a href="#{_e(r.item.name)}">{_e(r.item.title)}</a></td>'
@@ -134,21 +145,20 @@ def render_index(run_dir: Path, out_dir: Path, results, artefacts) -> str:
     art_table = ('<table><thead><tr><th class="txt">artefact</th><th>bytes</th>'
                  '<th class="txt">used</th></tr></thead><tbody>' + arts + "</tbody></table>"
                  if artefacts else "<p>No Parquet or YAML artefacts found.</p>")
-    sections = "\n".join(_item_section(r, out_dir) for r in results)
+    sections = "\n".join(_item_section(r, out_dir, claim_heading) for r in results)
     n_built = sum(r.status == "built" for r in results)
     return f"""<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
-<title>sinscli report — {_e(run_dir)}</title>
+<title>{_e(title)} — {_e(run_dir)}</title>
 <style>{_CSS}</style>
 </head>
 <body>
-<h1>sinscli report</h1>
+<h1>{_e(title)}</h1>
 <p class="sub">Run folder <a href="{_e(_rel(run_dir, out_dir))}/">{_e(run_dir)}</a> ·
 sinscli {_e(__version__)} · {n_built} of {len(results)} items built.
-Reproduction of O. M. Sapegin's thesis (strapdown attitude systems, Kyiv 2021): each item
-shows the thesis's claim next to the value measured here.</p>
+{_e(intro)}</p>
 {problems}
 <h2>Contents</h2>
 {overview}

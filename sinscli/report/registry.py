@@ -1,15 +1,20 @@
-"""The registry of report items: every figure and table is one small function.
+"""The registry of report items: every figure and table is one function in one module.
 
-Adding a figure is one function and one decorator line::
+Adding a figure is adding one file to :mod:`sinscli.report.items` (nothing else)::
 
-    @figure("fig5_delta_vs_mu", title="Thesis Fig. 5 — ...", claim="...",
-            sweep=parquet("fig5/sweep.parquet", "coning_sweep"),
-            fits=yaml_artefact("fig5/sweep.fits.yaml", "coning_fits", required=False))
-    def fig5(src: Sources) -> Output:
-        df = src.table("sweep").data
+    from sinscli.report.registry import Output, figure, parquet
+    from sinscli.report.plotting import new_figure
+
+    @figure("fig5_delta_vs_mu", title="Thesis Fig. 5 — ...", claim=thesis.FIG5_CLAIM,
+            sweep=parquet("fig5/sweep.parquet", "coning_sweep"))
+    def fig5(src):
         fig = new_figure()
         ...
         return Output(figure=fig, measured=["N = 4.00"], config=src.config("sweep"))
+
+:func:`discover_items` imports every module of that package (``pkgutil.iter_modules``
+over its ``__path__``, so a folder appended to ``sinscli.report.items.__path__`` is
+scanned too), and the decorators register the items. This module imports no item.
 
 Each keyword argument of the decorator names an :class:`Input`: a path (or glob pattern)
 relative to the run folder and the artefact kind it must hold. The builder runs an item
@@ -21,7 +26,9 @@ built (:mod:`sinscli.report.build`).
 from __future__ import annotations
 
 import glob
+import importlib
 import os
+import pkgutil
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -127,10 +134,20 @@ def table(name: str, *, title: str, claim: str = "", order: int | None = None,
     return _register("table", name, title, claim, order, inputs)
 
 
-def load_builtin_items() -> dict[str, Item]:
-    """Import the modules that register the built-in items; return the registry."""
-    from sinscli.report import figures_coning, tables  # noqa: F401
+#: the package whose modules are the report's items
+ITEMS_PACKAGE = "sinscli.report.items"
 
+
+def discover_items(package: str = ITEMS_PACKAGE) -> dict[str, Item]:
+    """Import every module of ``package`` (each registers its items); return the registry.
+
+    Modules whose name starts with ``_`` are skipped. Importing twice registers nothing
+    twice: a module is imported once per process.
+    """
+    pkg = importlib.import_module(package)
+    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda i: i.name):
+        if not info.name.startswith("_"):
+            importlib.import_module(f"{package}.{info.name}")
     return REGISTRY
 
 
