@@ -31,5 +31,6 @@ $(eval $(call sweep_rule,fig5,configs/thesis/fig5.yaml))
 $(eval $(call sweep_rule,phase,configs/thesis/phase.yaml))
 $(eval $(call sweep_rule,fig7,configs/thesis/fig7.yaml))
 $(eval $(call sweep_rule,all,configs/thesis/all_methods.yaml))
+$(eval $(call sweep_rule,amplitude,configs/thesis/amplitude.yaml))
 
 THESIS_ARTEFACTS += $(RUNS)/fig4/attitude.parquet $(RUNS)/fig4/attitude_hold.parquet
