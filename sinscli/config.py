@@ -23,19 +23,19 @@ import typing
 from pathlib import Path
 from typing import Any
 
+from sinscli.earth import STANDARD_GRAVITY_M_S2
 from sinscli.errors import ConfigError
 
 _DEG = math.pi / 180.0
-_G0 = 9.80665  # standard gravity: the conventional "g" of mg/ug (not local gravity)
 #: unit -> {key suffix: factor to SI}
 _SUFFIXES = {
     "rad": {"_deg": _DEG, "_arcmin": _DEG / 60.0, "_arcsec": _DEG / 3600.0},
     "rad/s": {"_deg_s": _DEG, "_deg_h": _DEG / 3600.0},
     # sensor-spec units (calibration): ratios, accelerations, white-noise densities
     "-": {"_ppm": 1e-6},
-    "m/s^2": {"_mg": 1e-3 * _G0, "_ug": 1e-6 * _G0},
+    "m/s^2": {"_mg": 1e-3 * STANDARD_GRAVITY_M_S2, "_ug": 1e-6 * STANDARD_GRAVITY_M_S2},
     "rad/s/sqrt(Hz)": {"_deg_rth": _DEG / 60.0, "_deg_s_rthz": _DEG},
-    "m/s^2/sqrt(Hz)": {"_ug_rthz": 1e-6 * _G0, "_m_s_rth": 1.0 / 60.0},
+    "m/s^2/sqrt(Hz)": {"_ug_rthz": 1e-6 * STANDARD_GRAVITY_M_S2, "_m_s_rth": 1.0 / 60.0},
 }
 
 

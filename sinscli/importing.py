@@ -31,15 +31,15 @@ from sinscli.config import load_config, spec, to_dict
 from sinscli.earth import STANDARD_GRAVITY_M_S2 as G_N
 from sinscli.errors import ArtefactError, ConfigError
 from sinscli.io.atomic import require_file
-from sinscli.io.schemas import ACCEL, ACCEL_UNITS, GYRO, GYRO_UNITS, SECTION, T
+from sinscli.io.schemas import ACCEL, ACCEL_KIND_UNITS, GYRO, GYRO_KIND_UNITS, SECTION, T
 
 #: a CSV's gyro unit (mapping ``gyro_unit``) -> (gyro kind, factor to the kind's SI unit);
-#: the SI unit of each kind is :data:`sinscli.io.schemas.GYRO_UNITS`
+#: the SI unit of each kind is :data:`sinscli.io.schemas.GYRO_KIND_UNITS`
 CSV_GYRO_UNITS = {"rad/s": ("rate", 1.0), "deg/s": ("rate", math.pi / 180.0),
                   "rad": ("increment", 1.0), "deg": ("increment", math.pi / 180.0),
                   "raw": ("raw", 1.0)}
 #: a CSV's accelerometer unit (mapping ``accel_unit``) -> (accelerometer kind, factor to
-#: the kind's SI unit, :data:`sinscli.io.schemas.ACCEL_UNITS`)
+#: the kind's SI unit, :data:`sinscli.io.schemas.ACCEL_KIND_UNITS`)
 CSV_ACCEL_UNITS = {"m/s^2": ("specific_force", 1.0), "g": ("specific_force", G_N),
                    "mg": ("specific_force", 1e-3 * G_N), "m/s": ("increment", 1.0),
                    "raw": ("raw", 1.0)}
@@ -181,7 +181,7 @@ def import_csv(csv_path: Path | str, mapping_path: Path | str):
     data = pd.DataFrame({T: t})
     for target, name in zip(GYRO, cols.gyro):
         data[target] = _numeric(df, name, str(csv_path)) * g_factor
-    units = {T: "s", **{c: GYRO_UNITS[g_kind] for c in GYRO}}
+    units = {T: "s", **{c: GYRO_KIND_UNITS[g_kind] for c in GYRO}}
     meta = {"gyro_kind": g_kind, "sample_interval_s": dt, "frame": "enu-rfu",
             "calibrated": False, "source": str(csv_path), "mapping": str(mapping_path),
             "mapping_config": to_dict(mapping)}
@@ -190,7 +190,7 @@ def import_csv(csv_path: Path | str, mapping_path: Path | str):
         a_kind, a_factor = CSV_ACCEL_UNITS[mapping.accel_unit]
         for target, name in zip(ACCEL, cols.accel):
             data[target] = _numeric(df, name, str(csv_path)) * a_factor
-        units.update({c: ACCEL_UNITS[a_kind] for c in ACCEL})
+        units.update({c: ACCEL_KIND_UNITS[a_kind] for c in ACCEL})
     meta["accel_kind"] = a_kind
     if mapping.sections_json is not None:
         data[SECTION] = read_sections_json(base / mapping.sections_json, n)

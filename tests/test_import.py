@@ -148,10 +148,10 @@ def test_every_csv_unit_maps_to_a_kind_of_the_imu_schema():
     """The two unit tables point the same way: a CSV unit gives a kind, the IMU schema
     gives that kind's unit; deg -> rad and g -> m/s^2 by their definitions."""
     from sinscli.importing import CSV_ACCEL_UNITS, CSV_GYRO_UNITS
-    from sinscli.io.schemas import ACCEL_UNITS, GYRO_UNITS
+    from sinscli.io.schemas import ACCEL_KIND_UNITS, GYRO_KIND_UNITS
 
-    assert {kind for kind, _ in CSV_GYRO_UNITS.values()} == set(GYRO_UNITS)
-    assert {kind for kind, _ in CSV_ACCEL_UNITS.values()} <= set(ACCEL_UNITS)
+    assert {kind for kind, _ in CSV_GYRO_UNITS.values()} == set(GYRO_KIND_UNITS)
+    assert {kind for kind, _ in CSV_ACCEL_UNITS.values()} <= set(ACCEL_KIND_UNITS)
     assert CSV_GYRO_UNITS["deg/s"] == ("rate", pytest.approx(math.pi / 180))
     assert CSV_GYRO_UNITS["deg"] == ("increment", pytest.approx(math.pi / 180))
     assert CSV_ACCEL_UNITS["mg"] == ("specific_force", pytest.approx(9.80665e-3, rel=1e-15))

@@ -26,9 +26,9 @@ TRUTH_ACCEL = ("truth_accel_x", "truth_accel_y", "truth_accel_z")
 
 #: gyro kind (metadata ``gyro_kind``) -> unit of the gyro columns; the units a CSV may
 #: hold are :data:`sinscli.importing.CSV_GYRO_UNITS`
-GYRO_UNITS = {"rate": "rad/s", "increment": "rad", "raw": "raw"}
+GYRO_KIND_UNITS = {"rate": "rad/s", "increment": "rad", "raw": "raw"}
 #: accelerometer kind (metadata ``accel_kind``) -> unit of the accelerometer columns
-ACCEL_UNITS = {"specific_force": "m/s^2", "increment": "m/s", "raw": "raw"}
+ACCEL_KIND_UNITS = {"specific_force": "m/s^2", "increment": "m/s", "raw": "raw"}
 
 
 @dataclass(frozen=True)
@@ -57,8 +57,8 @@ class Schema:
 
 def _check_imu(meta: dict, where: str) -> None:
     units = meta.get("units", {})
-    for key, columns, table in (("gyro_kind", GYRO, GYRO_UNITS),
-                                ("accel_kind", ACCEL, ACCEL_UNITS)):
+    for key, columns, table in (("gyro_kind", GYRO, GYRO_KIND_UNITS),
+                                ("accel_kind", ACCEL, ACCEL_KIND_UNITS)):
         kind = meta.get(key)
         if kind not in table:
             raise ArtefactError(f"{where}: metadata {key!r} is {kind!r}, expected one of "
