@@ -64,11 +64,12 @@ def yaw_error_figure(src: Sources, title: str) -> Output:
     ax.plot(t, ey, color="#1f77b4", lw=1.2, label="yaw error ψ̂ − ψ")
     # the fit removes the mean and the harmonics; the trend is drawn through the mean
     ax.plot(t, slope * (t - t.mean()) + ey.mean(), color="k", ls="--", lw=0.9,
-            label=f"drift {fmt(slope, 3)} rad/s = {fmt(slope * RADS2DEGH, 3)} °/h ({fit_text})")
+            label=f"drift {fmt(slope, 3)} rad/s = {fmt(slope * RADS2DEGH, 3)} °/h"
+                  + (f" (line + {HARMONICS} harmonics)" if period else " (line)"))
     ax.set_ylabel("yaw error [rad]")
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper left", fontsize=8.5)
+    ax.legend(loc="upper left", fontsize=8.5, framealpha=0.92)
     sec = ax.secondary_yaxis("right", functions=(lambda r: r * RAD2ARCSEC, lambda a: a / RAD2ARCSEC))
     sec.set_ylabel("yaw error [arcsec]")
     for col, c in (("err_pitch", "#2ca02c"), ("err_roll", "#d62728")):
@@ -81,7 +82,8 @@ def yaw_error_figure(src: Sources, title: str) -> Output:
     ax2.grid(True, alpha=0.3)
     ax2.legend(loc="upper right", fontsize=8, ncol=2, bbox_to_anchor=(1.0, 1.3), frameon=False)
     method = meta.get("method", "?")
-    ax.set_title(f"{title} — {method}, step {fmt(meta.get('update_interval_s'), 3)} s: "
+    # a figure title keeps clear of the axis' offset text (1e-3) in the top left corner
+    fig.suptitle(f"{title} — {method}, step {fmt(meta.get('update_interval_s'), 3)} s: "
                  "attitude error under coning", fontsize=11)
     if motion:
         try:
