@@ -1,8 +1,9 @@
 """Report: figures and tables of a run folder, with an index.html.
 
-Each figure or table is a small function registered in :mod:`sinscli.report.registry`
-with the artefacts it reads; :func:`sinscli.report.build.build_report` runs every item
-whose inputs exist. Importing this package does not import matplotlib.
+Each figure or table is one module of :mod:`sinscli.report.items`, registered with
+:mod:`sinscli.report.registry` with the artefacts it reads; the thesis's numbers and claims
+are in :mod:`sinscli.report.thesis`. :func:`sinscli.report.build.build_report` runs every
+item whose inputs exist. Importing this package does not import matplotlib.
 """
 
 

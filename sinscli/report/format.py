@@ -9,16 +9,19 @@ import math
 
 import numpy as np
 
+from sinscli.report import thesis
+
 #: rad -> arcsec
 RAD2ARCSEC = 180 / math.pi * 3600
 #: rad/s -> °/h
 RADS2DEGH = 180 / math.pi * 3600
 
 #: alias that marks our stand-in for Panov's two-step method (the thesis gives no formula)
-PANOV_STANDIN = "panov-standin"
+PANOV_STANDIN = thesis.PANOV
 
 #: colours of the thesis's own methods, keyed by the alias the registry gives them
-_ALIAS_COLOURS = {PANOV_STANDIN: "#d62728", "saks3h4": "#1f77b4", "saks4h4": "#2ca02c"}
+_ALIAS_COLOURS = {thesis.PANOV.lower(): "#d62728", thesis.SAKS3.lower(): "#1f77b4",
+                  thesis.SAKS4.lower(): "#2ca02c"}
 #: every other method, in the order the data list them
 _CYCLE = ["#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f",
           "#393b79", "#637939", "#843c39", "#7b4173", "#3182bd"]

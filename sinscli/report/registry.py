@@ -2,8 +2,9 @@
 
 Adding a figure is adding one file to :mod:`sinscli.report.items` (nothing else)::
 
-    from sinscli.report.registry import Output, figure, parquet
+    from sinscli.report import thesis
     from sinscli.report.plotting import new_figure
+    from sinscli.report.registry import Output, figure, parquet
 
     @figure("fig5_delta_vs_mu", title="Thesis Fig. 5 — ...", claim=thesis.FIG5_CLAIM,
             sweep=parquet("fig5/sweep.parquet", "coning_sweep"))
@@ -60,11 +61,13 @@ class Input:
 
 
 def parquet(pattern: str, schema: str, required: bool = True) -> Input:
+    """A Parquet input of schema ``schema`` (e.g. ``"coning_sweep"``, ``"attitude"``)."""
     return Input(pattern, schema, "parquet", required)
 
 
 def yaml_artefact(pattern: str, kind: str, required: bool = True,
                   accept: Callable[[dict], bool] | None = None) -> Input:
+    """A YAML artefact input of ``kind`` (``accept`` picks one of several by content)."""
     return Input(pattern, kind, "yaml", required, accept)
 
 
@@ -92,6 +95,8 @@ class Output:
 
 @dataclass(frozen=True)
 class Item:
+    """A registered figure or table: its files are ``name.png/.svg`` or ``name.csv/.md``."""
+
     name: str                       # file stem of the outputs, e.g. "fig5_delta_vs_mu"
     kind: str                       # "figure" or "table"
     title: str

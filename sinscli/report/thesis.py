@@ -43,6 +43,11 @@ FIG5_CLAIM = ("Log–log, μ from 1e-3 to 1, θ_m = φ_m = 0.1 rad, ε = 90°: P
               "loses accuracy fast once μ > 0.1; SAKS3h4 is close to Panov's method and "
               "even better.")
 
+#: μ band (rad) where "SAKS3h4 is close to Panov's method and even better" is checked
+FIG5_MID_MU = (0.01, 0.3)
+#: μ (rad) above which SAKS4h4 "loses accuracy fast"
+FIG5_SAKS4_MU = 0.1
+
 #: drift ratio two-step / SAKS3h4 ("almost 35 % more accurate"), middle and high μ
 THESIS_RATIO = 1.35
 #: the μ bands of Fig. 6 (rad): small, middle, high

@@ -18,10 +18,8 @@ from sinscli.report.sweeps import by_mu, facet_label, facets, fit_entry, fit_flo
 
 #: tolerance on the fitted order N against the thesis's N = 4
 N_TOL = 0.1
-#: μ band (rad) of the comparison of the two-step method with SAKS3h4
-MID_MU = (0.01, 0.3)
-#: μ (rad) above which the thesis says SAKS4h4 loses accuracy
-SAKS4_MU = 0.1
+MID_MU = thesis.FIG5_MID_MU
+SAKS4_MU = thesis.FIG5_SAKS4_MU
 
 
 @figure("fig5_delta_vs_mu", order=20,
