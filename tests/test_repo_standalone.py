@@ -72,3 +72,23 @@ def test_real_recordings_are_shipped_with_licence_and_readme():
         assert data in readme and licence in readme, f"configs/real/README.md omits {data}"
     for fact in ("102.4 Hz", "285.714 Hz", "°/s", "rad/s", "m/s²", "MIT"):
         assert fact in readme, f"configs/real/README.md does not state {fact!r}"
+
+
+DOCS = ["README.md", "REPRODUCING.md", "docs", "configs"]
+REPO_PATH = re.compile(r"`((?:configs|docs|tools|mk|sinscli|tests|benchmarks)/[^`\s]*)`")
+
+
+def test_paths_named_in_the_docs_exist():
+    """Every repository path a document names in backticks exists (globs allowed)."""
+    missing = []
+    for path in tracked_files() + [REPO / "README.md", REPO / "REPRODUCING.md"]:
+        if path.suffix != ".md" or not any(path.is_relative_to(REPO / d) for d in DOCS):
+            continue
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            for ref in REPO_PATH.findall(line):
+                ref = ref.rstrip(".,;:)")
+                if "…" in ref or "{" in ref or "<" in ref:
+                    continue
+                if not (any(REPO.glob(ref)) if "*" in ref else (REPO / ref).exists()):
+                    missing.append(f"  {path.relative_to(REPO)}:{n}: {ref}")
+    assert not missing, "paths named in the docs that do not exist:\n" + "\n".join(missing)
