@@ -12,9 +12,15 @@ DEPS_SCAN  := $(sort $(shell find sinscli -name '*.py' 2>/dev/null) \
 include $(DEPS_MK)
 
 # DEPS_INPUTS (from the fragment) lists the files it was made from: a deleted one is
-# remade by an empty rule, which makes the fragment out of date instead of an error.
-$(DEPS_MK): $(DEPS_TOOLS) $(DEPS_SCAN) $(DEPS_INPUTS)
+# remade by an empty rule, which makes the fragment out of date instead of an error; a file
+# it does not list (new, or restored with an old time stamp) forces a regeneration — once
+# per make run (MAKE_RESTARTS is set after make re-reads its regenerated makefiles).
+DEPS_NEW := $(filter-out $(DEPS_INPUTS),$(DEPS_SCAN))
+$(DEPS_MK): $(DEPS_TOOLS) $(DEPS_SCAN) $(DEPS_INPUTS) $(if $(DEPS_NEW),$(if $(MAKE_RESTARTS),,FORCE))
 	$(PYTHON) tools/make_deps.py -o $@
+
+.PHONY: FORCE
+FORCE:
 
 THESIS_ARTEFACTS :=
 
