@@ -133,15 +133,29 @@ def _numeric(df, name: str, where: str) -> np.ndarray:
     return col
 
 
-def import_csv(csv_path: Path | str, mapping_path: Path | str):
-    """Read a CSV recording through a mapping.
+def import_csv(csv_path: Path | str, mapping_path: Path | str, no_check=()):
+    """Read a CSV recording through a mapping, refusing one whose declared units do not
+    fit its data (:mod:`sinscli.plausibility`).
+
+    Parameters
+    ----------
+    csv_path, mapping_path : the recording and its YAML mapping
+    no_check : names of plausibility checks to override (``"all"`` for every one); a
+        check that fails anyway is recorded as overridden
 
     Returns
     -------
     data : pandas.DataFrame (IMU schema)
     units : dict column -> unit
-    meta : dict (gyro_kind, accel_kind, sample_interval_s, source, and
-        ``calibration_session`` when the mapping names a schedule)
+    meta : dict (gyro_kind, accel_kind, sample_interval_s, source, ``plausibility``: each
+        check's status and measured figures, and ``calibration_session`` when the mapping
+        names a schedule)
+
+    Raises
+    ------
+    sinscli.plausibility.base.ImplausibleError
+        A check failed and was not overridden (one line: the measured figure, the key that
+        declared the unit, the unit that would fit).
     """
     import pandas as pd
 
@@ -165,6 +179,7 @@ def import_csv(csv_path: Path | str, mapping_path: Path | str):
     n = len(df)
     if n < 2:
         raise ArtefactError(f"{csv_path}: {n} data row(s), need at least 2")
+    source = f"mapping {mapping_path}"
     if cols.time:
         t = _numeric(df, cols.time, str(csv_path)) * TIME_UNITS[mapping.time_unit]
         steps = np.diff(t)
@@ -199,6 +214,7 @@ def import_csv(csv_path: Path | str, mapping_path: Path | str):
         lab = df[cols.section]
         data[SECTION] = np.where(lab.isna(), "", lab.astype(str)).astype(object)
         units[SECTION] = "-"
+    schedule = None
     if mapping.schedule is not None:
         from sinscli.calibration.schedules import ScheduleSpec, resolve
         from sinscli.calibration.session import SESSION_KEY
@@ -207,9 +223,40 @@ def import_csv(csv_path: Path | str, mapping_path: Path | str):
         if not path.exists():
             raise ConfigError(f"{mapping_path}: schedule {mapping.schedule!r}: no such file {path}")
         sched_spec = load_config(path, ScheduleSpec, mapping.schedule_overrides)
-        resolve(sched_spec, str(path))           # validate now, not at calibration time
+        schedule = resolve(sched_spec, str(path))    # validate now, not at calibration time
         session = {"schedule": to_dict(sched_spec)}
         if mapping.static_factor is not None:
             session["static_factor"] = mapping.static_factor
         meta[SESSION_KEY] = session
+    meta["plausibility"] = _plausibility(csv_path, mapping, source, data, dt, g_kind, a_kind,
+                                         schedule, no_check)
     return data, units, meta
+
+
+def _plausibility(csv_path, mapping: Mapping, source: str, data, dt: float, g_kind: str,
+                  a_kind: str, schedule, no_check) -> dict:
+    """Run every plausibility check on the imported (SI) data; see :func:`import_csv`."""
+    from sinscli.plausibility.base import Declared, enforce
+    from sinscli.plausibility.recording import Recording, check_recording
+
+    cols = mapping.columns
+    if cols.time:
+        rate_key = f"time column {cols.time!r}"
+        time = Declared(mapping.time_unit, "time_unit", source, dict(TIME_UNITS))
+    else:
+        rate_key, time = f"sample_rate_hz ({source})", None
+    gyro = data[list(GYRO)].to_numpy(dtype=float)
+    gyro = gyro / dt if g_kind == "increment" else gyro
+    accel = None
+    if cols.accel:
+        accel = data[list(ACCEL)].to_numpy(dtype=float)
+        accel = accel / dt if a_kind == "increment" else accel
+    rec = Recording(
+        where=str(csv_path), dt=dt, rate_key=rate_key, time=time, gyro=gyro,
+        gyro_unit=Declared.from_table(mapping.gyro_unit, "gyro_unit", source, CSV_GYRO_UNITS,
+                                      dt),
+        accel=accel,
+        accel_unit=Declared.from_table(mapping.accel_unit, "accel_unit", source,
+                                       CSV_ACCEL_UNITS, dt),
+        labels=data[SECTION].to_numpy() if SECTION in data else None, schedule=schedule)
+    return enforce(check_recording(rec), no_check)
