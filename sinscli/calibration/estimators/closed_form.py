@@ -30,6 +30,7 @@ from sinscli.calibration.estimators.base import (
     scatter_se,
     split_x,
 )
+from sinscli.calibration.estimators.registry import estimator
 
 
 def axis_pairs(design: Design, idx: np.ndarray):
@@ -117,11 +118,15 @@ def gyro_bias_static(obs: Observations, design: Design, idx: np.ndarray,
     return est
 
 
+@estimator("test_rotations", triads=("accel",),
+           description="8 static positions (two 4-position tumbles), closed form")
 def test_rotations(obs: Observations, design: Design) -> Estimate:
     """The 8-position test rotations (accelerometers), closed form."""
     return Estimate("test_rotations", accel=accel_pairs(obs, design, design.index("static")))
 
 
+@estimator("six_position", triads=("accel", "gyro"),
+           description="6 static positions (each axis up and down), closed form; gyro bias only")
 def six_position(obs: Observations, design: Design) -> Estimate:
     """The classical six-position method: accelerometer bias and matrix; gyro bias with the
     Earth-rate projection removed (gyro matrix taken as the identity, not estimated)."""

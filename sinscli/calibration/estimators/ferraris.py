@@ -28,9 +28,12 @@ from sinscli.calibration.estimators.base import (
     need,
     residuals_of,
 )
+from sinscli.calibration.estimators.registry import estimator
 from sinscli.calibration.estimators.closed_form import accel_pairs
 
 
+@estimator("ferraris", triads=("accel", "gyro"),
+           description="6 static holds + one rotation by a known angle about each axis")
 def ferraris(obs: Observations, design: Design) -> Estimate:
     static = design.index("static")
     turns = design.index("turn")

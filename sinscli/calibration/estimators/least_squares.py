@@ -30,8 +30,11 @@ from sinscli.calibration.estimators.base import (
     need,
     residuals_of,
 )
+from sinscli.calibration.estimators.registry import estimator
 
 
+@estimator("spatial", triads=("accel", "gyro"),
+           description="n stand states rotating about three axes at once, least squares (4), (5)")
 def spatial(obs: Observations, design: Design) -> Estimate:
     """Spatial calibration: least squares (4) and (5) over every stand state."""
     used = np.ones(len(design.names), bool)
@@ -67,6 +70,8 @@ def _groups(design: Design):
     return axes
 
 
+@estimator("single_axis", triads=("gyro",),
+           description="each IMU axis on a rate table at several rates, least squares (3)")
 def single_axis(obs: Observations, design: Design) -> Estimate:
     """Single-axis rotary-stand method (3), per IMU axis, Earth rate included."""
     u = need(obs, "gyro", design)
