@@ -108,8 +108,13 @@ def _truth(meta, est):
 
 def calibrate_table(table, where: str, method: str | None = None,
                     schedule: Schedule | None = None, check_static: bool = True,
-                    do_crosscheck: bool = True):
+                    do_crosscheck: bool = True, no_check=()):
     """Calibrate an IMU-schema session table.
+
+    The recording's plausibility (:mod:`sinscli.plausibility`: sample rate, gravity at
+    rest, the schedule's turns and their directions) is checked before the estimation, the
+    estimated scale factors after it (:mod:`sinscli.calibration.sanity`); the first failed
+    check not in ``no_check`` is refused.
 
     Parameters
     ----------
@@ -119,19 +124,31 @@ def calibrate_table(table, where: str, method: str | None = None,
     schedule : default the one in the session's metadata
     check_static : refuse static holds whose scatter is far above the noise
     do_crosscheck : run the independent checks when the recording is continuous
+    no_check : names of checks to override (``"all"``: every one), recorded in the body
 
     Returns
     -------
-    body : dict, the ``calibration`` artefact body
+    body : dict, the ``calibration`` artefact body (``plausibility``: every check's status
+        and measured figures)
     estimate : :class:`~sinscli.calibration.estimators.Estimate`
+
+    Raises
+    ------
+    sinscli.plausibility.base.ImplausibleError, CalibrationError
+        A failed check (one line with the measured figure and the likely cause).
     """
+    from sinscli.calibration.sanity import scale_factor_check, session_plausibility
+    from sinscli.plausibility.base import enforce
+
     if schedule is None:
         schedule = session_schedule(table.meta, where)
     name = method or schedule.method
     m = get_method(name, where)
+    plausibility = session_plausibility(table, schedule, where, no_check)
     obs, sections = session_observations(table, schedule, where, check_static)
     design = Design.from_schedule(schedule, obs.duration_s, where, name)
     est = m.estimate(obs, design)
+    plausibility.update(enforce([scale_factor_check(est, where)], no_check))
     units = table.units
     gyro, accel, dt = signals(table, where)
     arrays = {"gyro": gyro, "accel": accel}
@@ -144,6 +161,7 @@ def calibrate_table(table, where: str, method: str | None = None,
         "earth_rate_in_model": bool(schedule.spec.site.earth_rate),
         "latitude_rad": schedule.spec.site.latitude,
         "positions_used": list(design.names),
+        "plausibility": plausibility,
     }
     for triad, te in est.triads().items():
         body[triad] = _triad_body(te, design.names, units.get(f"{triad}_x"))

@@ -13,11 +13,23 @@ Neither check uses data the estimators fitted:
    ``C_{k+1} = C_k exp([w_k dt x])``, ``C(t_p) = I``. The angle between the predicted and the
    accelerometer-measured gravity directions tests the gyro bias *and* matrix on unseen
    motion; reported with the raw and the calibrated gyro (accelerometer calibrated in both).
+
+A check that cannot apply says ``not_applicable`` with the reason instead of reporting a
+meaningless figure: no quiet window outside the sections (check 1), or no transition
+recorded between two holds (check 2: the holds are adjacent in the recording, or the raw
+gyro turns under :data:`NO_MOTION_SHARE` of the tilt the accelerometer sees between them —
+the motion was cut out, and "predicting" an unchanged gravity would give errors near 180°).
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+#: a transition whose raw gyro turns less than this share of the tilt between its holds
+#: was not recorded
+NO_MOTION_SHARE = 0.1
+#: tilts below this between two holds, deg, do not reveal a missing transition
+_MIN_TILT_DEG = 10.0
 
 
 def _runs(mask: np.ndarray):
@@ -102,31 +114,49 @@ def crosscheck(gyro, accel, dt, sections, static_names, accel_est, gyro_est, gra
 
     holds = sorted((sections[n] for n in static_names), key=lambda r: r[0])
     names_by_start = {sections[n][0]: n for n in static_names}
-    tilt_rows = []
+    tilt_rows, skipped = [], []
     for (a1, b1), (a2, b2) in zip(holds[:-1], holds[1:]):
+        pair = {"from": names_by_start[a1], "to": names_by_start[a2]}
+        if a2 <= b1:
+            skipped.append({**pair, "reason": "no samples between the holds"})
+            continue
         m1, m2 = (a1 + b1) // 2, (a2 + b2) // 2
         v1 = f_cal[a1:b1].mean(axis=0)
         v2 = f_cal[a2:b2].mean(axis=0)
-        before = _angle_deg(_integrate(gyro[m1:m2], dt).T @ v1, v2)
+        c_raw = _integrate(gyro[m1:m2], dt)
+        tilt = _angle_deg(v1, v2)
+        turned = float(np.degrees(np.arccos(np.clip((np.trace(c_raw) - 1.0) / 2.0, -1.0, 1.0))))
+        if tilt > _MIN_TILT_DEG and turned < NO_MOTION_SHARE * tilt:
+            skipped.append({**pair, "reason": f"no rotation recorded between the holds (the "
+                                              f"gyro turns {turned:.3g} deg while gravity "
+                                              f"turns {tilt:.3g} deg)"})
+            continue
+        before = _angle_deg(c_raw.T @ v1, v2)
         after = _angle_deg(_integrate(w_cal[m1:m2], dt).T @ v1, v2)
-        tilt_rows.append({"from": names_by_start[a1], "to": names_by_start[a2],
-                          "duration_s": (m2 - m1) * dt,
+        tilt_rows.append({**pair, "duration_s": (m2 - m1) * dt,
                           "tilt_error_deg_before": before, "tilt_error_deg_after": after})
 
-    return {
-        "gravity_norm": {
-            "what": "|mean calibrated specific force| - g on quiet windows outside all sections "
-                    "(not used by the estimator)",
-            "gyro_quiet_limit": limit, "windows": norm_rows,
-            "rms_before": _rms(norm_rows, "norm_minus_g_before"),
-            "rms_after": _rms(norm_rows, "norm_minus_g_after"),
-            "gyro_rms_before": _rms(norm_rows, "gyro_mean_norm_before"),
-            "gyro_rms_after": _rms(norm_rows, "gyro_mean_norm_after")},
-        "tilt_consistency": {
-            "what": "angle between the gravity direction in a hold predicted by integrating "
-                    "the gyro from the previous hold and the one measured (accelerometer "
-                    "calibrated in both; transitions not used by the estimator)",
-            "pairs": tilt_rows,
-            "rms_deg_before": _rms(tilt_rows, "tilt_error_deg_before"),
-            "rms_deg_after": _rms(tilt_rows, "tilt_error_deg_after")},
-    }
+    norm = {
+        "what": "|mean calibrated specific force| - g on quiet windows outside all sections "
+                "(not used by the estimator)",
+        "gyro_quiet_limit": limit, "windows": norm_rows,
+        "rms_before": _rms(norm_rows, "norm_minus_g_before"),
+        "rms_after": _rms(norm_rows, "norm_minus_g_after"),
+        "gyro_rms_before": _rms(norm_rows, "gyro_mean_norm_before"),
+        "gyro_rms_after": _rms(norm_rows, "gyro_mean_norm_after")}
+    if not norm_rows:
+        norm["not_applicable"] = ("no quiet window of at least 2 s outside the sections (the "
+                                  "recording holds still only where the estimator looked)")
+    tilt = {
+        "what": "angle between the gravity direction in a hold predicted by integrating "
+                "the gyro from the previous hold and the one measured (accelerometer "
+                "calibrated in both; transitions not used by the estimator)",
+        "pairs": tilt_rows,
+        "rms_deg_before": _rms(tilt_rows, "tilt_error_deg_before"),
+        "rms_deg_after": _rms(tilt_rows, "tilt_error_deg_after")}
+    if skipped:
+        tilt["pairs_not_applicable"] = skipped
+    if not tilt_rows:
+        tilt["not_applicable"] = ("no transition between two static holds is in the recording"
+                                  if skipped else "fewer than two static holds")
+    return {"gravity_norm": norm, "tilt_consistency": tilt}

@@ -8,8 +8,10 @@ from pathlib import Path
 import click
 
 from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS, TRIADS
+from sinscli.cli.checks import no_check_option
 from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
     seed_option, set_option
+from sinscli.plausibility.base import CHECKS
 
 
 @click.command(name="calibrate")
@@ -23,6 +25,7 @@ from sinscli.cli.options import config_option, force_option, output_option, quie
               help="Schedule YAML to use instead of the one in the session's metadata.")
 @click.option("--no-static-check", is_flag=True,
               help="Do not refuse static holds that are much noisier than the noise.")
+@no_check_option((*CHECKS, "scale-factor"))
 @click.option("--study", is_flag=True,
               help="Run the Monte Carlo accuracy study described by --config.")
 @click.option("--summary", type=click.Path(dir_okay=False, path_type=Path),
@@ -33,11 +36,13 @@ from sinscli.cli.options import config_option, force_option, output_option, quie
 @set_option
 @force_option
 @quiet_option
-def calibrate(session, output, method, schedule, no_static_check, study, summary, config, seed,
-              overrides, force, quiet):
+def calibrate(session, output, method, schedule, no_static_check, no_check, study, summary,
+              config, seed, overrides, force, quiet):
     """Estimate calibration coefficients (biases, 3x3 matrices, standard errors,
     residuals per position) from a calibration session; the estimator follows the
-    session's schedule unless --method says otherwise.
+    session's schedule unless --method says otherwise. The session must be plausible
+    (sample rate, gravity at rest, the schedule's turns and their directions) and the
+    estimated scale factors near 1; --no-check NAME overrides one check.
 
     With --study: the accuracy study of the methods (thesis Fig. 1): Monte Carlo runs per
     stand and sensor factor and method; writes a per-run Parquet and a summary YAML.
@@ -54,9 +59,9 @@ def calibrate(session, output, method, schedule, no_static_check, study, summary
         if config is None:
             raise click.UsageError("--study needs --config (a study YAML, e.g. "
                                    "configs/thesis/calibration_accel_aks05.yaml).")
-        if method or schedule or no_static_check:
-            raise click.UsageError("--method, --schedule and --no-static-check do not apply to "
-                                   "--study.")
+        if method or schedule or no_static_check or no_check:
+            raise click.UsageError("--method, --schedule, --no-static-check and --no-check do "
+                                   "not apply to --study.")
         _study(config, output, summary, seed, overrides, force, quiet)
         return
     if session is None:
@@ -65,8 +70,10 @@ def calibrate(session, output, method, schedule, no_static_check, study, summary
     if config is not None or summary is not None or overrides or seed is not None:
         raise click.UsageError("--config, --summary, --set and --seed apply to --study only.")
     from sinscli.calibration.calibrate import calibrate_table
+    from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.io import read_table, write_yaml_artefact
+    from sinscli.plausibility.base import summary as checks_summary
 
     prepare_outputs([output], [session, schedule], force)
     table = read_table(session, "imu")
@@ -76,9 +83,10 @@ def calibrate(session, output, method, schedule, no_static_check, study, summary
 
         sched = load_schedule(schedule)
     body, est = calibrate_table(table, str(session), method, sched,
-                                check_static=not no_static_check)
+                                check_static=not no_static_check, no_check=no_check)
     write_yaml_artefact(output, "calibration", body, force=force,
                         meta={"command": "calibrate", "session": str(session)})
+    warn_overrides(body["plausibility"])
     if not quiet:
         click.echo(f"{output}: method {body['method']} on {len(body['positions_used'])} positions")
         for triad in TRIADS:
@@ -88,6 +96,8 @@ def calibrate(session, output, method, schedule, no_static_check, study, summary
                 click.echo(f"  {triad}: bias {_fmt(t['bias'])} [{t['units']['bias']}], "
                            f"matrix diagonal {_fmt(diag)}, residual RMS "
                            f"{t['residual_rms']:.3g} [{t['units']['bias']}]")
+        if checks_summary(body["plausibility"]):
+            click.echo(f"  {checks_summary(body['plausibility'])}")
 
 
 def _fmt(values) -> str:

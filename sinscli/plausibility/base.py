@@ -126,7 +126,7 @@ def summary(records: dict) -> str:
             continue
         tag = "" if r["status"] == "passed" else " OVERRIDDEN"
         if name == "accel-units":
-            parts.append(f"|f| {r['measured']:.4g} m/s^2 = {r['ratio']:.3g} x gravity{tag}")
+            parts.append(f"|f| {r['measured']:.4g} m/s^2 = {r['ratio']:.4g} x gravity{tag}")
         elif name == "gyro-units" and r["unit"] == "-":
             parts.append(f"turns {r['measured']:.3g}x the schedule's{tag}")
         elif name == "gyro-units":
@@ -136,5 +136,5 @@ def summary(records: dict) -> str:
         elif name == "rotation-direction":
             parts.append(f"directions {'agree' if tag == '' else 'reversed'}{tag}")
         elif name == "scale-factor":
-            parts.append(f"scale factors within 1 +- {r['tolerance']:g}{tag}")
+            parts.append(f"largest |scale factor - 1| {r['measured']:.3g}{tag}")
     return "plausibility: " + "; ".join(parts) if parts else ""

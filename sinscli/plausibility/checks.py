@@ -213,8 +213,9 @@ def check_direction(where: str, moving: list[Motion]) -> Finding:
     if against:
         m = against[0]
         u = m.commanded / np.linalg.norm(m.commanded)
+        u = u if u[np.argmax(np.abs(u))] > 0 else -u    # about +x rather than -x
         about = _axis_text(u)
-        msg = (f"{where}: the schedule turns {math.degrees(np.linalg.norm(m.commanded)):+.4g} "
+        msg = (f"{where}: the schedule turns {math.degrees(m.commanded @ u):+.4g} "
                f"deg about {about} in section {m.name!r} but the gyro integrates "
                f"{math.degrees(m.integrated @ u):+.4g} deg ({len(against)} of {len(moving)} "
                f"moving section(s) reversed): {cause}")
