@@ -1,16 +1,37 @@
-"""Atomic writes: a temporary file in the destination folder, renamed into place.
+"""Atomic writes: every file goes to a temporary name in its destination folder and is
+renamed into place only when complete — one file (:func:`atomic_path`) or a whole set of
+files (:func:`atomic_set`), so an interrupted run never leaves a half-written artefact or
+half a set of them for Make to trust.
 
-An interrupted run therefore never leaves a half-written artefact for Make to trust.
+Temporary files are named ``.NAME.sinscli-tmp-PID-TOKEN`` (hidden, beside ``NAME``). A run
+that is killed before its renames leaves them behind; the next write into that folder
+removes those whose process is gone, or whose PID now belongs to a process started after
+the file was last written (a reused PID) — never the temporaries of a live run.
+
+Inside an :func:`atomic_set`, every :func:`atomic_path` (hence every ``write_table`` and
+``write_yaml_artefact``) becomes a member of the set: it writes its temporary file at once,
+and the renames wait until the set ends. If any member fails (disk full, an exception, a
+signal), no member is renamed and every temporary file is removed: the previous outputs
+stay as they were.
 """
 
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import os
-import tempfile
+import re
+import secrets
 from pathlib import Path
 
-from sinscli.errors import ArtefactError
+from sinscli.errors import ArtefactError, OutputError
+
+#: marks the temporary files of sinscli in a folder
+TMP_TAG = ".sinscli-tmp-"
+_TMP_RE = re.compile(r"^\..+\.sinscli-tmp-(?P<pid>\d+)-[0-9a-f]+$")
+#: the atomic set that the current command writes into (None: plain atomic writes)
+_ACTIVE: contextvars.ContextVar["AtomicSet | None"] = contextvars.ContextVar(
+    "sinscli_atomic_set", default=None)
 
 
 def require_file(path: Path | str, expected: str, error=ArtefactError) -> Path:
@@ -23,43 +44,349 @@ def require_file(path: Path | str, expected: str, error=ArtefactError) -> Path:
     return path
 
 
+def _folder(path: Path) -> Path:
+    return path.parent if str(path.parent) else Path(".")
+
+
 def check_output(path: Path | str, force: bool) -> Path:
-    """Refuse an output that exists (unless ``force``) or whose folder does not exist."""
+    """Refuse an output that exists (unless ``force``), is a folder, or whose folder does
+    not exist or may not be written."""
     path = Path(path)
-    parent = path.parent if str(path.parent) else Path(".")
+    parent = _folder(path)
     if not parent.is_dir():
-        raise ArtefactError(f"{path}: output folder {parent} does not exist")
+        raise OutputError(f"{path}: output folder {parent} does not exist")
     if path.is_dir():
-        raise ArtefactError(f"{path}: is a folder, expected a file name")
+        raise OutputError(f"{path}: is a folder, expected a file name")
     if path.exists() and not force:
-        raise ArtefactError(f"{path}: output exists (use --force to overwrite)")
+        raise OutputError(f"{path}: output exists (use --force to overwrite)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"{path}: output folder {parent} is not writable")
     return path
 
 
+# ---------------------------------------------------------------- temporary files
+def temporary_name(path: Path | str) -> Path:
+    """A fresh temporary name beside ``path``: ``.NAME.sinscli-tmp-PID-TOKEN``."""
+    path = Path(path)
+    return path.with_name(f".{path.name}{TMP_TAG}{os.getpid()}-{secrets.token_hex(4)}")
+
+
+def is_temporary(name: str) -> bool:
+    """Whether a file name is one of sinscli's temporary names."""
+    return _TMP_RE.match(name) is not None
+
+
+def _create(path: Path) -> Path:
+    """Create an empty temporary file beside ``path`` (ordinary umask permissions)."""
+    tmp = temporary_name(path)
+    try:
+        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write in {_folder(path)}: "
+                          f"{exc.strerror or exc}") from None
+    return tmp
+
+
+def _unlink(path: Path) -> None:
+    with contextlib.suppress(FileNotFoundError):
+        os.unlink(path)
+
+
+def _boot_time() -> float | None:
+    try:
+        with open("/proc/stat", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("btime "):
+                    return float(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def _process_start(pid: int) -> float | None:
+    """When process ``pid`` started (seconds since the epoch), where /proc tells."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        ticks = float(fields[19])                       # field 22 of proc(5): starttime
+        boot = _boot_time()
+        return None if boot is None else boot + ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def _stale(path: Path, pid: int) -> bool:
+    if pid == os.getpid():
+        return False                     # ours: removed by the write that made it
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True                      # the run that made it is gone
+    except PermissionError:
+        pass                             # alive (another user's process)
+    except OSError:
+        return False
+    started = _process_start(pid)
+    try:
+        written = path.lstat().st_mtime
+    except OSError:
+        return False
+    # the PID was reused: its process started after the file was last written
+    return started is not None and started > written + 1.0
+
+
+def clean_stale_temporaries(folder: Path | str) -> list[Path]:
+    """Remove the temporary files that killed runs left in ``folder``.
+
+    Returns
+    -------
+    list of Path
+        The files removed (only names of the ``.NAME.sinscli-tmp-PID-TOKEN`` form whose
+        process is gone or whose PID was reused; never another live run's).
+    """
+    removed = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    for entry in entries:
+        m = _TMP_RE.match(entry.name)
+        if m is None or not entry.is_file(follow_symlinks=False):
+            continue
+        path = Path(entry.path)
+        if _stale(path, int(m["pid"])):
+            try:
+                os.unlink(path)
+                removed.append(path)
+            except OSError:
+                pass
+    return removed
+
+
+def _fsync(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync_folder(folder: Path) -> None:
+    with contextlib.suppress(OSError):
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def _write_failed(path: Path, exc: OSError) -> OutputError:
+    return OutputError(f"{path}: cannot write: {exc.strerror or exc}")
+
+
+# ---------------------------------------------------------------- one file
 @contextlib.contextmanager
 def atomic_path(path: Path | str, force: bool = False):
     """Yield a temporary path beside ``path``; on success rename it onto ``path``.
 
-    On any exception the temporary file is removed and ``path`` is left as it was.
+    On any exception the temporary file is removed and ``path`` is left as it was. Inside
+    an :func:`atomic_set` the rename waits for the end of the set.
+
+    Raises
+    ------
+    OutputError
+        As :func:`check_output`; or naming ``path`` when the file cannot be written
+        (folder not writable, disk full).
     """
     path = check_output(path, force)
+    active = _ACTIVE.get()
+    if active is not None:
+        with active.member(path, force) as tmp:
+            yield tmp
+        return
+    clean_stale_temporaries(_folder(path))
+    tmp = _create(path)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    except OSError as exc:
-        raise ArtefactError(f"{path}: cannot write in {path.parent}: {exc.strerror}") from None
-    os.close(fd)
-    # mkstemp makes the file private (0600); an artefact gets the usual umask permissions
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    try:
-        yield Path(tmp)
+        yield tmp
+        _fsync(tmp)
         os.replace(tmp, path)
     except OSError as exc:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise ArtefactError(f"{path}: cannot write: {exc.strerror or exc}") from None
+        _unlink(tmp)
+        raise _write_failed(path, exc) from None
     except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
+        _unlink(tmp)
         raise
+
+
+# ---------------------------------------------------------------- several files
+class AtomicSet:
+    """Files written all or none (see :func:`atomic_set`).
+
+    Members are renamed into place in the order they were first written, so a command
+    writes its main output last: should the run be killed during the renames (a window of
+    microseconds), the main output is still the previous one.
+    """
+
+    def __init__(self, force: bool = False):
+        self.force = force
+        self._members: dict[Path, Path] = {}        # destination -> temporary file
+        self._removals: list[Path] = []
+        self._failure: OutputError | None = None
+        self._cleaned: set[Path] = set()
+        self.committed: list[Path] = []
+
+    def _clean(self, folder: Path) -> None:
+        key = Path(os.path.abspath(folder))
+        if key not in self._cleaned:
+            self._cleaned.add(key)
+            clean_stale_temporaries(folder)
+
+    @contextlib.contextmanager
+    def member(self, path: Path | str, force: bool | None = None):
+        """Yield the temporary file of the member ``path`` (written again: replaced);
+        ``force`` as for :func:`check_output`, default the set's."""
+        path = check_output(path, self.force if force is None else force)
+        self._clean(_folder(path))
+        tmp = _create(path)
+        old = self._members.pop(path, None)
+        if old is not None:
+            _unlink(old)
+        self._members[path] = tmp
+        try:
+            yield tmp
+        except OSError as exc:
+            self._drop(path, tmp)
+            err = _write_failed(path, exc)
+            self._failure = self._failure or err
+            raise err from None
+        except BaseException as exc:
+            self._drop(path, tmp)
+            if isinstance(exc, OutputError):
+                self._failure = self._failure or exc
+            raise
+
+    def _drop(self, path: Path, tmp: Path) -> None:
+        _unlink(tmp)
+        if self._members.get(path) == tmp:
+            del self._members[path]
+
+    def path(self, path: Path | str) -> Path:
+        """The temporary file to write the member ``path`` into, for a writer that does
+        not go through :func:`atomic_path` (the rename waits for the end of the set)."""
+        path = check_output(path, self.force)
+        self._clean(_folder(path))
+        tmp = _create(path)
+        old = self._members.pop(path, None)
+        if old is not None:
+            _unlink(old)
+        self._members[path] = tmp
+        return tmp
+
+    def remove(self, path: Path | str) -> None:
+        """Delete ``path`` when the set is renamed into place (a stale output of a previous
+        run), not before: a failed run leaves it as it was."""
+        path = Path(path)
+        old = self._members.pop(path, None)
+        if old is not None:
+            _unlink(old)
+        self._removals.append(path)
+
+    def fail(self, error: OutputError) -> None:
+        """Record a failure that was caught on the way: the set will not be renamed."""
+        self._failure = self._failure or error
+
+    @property
+    def members(self) -> list[Path]:
+        return list(self._members)
+
+    def abort(self) -> None:
+        """Remove every temporary file; the destinations stay as they were."""
+        for tmp in self._members.values():
+            _unlink(tmp)
+        self._members.clear()
+        self._removals.clear()
+
+    def commit(self) -> list[Path]:
+        """Rename every member into place (or, after a failure, none: raises it)."""
+        if self._failure is not None:
+            self.abort()
+            raise self._failure
+        items = list(self._members.items())
+        try:
+            for _, tmp in items:
+                _fsync(tmp)
+        except OSError as exc:
+            self.abort()
+            raise _write_failed(items[0][0], exc) from None
+        backups: dict[Path, Path] = {}
+        done: list[Path] = []
+        try:
+            for dest, _ in items:                 # hard links keep the previous outputs
+                if dest.exists():
+                    backup = temporary_name(dest)
+                    with contextlib.suppress(OSError):
+                        os.link(dest, backup)
+                        backups[dest] = backup
+            for dest, tmp in items:
+                os.replace(tmp, dest)
+                done.append(dest)
+        except OSError as exc:
+            for dest in done:                     # roll back what was renamed
+                if dest in backups:
+                    with contextlib.suppress(OSError):
+                        os.replace(backups.pop(dest), dest)
+                else:
+                    _unlink(dest)
+            for backup in backups.values():
+                _unlink(backup)
+            failed = items[len(done)][0] if len(done) < len(items) else items[-1][0]
+            self.abort()
+            raise _write_failed(failed, exc) from None
+        for backup in backups.values():
+            _unlink(backup)
+        for path in self._removals:
+            with contextlib.suppress(FileNotFoundError, IsADirectoryError):
+                os.unlink(path)
+        for folder in {_folder(d) for d, _ in items}:
+            _fsync_folder(folder)
+        self._members.clear()
+        self._removals.clear()
+        self.committed = [d for d, _ in items]
+        return self.committed
+
+
+@contextlib.contextmanager
+def atomic_set(force: bool = False):
+    """Write several files all or none.
+
+    Every :func:`atomic_path` inside the block (``write_table``, ``write_yaml_artefact``,
+    any writer using it) writes a temporary file beside its destination; when the block
+    ends without error, all are renamed into place; on any error (or Ctrl-C), none is and
+    the temporary files are removed. A set inside a set joins the outer one.
+
+    Example::
+
+        with atomic_set(force=force):
+            write_yaml_artefact(fits_path, "coning_fits", body)
+            write_table(output, df, "coning_sweep", units, meta)
+
+    Yields
+    ------
+    AtomicSet
+        ``.path(dest)`` gives a member's temporary file for other writers; ``.remove(dest)``
+        deletes a stale file at the renames; ``.committed`` lists the files renamed.
+    """
+    outer = _ACTIVE.get()
+    if outer is not None:
+        yield outer
+        return
+    files = AtomicSet(force)
+    token = _ACTIVE.set(files)
+    try:
+        yield files
+    except BaseException:
+        _ACTIVE.reset(token)
+        files.abort()
+        raise
+    _ACTIVE.reset(token)
+    files.commit()
