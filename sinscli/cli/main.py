@@ -30,6 +30,25 @@ class DomainFailure(click.ClickException):
     exit_code = 1
 
 
+class InternalFailure(click.ClickException):
+    """A bug of ours (any other exception): one line asking for a report, exit code 70
+    (EX_SOFTWARE), so that scripts can tell it from bad input (1)."""
+
+    exit_code = 70
+
+
+class Interrupted(click.ClickException):
+    """Ctrl-C (SIGINT) or SIGTERM: one line, exit code 130 (143 for SIGTERM); the atomic
+    writes have removed their temporary files, so nothing half-written is left."""
+
+    exit_code = 130
+
+
+class Terminated(BaseException):
+    """Raised by the SIGTERM handler of :func:`main` (a BaseException, as Ctrl-C is, so that
+    no ``except Exception`` of the library swallows it)."""
+
+
 class LazyGroup(click.Group):
     """A group whose subcommands are imported only when used (``commands=`` mapping)."""
 
@@ -56,14 +75,26 @@ class LazyGroup(click.Group):
                 formatter.write_dl(rows)
 
     def invoke(self, ctx):
-        # Bad input must never reach the user as a traceback: domain errors become one
-        # line and exit 1; anything else is a bug, still one line unless --debug.
-        from sinscli.errors import SinsError
+        # Bad input must never reach the user as a traceback: domain errors (and the
+        # environment's: a file we may not read, a full disk) become one line and exit 1;
+        # Ctrl-C exits 130 (SIGTERM 143); anything else is a bug, one line and exit 70
+        # unless --debug.
+        from sinscli.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, SinsError
 
+        debug = (ctx.obj or {}).get("debug")
         try:
             return super().invoke(ctx)
         except (click.exceptions.Exit, click.exceptions.Abort, click.ClickException):
             raise
+        except (KeyboardInterrupt, Terminated) as exc:
+            if debug:
+                raise
+            signal_name = "SIGTERM" if isinstance(exc, Terminated) else "Ctrl-C"
+            failure = Interrupted(f"interrupted ({signal_name}); no output was left "
+                                  "half-written")
+            failure.exit_code = EXIT_TERMINATED if isinstance(exc, Terminated) \
+                else EXIT_INTERRUPTED
+            raise failure from None
         except BrokenPipeError:
             # the reader went away (`sinscli info … | head`): not an error of ours
             import os
@@ -72,14 +103,33 @@ class LazyGroup(click.Group):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             ctx.exit(0)
         except SinsError as exc:
-            if (ctx.obj or {}).get("debug"):
+            if debug:
                 raise
-            raise DomainFailure(str(exc)) from exc
+            raise DomainFailure(_one_line(str(exc))) from exc
+        except OSError as exc:
+            if debug:
+                raise
+            if not exc.filename:
+                raise _internal(exc) from exc
+            raise DomainFailure(f"{exc.filename}: {exc.strerror or exc}") from exc
         except Exception as exc:
-            if (ctx.obj or {}).get("debug"):
+            if debug:
                 raise
-            raise DomainFailure(f"internal error: {type(exc).__name__}: {exc} "
-                                "(rerun with --debug for the traceback)") from exc
+            raise _internal(exc) from exc
+
+
+def _one_line(text: str) -> str:
+    lines = [line for line in text.splitlines() if line.strip()]
+    return lines[0] if lines else text
+
+
+def _internal(exc: BaseException) -> InternalFailure:
+    what = _one_line(str(exc))
+    if isinstance(exc, MemoryError):
+        what = (what + ": " if what else "") + "out of memory although the memory estimate " \
+            "allowed the run"
+    return InternalFailure(f"internal error: {type(exc).__name__}: {what} (a bug of sinscli: "
+                           "please report it; rerun with --debug for the traceback)")
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
@@ -99,6 +149,18 @@ def cli(ctx: click.Context, debug: bool) -> None:
     ctx.obj["debug"] = debug
 
 
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
 def main() -> None:
-    """Console entry point."""
+    """Console entry point. SIGTERM is turned into :class:`Terminated` so that a killed run
+    removes its temporary files as Ctrl-C does (SIGKILL cannot be caught: the next run
+    removes them)."""
+    import signal
+
+    try:
+        signal.signal(signal.SIGTERM, _on_sigterm)
+    except (ValueError, OSError):        # not the main thread
+        pass
     cli(prog_name="sinscli")

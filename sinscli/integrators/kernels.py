@@ -13,7 +13,11 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-_JIT = dict(cache=True, nogil=True, fastmath={"contract", "arcp", "nsz"})
+from sinscli.numba_cache import cache_setting
+
+# cache=True where numba can write its cache (a read-only install or home folder falls back
+# to a private temporary folder, or to no cache): see sinscli/numba_cache.py
+_JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract", "arcp", "nsz"})
 
 
 @nb.njit(**_JIT)

@@ -10,6 +10,11 @@ import numpy as np
 from sinscli.config import spec
 from sinscli.errors import ConfigError
 
+#: the largest μ = ω h (rad) of a simulated record, as `sweep-coning` allows: beyond it a
+#: method has under one update per half period (for a constant rotation: the angle turned
+#: per sample, beyond which the attitude is ambiguous)
+MAX_MU_RAD = 3.0
+
 
 @dataclass(frozen=True)
 class MotionConfig:
@@ -29,6 +34,20 @@ class MotionConfig:
             raise ConfigError("key 'motion.rate_body' needs 3 values")
         if len(self.euler) != 3:
             raise ConfigError("key 'motion.euler' needs 3 values")
+
+    def mu(self, h: float) -> tuple[float, str] | None:
+        """μ (rad) of this motion sampled at ``h`` (s) and how it is computed, or None for a
+        fixed base (whose only rate, the Earth's, is tiny)."""
+        if self.kind == "coning":
+            return self.omega * h, "μ = ω h from keys 'motion.omega' and 'sample_interval'"
+        if self.kind == "cone":
+            return (abs(self.coning_rate) * h,
+                    "μ = |Ω| h from keys 'motion.coning_rate' and 'sample_interval'")
+        if self.kind == "rotation":
+            return (float(np.linalg.norm(self.rate_body)) * h,
+                    "the angle per sample |w| h from keys 'motion.rate_body' and "
+                    "'sample_interval'")
+        return None
 
     def build(self):
         from sinscli.motion import ClassicalCone, ConstantRotation, FixedBase, ThesisConing
@@ -52,17 +71,46 @@ class SimulationConfig:
     def __post_init__(self):
         if self.duration < self.sample_interval:
             raise ConfigError("key 'duration' is shorter than one sample interval")
-        if self.duration / self.sample_interval > 5e7:
-            raise ConfigError("keys 'duration'/'sample_interval' ask for more than 5e7 samples")
+        mu = self.motion.mu(self.sample_interval)
+        if mu is not None and mu[0] > MAX_MU_RAD:
+            raise ConfigError(f"{mu[1]} is {mu[0]:.4g} rad; at most {MAX_MU_RAD:g} rad (beyond "
+                              "it a method has under one update per half period)")
+
+    @property
+    def samples(self) -> int:
+        """Samples of the record: duration / sample_interval, rounded."""
+        return int(round(self.duration / self.sample_interval))
+
+    def memory_bytes(self) -> float:
+        """Estimated peak memory of :func:`simulate_record` (see :mod:`sinscli.memory`)."""
+        from sinscli.memory import motion_bytes
+
+        nodes = 0
+        if self.gyro_kind == "increment" and self.motion.kind == "coning":
+            nodes = self.motion.build().quadrature_nodes(self.sample_interval)
+        return motion_bytes(self.samples, nodes)
+
+    def check_memory(self, where: str = "config") -> None:
+        """Refuse a record the machine cannot hold (:class:`~sinscli.errors.ResourceError`
+        naming the keys and both figures)."""
+        from sinscli.memory import require_memory
+
+        require_memory(self.memory_bytes(),
+                       f"{where}: {self.samples:.3g} samples (keys 'duration' {self.duration:g} s "
+                       f"/ 'sample_interval' {self.sample_interval:g} s)",
+                       "shorten 'duration' or lengthen 'sample_interval'")
 
 
-def simulate_record(cfg: SimulationConfig):
+def simulate_record(cfg: SimulationConfig, where: str = "config"):
     """An IMU table (pandas) with exact gyro outputs, specific force and truth attitude.
 
     Increments: row k holds ∫ over [t_k − h, t_k] (``t`` is the interval's end), so the
     initial attitude is the truth at t₀ − h. Rates: row k is the rate at t_k.
     Specific force is gravity only (the motions are rotations about a fixed point):
     f_b = Cᵀ [0, 0, g], g = normal gravity at the configured latitude.
+
+    A record larger than the memory available is refused first (``where`` names the
+    config in the message).
     """
     import pandas as pd
 
@@ -71,9 +119,10 @@ def simulate_record(cfg: SimulationConfig):
     from sinscli.io.schemas import ACCEL, GYRO, T, TRUTH_Q
     from sinscli.motion import gyro_samples
 
+    cfg.check_memory(where)
     motion = cfg.motion.build()
     h = cfg.sample_interval
-    n = int(round(cfg.duration / h))
+    n = cfg.samples
     gyro = gyro_samples(motion, h, n, cfg.gyro_kind)
     t = h * (np.arange(n) + (1.0 if cfg.gyro_kind == "increment" else 0.0))
     c = motion.dcm(t)
