@@ -41,12 +41,15 @@ class Declared:
     source : where that key lives, e.g. ``"mapping configs/real/ferraris_mapping.yaml"``
     factors : accepted unit -> factor from a value in that unit to the checked SI
         quantity (rad/s, m/s^2, or s for time); the declared unit is among them
+    kinds : accepted unit -> its kind (rate, increment …); a unit of the declared kind is
+        the likelier mistake, so suggestions prefer it
     """
 
     unit: str
     key: str
     source: str
     factors: dict[str, float] = field(default_factory=dict)
+    kinds: dict[str, str] = field(default_factory=dict)
 
     @classmethod
     def from_table(cls, unit: str, key: str, source: str, table: dict, dt: float | None):
@@ -56,7 +59,7 @@ class Declared:
                    for u, (kind, f) in table.items() if kind != "raw"}
         if unit not in factors:
             return None
-        return cls(unit, key, source, factors)
+        return cls(unit, key, source, factors, {u: table[u][0] for u in factors})
 
     def says(self) -> str:
         return f"{self.key} {self.unit!r} ({self.source})"

@@ -16,13 +16,14 @@ _XYZ = "xyz"
 
 def _fit(declared: Declared, si_value: float, ok, closeness, unit: str) -> str:
     """The accepted unit (other than the declared one) that makes ``si_value`` pass
-    ``ok``, the one ``closeness`` ranks best, as a clause of the message (``unit``: that of
-    the figure it would give)."""
+    ``ok``: of the declared kind if one fits, then the one ``closeness`` ranks best; as a
+    clause of the message (``unit``: that of the figure it would give)."""
     alts = {u: v for u, v in declared.rescaled(si_value).items()
             if u != declared.unit and ok(v)}
     if not alts:
         return f"no unit {declared.key} accepts fits: check the columns"
-    u = min(alts, key=lambda k: closeness(alts[k]))
+    kind = declared.kinds.get(declared.unit)
+    u = min(alts, key=lambda k: (declared.kinds.get(k) != kind, closeness(alts[k])))
     factor = declared.factors[declared.unit] / declared.factors[u]
     return f"{declared.key} {u!r} would give {_num(alts[u])} {unit} (a factor {factor:.4g})"
 
@@ -173,7 +174,8 @@ def check_gyro(where: str, gyro: np.ndarray, moving: list[Motion],
         beyond = "the largest zero-rate offset of any gyro"
     else:
         reading = float(np.percentile(np.linalg.norm(gyro, axis=1), 99.9))
-        ceiling, what = GYRO_RANGE_CEILING_RAD_S, "99.9th percentile of |rate| (no schedule)"
+        ceiling = GYRO_RANGE_CEILING_RAD_S
+        what = "99.9th percentile of |rate|; no schedule hold or turn to compare with"
         beyond = "the widest gyro range"
     record = {"measured": reading, "unit": "rad/s", "what": what, "ceiling": ceiling}
     if reading <= ceiling:
