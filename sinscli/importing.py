@@ -16,6 +16,12 @@ mapping are relative to the mapping file. Example (``configs/real/ferraris_mappi
 Units: gyro ``rad/s``, ``deg/s`` (rates), ``rad``, ``deg`` (angle increments per sample) or
 ``raw``; accelerometer ``m/s^2``, ``g``, ``mg`` (of standard gravity,
 :data:`sinscli.earth.STANDARD_GRAVITY_M_S2`) (specific force), ``m/s`` (velocity increments) or ``raw``. Everything is stored in SI.
+
+The declared units must fit the data (:mod:`sinscli.plausibility`): an IMU-like sample
+rate, the local gravity at rest, the schedule's turns in size and direction. A recording
+that fails a check is refused before anything is written, naming the measured figure and
+the unit that would fit, unless the check is overridden; every check's figures go into the
+metadata under ``plausibility``.
 """
 
 from __future__ import annotations
