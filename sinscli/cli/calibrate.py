@@ -9,8 +9,8 @@ import click
 
 from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS, TRIADS
 from sinscli.cli.checks import no_check_option
-from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
-    seed_option, set_option
+from sinscli.cli.options import OutputFile, config_option, force_option, output_option, \
+    quiet_option, seed_option, set_option
 from sinscli.plausibility.base import CHECKS
 
 
@@ -28,12 +28,12 @@ from sinscli.plausibility.base import CHECKS
 @no_check_option((*CHECKS, "scale-factor"))
 @click.option("--study", is_flag=True,
               help="Run the Monte Carlo accuracy study described by --config.")
-@click.option("--summary", type=click.Path(dir_okay=False, path_type=Path),
+@click.option("--summary", type=OutputFile(),
               help="With --study: summary YAML [default: OUTPUT with .summary.yaml in "
                    "place of .parquet].")
 @config_option
 @seed_option
-@set_option
+@set_option("runs=20")
 @force_option
 @quiet_option
 def calibrate(session, output, method, schedule, no_static_check, no_check, study, summary,
@@ -45,13 +45,16 @@ def calibrate(session, output, method, schedule, no_static_check, no_check, stud
     estimated scale factors near 1; --no-check NAME overrides one check.
 
     With --study: the accuracy study of the methods (thesis Fig. 1): Monte Carlo runs per
-    stand and sensor factor and method; writes a per-run Parquet and a summary YAML.
+    stand and sensor factor and method; writes a per-run Parquet and a summary YAML (both,
+    or neither).
 
     \b
     Examples:
       sinscli calibrate runs/ferraris_session.parquet -o runs/ferraris_cal.yaml
       sinscli calibrate --study --config configs/thesis/calibration_gyro_rl28.yaml \\
-          --seed 1 -o runs/thesis/calibration/gyro_runs.parquet
+          --seed 1 -o runs/gyro_runs.parquet
+      sinscli calibrate --study -c configs/thesis/calibration_accel_aks05.yaml \\
+          --set runs=20 --seed 1 -o runs/accel_runs.parquet
     """
     if study:
         if session is not None:
@@ -105,23 +108,38 @@ def _fmt(values) -> str:
 
 
 def _study(config, output, summary, seed, overrides, force, quiet):
-    from sinscli.calibration.study import format_table, load_study, run_study
-    from sinscli.cli.options import parse_set
+    from sinscli.calibration.study import cases, format_table, load_study, run_study
+    from sinscli.cli.options import load_with_set, steps
     from sinscli.cli.outputs import prepare_outputs, seeded, sibling
     from sinscli.config import to_dict
-    from sinscli.io import write_table, write_yaml_artefact
+    from sinscli.io import atomic_set, write_table, write_yaml_artefact
+    from sinscli.memory import require_memory, study_bytes
 
     summary = summary or sibling(output, ".summary.yaml")
     prepare_outputs([output, summary], [config], force)
     rng, seed_meta = seeded(seed)
-    cfg = load_study(config, parse_set(overrides))
-    result = run_study(cfg, config, rng)
-    runs, body = result
-    common = {"command": "calibrate --study", "config_file": str(config), **seed_meta}
-    write_table(output, runs, "calibration_study_runs", result.units,
-                {**common, "config": to_dict(cfg)}, force=force)
-    write_yaml_artefact(summary, "calibration_study", body, force=force,
-                        meta={**common, "runs_file": str(output)})
+    cfg = load_with_set(overrides, lambda ov: load_study(config, ov), config)
+    rows = cfg.runs * len(cfg.methods) * len(cases(cfg))
+    require_memory(study_bytes(rows), f"{config}: {rows:.3g} per-run rows (key 'runs' "
+                   f"{cfg.runs} x {len(cfg.methods)} methods x {len(cases(cfg))} cases)",
+                   "lower 'runs'")
+    with steps(quiet, "study", len(cfg.methods) + 1) as advance:
+        started: list[str] = []
+
+        def on_method(label: str) -> None:
+            if started:
+                advance(started[-1])
+            started.append(label)
+
+        result = run_study(cfg, config, rng, progress=on_method)
+        advance(started[-1] if started else None)
+        runs, body = result
+        common = {"command": "calibrate --study", "config_file": str(config), **seed_meta}
+        with atomic_set(force):               # both files or neither; the runs last
+            write_yaml_artefact(summary, "calibration_study", body, force=force,
+                                meta={**common, "runs_file": str(output)})
+            write_table(output, runs, "calibration_study_runs", result.units,
+                        {**common, "config": to_dict(cfg)}, force=force)
     if not quiet:
         click.echo(format_table(body))
         click.echo("")

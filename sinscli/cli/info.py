@@ -6,35 +6,120 @@ import click
 
 from sinscli.cli.options import input_argument
 
+#: a metadata value longer than this is summarised (its keys or length), never cut
+_WIDTH = 200
+
 
 @click.command(name="info")
 @input_argument("artefact")
-def info(artefact):
-    """Show an artefact's schema, metadata and columns (Parquet) or kind (YAML).
+@click.option("--config", "show_config", is_flag=True,
+              help="Show the whole resolved config the artefact was made with, one "
+                   "key per line.")
+def info(artefact, show_config):
+    """Show an artefact's schema, metadata and columns (Parquet) or kind, version and keys
+    (YAML); say when a YAML artefact's kind or version is unknown to this sinscli. Numbers
+    are shown in full (the shortest form that reads back the same value).
 
     \b
     Example:
-      sinscli info runs/thesis/fig4/imu.parquet
+      sinscli info runs/fig4_imu.parquet
+      sinscli info --config runs/fig4_imu.parquet
     """
-    import json
-
     if artefact.suffix.lower() in (".yaml", ".yml"):
-        from sinscli.io import read_yaml
-        from sinscli.errors import ArtefactError
-
-        doc = read_yaml(artefact, error=ArtefactError)
-        click.echo(f"{artefact}: kind {doc.get('kind')!r}, version {doc.get('version')!r}")
-        click.echo("keys: " + ", ".join(map(str, doc)))
+        _yaml(artefact, show_config)
         return
     from sinscli.io import read_table
 
     table = read_table(artefact)
     meta = dict(table.meta)
+    if show_config:
+        _print_config(artefact, meta)
+        return
     units = meta.pop("units")
     click.echo(f"{artefact}: schema {meta.pop('schema')} v{meta.pop('schema_version')}, "
                f"{len(table.data)} rows")
     for col in table.data.columns:
         click.echo(f"  {col:<14} [{units.get(col, '?')}]")
     for key, value in meta.items():
-        text = json.dumps(value) if isinstance(value, (dict, list)) else str(value)
-        click.echo(f"{key}: {text if len(text) < 200 else text[:197] + '...'}")
+        click.echo(f"{key}: {_summary(key, value)}")
+
+
+def _yaml(artefact, show_config):
+    from sinscli.errors import ArtefactError
+    from sinscli.io import read_yaml
+    from sinscli.io.yaml_io import END_KEY, YAML_KINDS, check_artefact, describe_kind
+
+    doc = read_yaml(artefact, error=ArtefactError)
+    unknown = describe_kind(doc)
+    if unknown is None:
+        check_artefact(doc, YAML_KINDS[doc["kind"]], artefact)   # damaged: one line, exit 1
+    if doc.get("ends_with") == END_KEY:
+        doc = {k: v for k, v in doc.items() if k not in ("ends_with", END_KEY)}
+    if show_config:
+        _print_config(artefact, doc)
+        return
+    click.echo(f"{artefact}: kind {doc.get('kind')!r}, version {doc.get('version')!r}")
+    if unknown is not None:
+        click.echo(f"note: {unknown}")
+    for key, value in doc.items():
+        if key not in ("kind", "version"):
+            click.echo(f"{key}: {_summary(key, value)}")
+
+
+def _config_of(meta: dict):
+    if isinstance(meta.get("config"), dict):
+        return "config", meta["config"]
+    session = meta.get("calibration_session")
+    if isinstance(session, dict) and isinstance(session.get("schedule"), dict):
+        return "calibration_session.schedule", session["schedule"]
+    return None, None
+
+
+def _print_config(artefact, meta: dict) -> None:
+    from sinscli.errors import ArtefactError
+
+    where, config = _config_of(meta)
+    if config is None:
+        raise ArtefactError(f"{artefact}: no resolved config in its metadata (keys: "
+                            f"{', '.join(map(str, meta))})")
+    for key, value in _flatten(config, where):
+        click.echo(f"{key}: {_show(value)}")
+
+
+def _flatten(value, prefix: str):
+    if isinstance(value, dict) and value:
+        for k, v in value.items():
+            yield from _flatten(v, f"{prefix}.{k}")
+    elif isinstance(value, list) and any(isinstance(v, (dict, list)) for v in value):
+        for i, v in enumerate(value):
+            yield from _flatten(v, f"{prefix}[{i}]")
+    else:
+        yield prefix, value
+
+
+def _show(value) -> str:
+    """A value as text, floats in their shortest round-trip form (repr)."""
+    if isinstance(value, bool) or value is None:
+        return {True: "true", False: "false", None: "null"}[value]
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_show(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {_show(v)}" for k, v in value.items()) + "}"
+    return str(value)
+
+
+def _summary(key: str, value) -> str:
+    text = _show(value)
+    if len(text) <= _WIDTH:
+        return text
+    hint = " (sinscli info --config shows it)" if key == "config" else ""
+    if isinstance(value, dict):
+        names = ", ".join(map(str, value))
+        if len(names) > _WIDTH:
+            names = ", ".join(map(str, list(value)[:8])) + ", ..."
+        return f"{{{len(value)} keys: {names}}}{hint}"
+    if isinstance(value, (list, tuple)):
+        return f"[{len(value)} items]"
+    return text

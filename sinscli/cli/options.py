@@ -1,16 +1,47 @@
-"""Shared click options, in one place, so every command spells them the same way."""
+"""Shared click options, in one place, so every command spells them the same way and
+gives them one meaning:
+
+- ``-o/--output FILE`` (:class:`OutputFile`): a file name; a folder (existing, or ending
+  with ``/``) is refused;
+- ``-c/--config FILE.yaml``, ``--set KEY=VALUE`` (errors a ``--set`` causes name it:
+  :func:`load_with_set`), ``--seed``, ``--force``;
+- ``-q/--quiet``: no progress bar and no summary lines; progress bars go to stderr and
+  only when it is a terminal (:func:`progress`, :func:`steps`).
+"""
 
 from __future__ import annotations
 
+import contextlib
+import os
+import re
 import sys
 from pathlib import Path
 
 import click
 
 
+class OutputFile(click.Path):
+    """A file to write: refused (usage error naming the option) when it is an existing
+    folder or ends with a path separator (``-o runs/`` would otherwise write ``runs``)."""
+
+    def __init__(self):
+        super().__init__(dir_okay=False, path_type=Path)
+
+    def convert(self, value, param, ctx):
+        text = os.fspath(value) if not isinstance(value, str) else value
+        if text.endswith(("/", os.sep)):
+            self.fail(f"{text!r} names a folder (it ends with '/'); give a file name, e.g. "
+                      f"{text}out{_suffix_hint(param)}", param, ctx)
+        return super().convert(value, param, ctx)
+
+
+def _suffix_hint(param) -> str:
+    return ".yaml" if param is not None and param.name in ("fits_path", "summary") else ".parquet"
+
+
 def output_option(required: bool = True, help: str = "Artefact to write."):
-    return click.option("-o", "--output", "output", type=click.Path(dir_okay=False, path_type=Path),
-                        required=required, help=help)
+    return click.option("-o", "--output", "output", type=OutputFile(), required=required,
+                        help=help)
 
 
 def output_dir_option(required: bool = True, help: str = "Folder to write."):
@@ -23,7 +54,8 @@ config_option = click.option("-c", "--config", "config", type=click.Path(dir_oka
                              help="YAML config; command-line options override its keys.")
 seed_option = click.option("--seed", type=click.IntRange(0), default=None,
                            help="Seed of the random generator (numpy PCG64).")
-quiet_option = click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
+quiet_option = click.option("-q", "--quiet", is_flag=True,
+                            help="No progress bar and no summary lines.")
 
 
 def input_argument(name: str = "input"):
@@ -55,6 +87,25 @@ class _NullBar:
         return False
 
 
+@contextlib.contextmanager
+def steps(quiet: bool, label: str, count: int):
+    """A progress bar over ``count`` steps of a command whose library call gives no finer
+    progress; yields ``advance(name)``, called as each step finishes (a no-op without a
+    terminal or with ``-q``)."""
+    if not show_progress(quiet):
+        yield lambda name=None: None
+        return
+    with click.progressbar(length=count, label=label, file=sys.stderr,
+                           item_show_func=lambda name: name) as bar:
+        yield lambda name=None: bar.update(1, name)
+
+
+def summary(quiet: bool, text: str, err: bool = False) -> None:
+    """A summary line (what was written), unless ``-q``."""
+    if not quiet:
+        click.echo(text, err=err)
+
+
 def parse_set(values: tuple[str, ...]) -> dict:
     """``--set key.sub=value`` pairs into a nested dict; values parsed as YAML scalars."""
     import yaml
@@ -71,6 +122,8 @@ def parse_set(values: tuple[str, ...]) -> dict:
                                      param_hint="'--set'") from None
         node = out
         parts = key.strip().split(".")
+        if not all(parts):
+            raise click.BadParameter(f"{item!r}: empty key", param_hint="'--set'")
         for i, part in enumerate(parts[:-1]):
             node = node.setdefault(part, {})
             if not isinstance(node, dict):
@@ -80,5 +133,71 @@ def parse_set(values: tuple[str, ...]) -> dict:
     return out
 
 
-set_option = click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE",
-                          help="Override a config key (dotted path), e.g. --set motion.omega_hz=20.")
+def _names_key(set_key: str, key: str) -> bool:
+    """Whether a message's key ``key`` is the ``--set`` key (or a part, or a unit spelling)."""
+    key = re.sub(r"\[\d+\]", "", key)
+    return (set_key == key or set_key.startswith(key + ".") or set_key.startswith(key + "_")
+            or key.startswith(set_key + ".") or key.startswith(set_key + "_"))
+
+
+def _culprit(items: tuple[str, ...], load, message: str) -> str | None:
+    """The ``--set`` item(s) an error of ``load`` comes from, or None if the file's."""
+    from sinscli.errors import ConfigError
+
+    try:
+        load({})
+    except ConfigError as exc:
+        if str(exc) == message:
+            return None                              # the config file alone says so
+    named = re.findall(r"'([A-Za-z0-9_.\[\]]+)'", message)
+    for item in items:
+        set_key = item.split("=", 1)[0].strip()
+        if any(_names_key(set_key, k) for k in named):
+            return item
+    for item in items:
+        try:
+            load(parse_set((item,)))
+        except ConfigError:
+            return item
+    return " --set ".join(items)
+
+
+def load_with_set(items: tuple[str, ...], load, where: Path | str | None):
+    """``load(overrides)`` with the ``--set`` items; an error they cause names them.
+
+    Parameters
+    ----------
+    items : the ``--set`` values as given.
+    load : callable(dict) -> config, e.g. ``lambda ov: load_config(path, Cls, ov)``.
+    where : the config file (None without one), whose name the loader's messages start with.
+
+    Raises
+    ------
+    ConfigError
+        ``--set motion.omega_hz=20: unknown key 'motion'`` when the ``--set`` is at fault;
+        the loader's own message (naming the file) when the file is.
+    """
+    from sinscli.errors import ConfigError
+
+    overrides = parse_set(items)
+    try:
+        return load(overrides)
+    except ConfigError as exc:
+        message = str(exc)
+        if not items:
+            raise
+        culprit = _culprit(items, load, message)
+        if culprit is None:
+            raise
+        for prefix in (f"{where}: " if where is not None else None, "options: "):
+            if prefix and message.startswith(prefix):
+                message = message[len(prefix):]
+                break
+        raise ConfigError(f"--set {culprit}: {message}") from None
+
+
+def set_option(example: str):
+    """``--set KEY=VALUE`` (repeatable); ``example`` is a valid override of the command
+    (its help shows it, and tests/test_help_examples.py runs it)."""
+    return click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE",
+                        help=f"Override a config key (dotted path), e.g. --set {example}.")

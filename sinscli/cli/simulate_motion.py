@@ -4,33 +4,42 @@ from __future__ import annotations
 
 import click
 
-from sinscli.cli.options import config_option, force_option, output_option, set_option
+from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
+    set_option
 
 
 @click.command(name="motion")
 @config_option
 @output_option(help="IMU Parquet with exact gyro outputs and truth attitude.")
-@set_option
+@set_option("motion.omega_hz=2")
 @force_option
-def motion(config, output, overrides, force):
+@quiet_option
+def motion(config, output, overrides, force, quiet):
     """Exact IMU record of a reference motion (coning, cone, rotation, static).
 
     The outputs are ideal (no sensor errors, nothing random), so there is no --seed.
+    μ = ω h may not exceed 3 rad (as in sweep-coning); a record larger than the memory
+    available is refused before anything is computed.
 
     \b
     Example:
       sinscli simulate motion -c configs/thesis/fig4.yaml -o runs/fig4_imu.parquet
       sinscli simulate motion --set motion.kind=cone --set duration=60 -o cone.parquet
+      sinscli simulate motion -c configs/thesis/fig4.yaml --set motion.omega_hz=2 \\
+          -o runs/fig4_fast.parquet
     """
-    from sinscli.cli.options import parse_set
+    from sinscli.cli.options import load_with_set, steps, summary
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.config import load_config, to_dict
     from sinscli.io import write_table
     from sinscli.motion.config import SimulationConfig, simulate_record
 
-    cfg = load_config(config, SimulationConfig, parse_set(overrides))
+    cfg = load_with_set(overrides, lambda ov: load_config(config, SimulationConfig, ov), config)
     prepare_outputs([output], [config], force)
-    df, units, meta = simulate_record(cfg)
-    meta.update({"command": "simulate motion", "config": to_dict(cfg)})
-    write_table(output, df, "imu", units, meta, force=force)
-    click.echo(f"wrote {output} ({len(df)} samples)", err=True)
+    with steps(quiet, "simulate motion", 2) as advance:
+        df, units, meta = simulate_record(cfg, str(config) if config else "simulate motion")
+        advance("simulated")
+        meta.update({"command": "simulate motion", "config": to_dict(cfg)})
+        write_table(output, df, "imu", units, meta, force=force)
+        advance("written")
+    summary(quiet, f"wrote {output} ({len(df)} samples)", err=True)
