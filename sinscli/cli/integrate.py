@@ -45,7 +45,12 @@ def integrate(record, output, method, initial, initial_euler_deg, earth_rate, la
     from sinscli.io import read_table, write_table
     from sinscli.memory import integration_bytes, require_memory
 
-    get_method(method)  # an unknown method fails before any reading
+    from sinscli.errors import SinsError
+
+    try:
+        get_method(method)  # an unknown method fails before any reading
+    except SinsError as exc:
+        raise SinsError(f"-m/--method: {exc}") from None
     if initial is not None and initial_euler_deg is not None:
         raise click.UsageError("give --initial or --initial-euler-deg, not both")
     if initial_euler_deg is not None and not np.all(np.isfinite(initial_euler_deg)):
@@ -68,7 +73,7 @@ def integrate(record, output, method, initial, initial_euler_deg, earth_rate, la
             c0 = dcm_from_euler(np.radians(initial_euler_deg), conv)
             source = "--initial-euler-deg"
         elif initial == "truth":
-            c0 = initial_from_truth(table)
+            c0 = _about(record, initial_from_truth, table)
             source = "truth (metadata 'truth_initial_q' of the record)"
         else:
             c0 = np.eye(3)
@@ -79,7 +84,7 @@ def integrate(record, output, method, initial, initial_euler_deg, earth_rate, la
         if earth_rate:
             from sinscli.earth import earth_rate_reference
             frame_rate = earth_rate_reference(np.radians(latitude_deg), conv)
-        df, units, meta = integrate_record(table, method, c0, frame_rate)
+        df, units, meta = _about(record, integrate_record, table, method, c0, frame_rate)
         advance("integrated")
         meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate,
                      "latitude_deg": latitude_deg,
@@ -91,3 +96,17 @@ def integrate(record, output, method, initial, initial_euler_deg, earth_rate, la
     summary(quiet, f"initial attitude: {source}: yaw {euler_deg[0]:.6g}, pitch "
                    f"{euler_deg[1]:.6g}, roll {euler_deg[2]:.6g} deg ({conv})", err=True)
     summary(quiet, f"wrote {output} ({len(df)} attitudes, method {meta['method']})", err=True)
+
+
+def _about(record, func, *args):
+    """``func(*args)``; a domain error that does not name the record is prefixed with it."""
+    from sinscli.errors import ArtefactError, ResourceError, SinsError
+
+    try:
+        return func(*args)
+    except (ArtefactError, ResourceError):
+        raise
+    except SinsError as exc:
+        if str(exc).startswith(str(record)):
+            raise
+        raise SinsError(f"{record}: {exc}") from None

@@ -1,0 +1,613 @@
+"""The bad-input catalogue: every kind of bad input a user can give, as ONE list of cases.
+
+Each :class:`Case` is run through the command line; the test asserts the exit code (1 bad
+input, 2 usage, 70 a bug of ours, 130 Ctrl-C), that the message is a single line naming the
+culprit (the expected fragment is in it), that no traceback is shown, and that nothing is
+left behind: the case's output folder holds exactly what it held before (no new file, no
+temporary file, a previous output untouched).
+
+To add a case, append a ``Case`` to :data:`CASES` (or to a list that ``CASES`` sums):
+
+- ``argv`` may use ``{in}`` (shared valid inputs, see :func:`inputs`), ``{repo}`` (the
+  repository), ``{case}`` (a folder for this case's own inputs, written by ``make``) and
+  ``{out}`` (the output folder, empty unless ``make`` puts a previous output there);
+- ``make(case_dir, out_dir, inputs)`` writes the bad input (helpers below);
+- ``env`` sets environment variables, ``patch(monkeypatch)`` injects a fault.
+"""
+
+from __future__ import annotations
+
+import errno
+import hashlib
+import os
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from sinscli.cli.main import cli
+from tests.conftest import imu_frame, write_raw_parquet
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@dataclass(frozen=True)
+class Case:
+    id: str
+    argv: tuple[str, ...]
+    code: int
+    fragment: str
+    make: Callable | None = None
+    env: dict = field(default_factory=dict)
+    patch: Callable | None = None
+    absent: tuple[str, ...] = ()
+
+
+# ------------------------------------------------------------------ shared valid inputs
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory) -> Path:
+    """Valid artefacts the cases start from (read only by the cases)."""
+    d = tmp_path_factory.mktemp("inputs")
+    runner = CliRunner()
+
+    def ok(*args):
+        res = runner.invoke(cli, [str(a) for a in args], catch_exceptions=False)
+        assert res.exit_code == 0, res.output
+
+    ok("simulate", "motion", "--set", "duration=1", "-o", d / "imu.parquet", "-q")
+    ok("simulate", "motion", "-c", REPO / "configs/thesis/fig4.yaml", "--set", "duration=1",
+       "-o", d / "rate.parquet", "-q")
+    ok("simulate", "calibration", "-c", REPO / "configs/calibration/six_position.yaml",
+       "--set", "sample_rate_hz=5", "--seed", 1, "-o", d / "session.parquet", "-q")
+    ok("sweep-coning", "-c", REPO / "configs/thesis/fig5.yaml", "--method", "SAKS3h4",
+       "--set", "mu.points=3", "-o", d / "sweep.parquet", "-q")
+    shutil.copy(REPO / "configs/thesis/fig5.yaml", d / "fig5.yaml")
+    df, units, meta = imu_frame()
+    write_raw_parquet(d / "frame.parquet", df, meta)                 # no truth
+    return d
+
+
+# ------------------------------------------------------------------ bad-input writers
+def parquet(df_edit=None, meta_edit=None, name="bad.parquet", meta=True):
+    """A make() writing an IMU Parquet from conftest.imu_frame with the data and/or
+    metadata edited."""
+    def make(case, out, inp):
+        df, units, m = imu_frame()
+        if df_edit:
+            df = df_edit(df)
+        if meta_edit:
+            m = meta_edit(m)
+        write_raw_parquet(case / name, df, m if meta else None)
+    return make
+
+
+def text(name: str, content: str | bytes):
+    def make(case, out, inp):
+        p = case / name
+        (p.write_bytes if isinstance(content, bytes) else p.write_text)(content)
+    return make
+
+
+def previous(name: str, content: bytes = b"precious"):
+    """A previous output in the output folder (must stay as it is)."""
+    def make(case, out, inp):
+        (out / name).write_bytes(content)
+    return make
+
+
+def both(*makers):
+    def make(case, out, inp):
+        for m in makers:
+            m(case, out, inp)
+    return make
+
+
+def edited_yaml(src: str, name: str, edit):
+    """A YAML artefact from the shared inputs, parsed, edited and written to {case}."""
+    def make(case, out, inp):
+        doc = yaml.safe_load((inp / src).read_text())
+        edit(doc)
+        (case / name).write_text(yaml.safe_dump(doc, sort_keys=False))
+    return make
+
+
+def cut_yaml(src: str, name: str, drop_lines: int):
+    """A YAML artefact without its last ``drop_lines`` lines (a copy cut short; it still
+    parses)."""
+    def make(case, out, inp):
+        lines = (inp / src).read_text().splitlines(keepends=True)
+        (case / name).write_text("".join(lines[:-drop_lines]))
+    return make
+
+
+def session_without(section: str):
+    def make(case, out, inp):
+        from sinscli.io import read_table, write_table
+
+        t = read_table(inp / "session.parquet")
+        data = t.data.copy()
+        data.loc[data["section"] == section, "section"] = ""
+        write_table(case / "bad.parquet", data, "imu", t.meta["units"],
+                    {k: v for k, v in t.meta.items() if k != "units"})
+    return make
+
+
+def small_csv(edit_mapping=None, edit_csv=None):
+    """A 40-row CSV and its mapping (as tests/test_import.py), optionally broken."""
+    def make(case, out, inp):
+        rows = ["time_ms,gx,gy,gz,ax,ay,az,pos"]
+        for k in range(40):
+            label = "a" if 5 <= k < 15 else "b" if 20 <= k < 30 else ""
+            rows.append(f"{k * 20},{0.01 * k},0,-1,0,0,{1.0 if label != 'b' else -1.0},{label}")
+        csv = "\n".join(rows) + "\n"
+        if edit_csv:
+            csv = edit_csv(csv)
+        (case / "rec.csv").write_text(csv)
+        mapping = {"columns": {"gyro": ["gx", "gy", "gz"], "accel": ["ax", "ay", "az"],
+                               "time": "time_ms", "section": "pos"},
+                   "gyro_unit": "deg", "accel_unit": "g", "time_unit": "ms"}
+        if edit_mapping:
+            edit_mapping(mapping)
+        (case / "map.yaml").write_text(yaml.safe_dump(mapping))
+    return make
+
+
+def raising(target: str, exc: BaseException):
+    """A patch() making ``module.attribute`` raise ``exc`` when called."""
+    module, attr = target.rsplit(".", 1)
+
+    def patch(mp):
+        def boom(*a, **k):
+            raise exc
+        mp.setattr(f"{module}.{attr}", boom)
+    return patch
+
+
+def disk_full(mp):
+    """Every Parquet write fails as on a full disk (after its temporary file exists)."""
+    def full(*a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device")
+    mp.setattr("pyarrow.parquet.write_table", full)
+
+
+def unwritable_out(mp):
+    """The output folder may not be written (root ignores permission bits: patched too)."""
+    real = os.access
+
+    def access(path, mode, *a, **k):
+        if (mode & os.W_OK) and Path(path).resolve() == _OUT[0].resolve():
+            return False
+        return real(path, mode, *a, **k)
+    mp.setattr(os, "access", access)
+
+
+_OUT: list[Path] = [Path(".")]        # the running case's output folder, for unwritable_out
+
+SIM = ("simulate", "motion")
+FIG4 = "{repo}/configs/thesis/fig4.yaml"
+FIG5 = "{repo}/configs/thesis/fig5.yaml"
+SIX = "{repo}/configs/calibration/six_position.yaml"
+SPATIAL = "{repo}/configs/calibration/spatial.yaml"
+AKS = "{repo}/configs/thesis/calibration_accel_aks05.yaml"
+OUT = "{out}/o.parquet"
+
+# ------------------------------------------------------------------ the catalogue
+ARTEFACT_CASES = [
+    Case("missing-file", ("info", "{case}/nope.parquet"), 1, "nope.parquet: no such file"),
+    Case("input-is-folder", ("integrate", "{case}", "-o", OUT), 2,
+         "Invalid value for 'RECORD'"),
+    Case("yaml-input-is-folder", ("calibrate", "{in}/session.parquet", "--schedule", "{case}",
+                                  "-o", "{out}/c.yaml"), 2, "Invalid value for '--schedule'"),
+    Case("not-parquet", ("info", "{case}/bad.parquet"), 1, "not a readable Parquet file",
+         text("bad.parquet", "this is not parquet")),
+    Case("no-sinscli-metadata", ("info", "{case}/bad.parquet"), 1, "no sinscli metadata",
+         parquet(meta=False)),
+    Case("wrong-schema", ("integrate", "{case}/bad.parquet", "-o", OUT), 1,
+         "bad.parquet: schema is 'attitude', expected 'imu'",
+         parquet(meta_edit=lambda m: {**m, "schema": "attitude"})),
+    Case("newer-schema-version", ("info", "{case}/bad.parquet"), 1,
+         "schema version 9 is not readable by this sinscli",
+         parquet(meta_edit=lambda m: {**m, "schema_version": 9})),
+    Case("missing-column", ("info", "{case}/bad.parquet"), 1, "missing column 'gyro_y'",
+         parquet(df_edit=lambda d: d.drop(columns="gyro_y"))),
+    Case("nan-value", ("integrate", "{case}/bad.parquet", "-o", OUT), 1,
+         "column 'gyro_z' has 1 NaN or infinite value(s), first at row 7",
+         parquet(df_edit=lambda d: d.assign(gyro_z=np.where(np.arange(len(d)) == 7, np.nan, 0)))),
+    Case("inf-value", ("info", "{case}/bad.parquet"), 1,
+         "column 'gyro_x' has 1 NaN or infinite value(s), first at row 3",
+         parquet(df_edit=lambda d: d.assign(gyro_x=np.where(np.arange(len(d)) == 3, np.inf, 0)))),
+    Case("time-not-increasing", ("info", "{case}/bad.parquet"), 1,
+         "column 't' is not strictly increasing (at row 10)",
+         parquet(df_edit=lambda d: d.assign(t=np.where(np.arange(len(d)) == 10, d["t"].shift(1),
+                                                        d["t"])))),
+    Case("wrong-units", ("info", "{case}/bad.parquet"), 1, "column 'gyro_x' has units 'deg'",
+         parquet(meta_edit=lambda m: {**m, "units": {**m["units"], "gyro_x": "deg"}})),
+    Case("units-vs-gyro-kind", ("info", "{case}/bad.parquet"), 1,
+         "gyro_kind 'increment' needs 'rad'",
+         parquet(meta_edit=lambda m: {**m, "units": {**m["units"], "gyro_x": "rad/s"}})),
+    Case("unknown-frame", ("info", "{case}/bad.parquet"), 1, "metadata 'frame' is 'xyz'",
+         parquet(meta_edit=lambda m: {**m, "frame": "xyz"})),
+    Case("yaml-cut-short", ("info", "{case}/f.fits.yaml"), 1,
+         "f.fits.yaml: damaged coning_fits artefact: it does not end with 'end: true'",
+         cut_yaml("sweep.fits.yaml", "f.fits.yaml", 2)),
+    Case("yaml-missing-key", ("info", "{case}/f.fits.yaml"), 1,
+         "damaged coning_fits artefact: missing key 'fits.poisson-picard-s3n4[0].points_used'",
+         edited_yaml("sweep.fits.yaml", "f.fits.yaml",
+                     lambda d: d["fits"][next(iter(d["fits"]))][0].pop("points_used"))),
+    Case("yaml-missing-top-key", ("info", "{case}/f.fits.yaml"), 1,
+         "damaged coning_fits artefact: missing key 'source'",
+         edited_yaml("sweep.fits.yaml", "f.fits.yaml", lambda d: d.pop("source"))),
+    Case("yaml-unknown-kind", ("info", "{case}/f.yaml"), 0,
+         "kind 'mystery' is unknown to this sinscli",
+         text("f.yaml", "kind: mystery\nversion: 1\nanswer: 42\n")),
+    Case("yaml-newer-version", ("info", "{case}/f.yaml"), 0,
+         "version 7 of kind 'coning_fits' is unknown: this sinscli reads up to version 1",
+         text("f.yaml", "kind: coning_fits\nversion: 7\n")),
+    Case("info-config-absent", ("info", "--config", "{case}/bad.parquet"), 1,
+         "bad.parquet: no resolved config in its metadata", parquet()),
+]
+
+CONFIG_CASES = [
+    Case("config-missing", (*SIM, "-c", "{case}/no.yaml", "-o", OUT), 1, "no.yaml: no such file"),
+    Case("config-unknown-key", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "c.yaml: unknown key 'motion.amplitud_deg'",
+         text("c.yaml", "motion:\n  kind: coning\n  amplitud_deg: 3\nduration: 1\n")),
+    Case("config-does-not-parse", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "c.yaml: YAML does not parse at line", text("c.yaml", "motion: [unclosed\n")),
+    Case("config-not-a-mapping", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "c.yaml: expected a YAML mapping at the top, got list", text("c.yaml", "- 1\n- 2\n")),
+    Case("config-not-utf8", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "c.yaml: not a text (UTF-8) file", text("c.yaml", b"\xff\xfe\x00bad")),
+    Case("config-out-of-bounds", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "c.yaml: key 'motion.theta_m_deg' must be <= 45 (got 80)",
+         text("c.yaml", "motion: {theta_m_deg: 80}\n")),
+    Case("config-two-spellings", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "give the same value twice",
+         text("c.yaml", "motion: {theta_m: 0.1, theta_m_deg: 5}\n")),
+    Case("config-mu-above-limit", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "c.yaml: μ = ω h from keys 'motion.omega' and 'sample_interval' is 6.283 rad; at most 3",
+         text("c.yaml", "motion: {omega_hz: 10}\nsample_interval: 0.1\n")),
+    Case("cone-mu-above-limit", (*SIM, "--set", "motion.kind=cone", "--set",
+                                 "motion.coning_rate=400", "-o", OUT), 1,
+         "μ = |Ω| h from keys 'motion.coning_rate' and 'sample_interval' is 4 rad"),
+    Case("sweep-mu-above-limit", ("sweep-coning", "-c", "{case}/s.yaml", "-o", OUT), 1,
+         "s.yaml: keys 'frequency.max' and 'frequency.h' give μ = ω h = 3.77 rad; at most 3",
+         text("s.yaml", "frequency: {h: 0.01, min_hz: 1, max_hz: 60}\n")),
+    Case("study-schedule-missing", ("calibrate", "--study", "-c", "{case}/st.yaml", "-o", OUT), 1,
+         "st.yaml: methods[0].schedule: no such file",
+         text("st.yaml", "name: x\ntriad: accel\nruns: 2\nmethods: [{schedule: none.yaml}]\n"
+                         "accel: {}\n")),
+]
+
+SET_CASES = [
+    Case("set-not-key-value", (*SIM, "--set", "novalue", "-o", OUT), 2,
+         "Invalid value for '--set': 'novalue' is not KEY=VALUE"),
+    Case("set-unknown-key", ("sweep-coning", "-c", FIG5, "--set", "motion.omega_hz=20",
+                             "-o", OUT), 1, "--set motion.omega_hz=20: unknown key 'motion'"),
+    Case("set-not-a-number", (*SIM, "--set", "duration=abc", "-o", OUT), 1,
+         "--set duration=abc: key 'duration' must be a number (got 'abc')"),
+    Case("set-out-of-bounds", (*SIM, "-c", FIG4, "--set", "motion.theta_m_deg=80", "-o", OUT), 1,
+         "--set motion.theta_m_deg=80: key 'motion.theta_m_deg' must be <= 45"),
+    Case("set-mu-above-limit", (*SIM, "-c", FIG4, "--set", "motion.omega_hz=20", "-o", OUT), 1,
+         "--set motion.omega_hz=20: μ = ω h from keys 'motion.omega' and 'sample_interval' "
+         "is 6.283 rad; at most 3 rad"),
+    Case("set-study-runs", ("calibrate", "--study", "-c", AKS, "--set", "runs=1", "-o", OUT), 1,
+         "--set runs=1: key 'runs' must be >= 2 (got 1)"),
+    Case("set-schedule-rate", ("simulate", "calibration", "-c", SIX, "--set",
+                               "sample_rate_hz=-5", "-o", OUT), 1,
+         "--set sample_rate_hz=-5: key 'sample_rate_hz' must be > 0"),
+]
+
+OUTPUT_CASES = [
+    Case("output-exists", (*SIM, "--set", "duration=0.1", "-o", OUT), 1,
+         "o.parquet: output exists (use --force to overwrite)", previous("o.parquet")),
+    Case("output-folder-missing", (*SIM, "--set", "duration=0.1", "-o", "{out}/no/o.parquet"),
+         1, "output folder {out}/no does not exist"),
+    Case("output-trailing-slash", (*SIM, "--set", "duration=0.1", "-o", "{out}/runs/"), 2,
+         "'{out}/runs/' names a folder (it ends with '/')"),
+    Case("output-is-folder", (*SIM, "--set", "duration=0.1", "-o", "{out}"), 2,
+         "is a directory"),
+    Case("fits-trailing-slash", ("sweep-coning", "-c", FIG5, "--fits", "{out}/", "-o", OUT), 2,
+         "Invalid value for '--fits'"),
+    Case("output-is-input", ("integrate", "{in}/imu.parquet", "-o", "{in}/imu.parquet",
+                             "--force"), 1, "imu.parquet: the same file as the input"),
+    Case("two-outputs-one-file", ("sweep-coning", "-c", FIG5, "-o", OUT, "--fits", OUT), 1,
+         "o.parquet: the same file as the output"),
+    Case("sibling-exists", ("sweep-coning", "-c", FIG5, "-o", OUT), 1,
+         "o.fits.yaml: output exists (use --force to overwrite)", previous("o.fits.yaml")),
+    Case("stand-states-exist", ("simulate", "calibration", "-c", SIX, "-o", OUT), 1,
+         "o.stand.parquet: output exists", previous("o.stand.parquet")),
+    Case("output-folder-unwritable", (*SIM, "--set", "duration=0.1", "-o", OUT), 1,
+         "output folder {out} is not writable", patch=unwritable_out),
+    Case("disk-full", ("sweep-coning", "-c", FIG5, "--method", "SAKS3h4", "--set",
+                       "mu.points=3", "-o", OUT), 1,
+         "o.parquet: cannot write: No space left on device", patch=disk_full),
+    Case("report-into-run-folder", ("report", "{in}", "-o", "{in}", "--force"), 1,
+         "the same file as the input"),
+    Case("report-run-folder-missing", ("report", "{case}/none", "-o", "{out}/r"), 1,
+         "none: no such run folder"),
+    Case("report-unknown-item", ("report", "{in}", "-o", "{out}/r", "--item", "nope"), 1,
+         "unknown report item(s) ['nope']"),
+]
+
+MEMORY = {"SINSCLI_MEMORY_LIMIT": "2G"}
+MEMORY_CASES = [
+    Case("memory-simulate-motion", (*SIM, "--set", "duration=2e5", "-o", OUT), 1,
+         "2e+07 samples (keys 'duration' 200000 s / 'sample_interval' 0.01 s): the run needs "
+         "about", env=MEMORY),
+    Case("memory-simulate-calibration", ("simulate", "calibration", "-c", SPATIAL, "--set",
+                                         "sample_rate_hz=1e6", "-o", OUT), 1,
+         "2.88e+08 samples (key 'sample_rate_hz' 1e+06 Hz over 288 s of positions): the run "
+         "needs about 115 GB of memory", env=MEMORY),
+    Case("memory-sweep", ("sweep-coning", "-c", FIG5, "--set", "mu.min=1e-5", "--set",
+                          "periods=30", "-o", OUT), 1,
+         "1.88e+07 gyro samples in the largest case (key 'periods' 30, smallest μ 1e-05 rad "
+         "from key 'mu.min')", env=MEMORY),
+    Case("memory-integrate", ("integrate", "{in}/imu.parquet", "-o", OUT), 1,
+         "imu.parquet: 100 gyro samples: the run needs about 90 kB of memory",
+         env={"SINSCLI_MEMORY_LIMIT": "10K"}),
+    Case("memory-study", ("calibrate", "--study", "-c", AKS, "--set", "runs=100000", "-o", OUT),
+         1, "per-run rows (key 'runs' 100000 x 3 methods", env=MEMORY),
+]
+
+COMMAND_CASES = [
+    Case("unknown-method", ("integrate", "{in}/imu.parquet", "-m", "nope", "-o", OUT), 1,
+         "-m/--method: unknown method 'nope'"),
+    Case("method-wrong-input", ("integrate", "{in}/rate.parquet", "-m", "SAKS3h4", "-o", OUT),
+         1, "takes gyro increments, the data are rates"),
+    Case("initial-truth-absent", ("integrate", "{in}/frame.parquet", "--initial", "truth",
+                                  "-o", OUT), 1, "frame.parquet: the record has no truth"),
+    Case("initial-twice", ("integrate", "{in}/imu.parquet", "--initial", "truth",
+                           "--initial-euler-deg", "0", "0", "0", "-o", OUT), 2,
+         "give --initial or --initial-euler-deg, not both"),
+    Case("earth-rate-no-latitude", ("integrate", "{in}/imu.parquet", "--earth-rate", "-o", OUT),
+         2, "--earth-rate needs --latitude-deg"),
+    Case("latitude-out-of-range", ("integrate", "{in}/imu.parquet", "--earth-rate",
+                                   "--latitude-deg", "95", "-o", OUT), 2, "'--latitude-deg'"),
+    Case("motion-has-no-seed", (*SIM, "--seed", "1", "-o", OUT), 2, "No such option '--seed'"),
+    Case("calibrate-seed-outside-study", ("calibrate", "{in}/session.parquet", "-o",
+                                          "{out}/c.yaml", "--seed", "1"), 2,
+         "--config, --summary, --set and --seed apply to --study only"),
+    Case("study-without-config", ("calibrate", "--study", "-o", OUT), 2,
+         "--study needs --config"),
+    Case("simulate-calibration-without-config", ("simulate", "calibration", "-o", OUT), 2,
+         "Missing option '--config'"),
+    Case("session-section-missing", ("calibrate", "{case}/bad.parquet", "-o", "{out}/c.yaml"),
+         1, "bad.parquet: section 'z_a' missing (schedule six_position needs", session_without("z_a")),
+    Case("import-missing-column", ("import", "{case}/rec.csv", "--map", "{case}/map.yaml",
+                                   "-o", OUT), 1, "rec.csv: no column 'gq'",
+         small_csv(edit_mapping=lambda m: m["columns"].update(gyro=["gx", "gy", "gq"]))),
+    Case("import-bad-unit", ("import", "{case}/rec.csv", "--map", "{case}/map.yaml", "-o", OUT),
+         1, "key 'gyro_unit' is 'rpm'; choose one of",
+         small_csv(edit_mapping=lambda m: m.update(gyro_unit="rpm"))),
+    Case("import-non-numeric", ("import", "{case}/rec.csv", "--map", "{case}/map.yaml",
+                                "-o", OUT), 1,
+         "rec.csv: column 'time_ms' has 1 missing or non-numeric value(s), first at data row 10",
+         small_csv(edit_csv=lambda c: c.replace("\n200,", "\n200x,", 1))),
+    Case("import-mapping-missing", ("import", "{repo}/configs/real/example_ferraris_session.csv",
+                                    "--map", "{case}/m.yaml", "-o", OUT), 1, "m.yaml: no such file"),
+]
+
+FAULT_CASES = [
+    Case("internal-error", (*SIM, "--set", "duration=0.1", "-o", OUT), 70,
+         "internal error: ZeroDivisionError: boom (a bug of sinscli: please report it; rerun "
+         "with --debug for the traceback)",
+         patch=raising("sinscli.motion.config.simulate_record", ZeroDivisionError("boom"))),
+    Case("memory-error-slipped-through", (*SIM, "--set", "duration=0.1", "-o", OUT), 70,
+         "internal error: MemoryError: out of memory although the memory estimate allowed",
+         patch=raising("sinscli.motion.config.simulate_record", MemoryError())),
+    Case("ctrl-c", ("sweep-coning", "-c", FIG5, "-o", OUT), 130, "interrupted (Ctrl-C)",
+         patch=raising("sinscli.drift.sweep.run_sweep", KeyboardInterrupt())),
+    Case("ctrl-c-while-writing", ("sweep-coning", "-c", FIG5, "--method", "SAKS3h4", "--set",
+                                  "mu.points=3", "-o", OUT), 130, "interrupted (Ctrl-C)",
+         patch=raising("pyarrow.parquet.write_table", KeyboardInterrupt())),
+    Case("unreadable-config", (*SIM, "-c", "{case}/c.yaml", "-o", OUT), 1,
+         "c.yaml: cannot read: Permission denied", text("c.yaml", "duration: 1\n"),
+         patch=lambda mp: mp.setattr(Path, "read_text", _denied)),
+]
+
+
+def _denied(self, *a, **k):
+    raise PermissionError(errno.EACCES, "Permission denied", str(self))
+
+
+#: the whole catalogue; other modules' cases (e.g. plausibility) may be appended here
+CASES: list[Case] = (ARTEFACT_CASES + CONFIG_CASES + SET_CASES + OUTPUT_CASES + MEMORY_CASES
+                     + COMMAND_CASES + FAULT_CASES)
+
+
+def _snapshot(folder: Path) -> dict:
+    out = {}
+    for p in sorted(folder.rglob("*")):
+        rel = str(p.relative_to(folder))
+        out[rel] = "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
+    return out
+
+
+def test_catalogue_is_large_and_unique():
+    assert len(CASES) >= 40
+    ids = [c.id for c in CASES]
+    assert len(ids) == len(set(ids)), sorted(i for i in ids if ids.count(i) > 1)
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.id)
+def test_bad_input(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
+    case_dir, out = tmp_path / "case", tmp_path / "out"
+    case_dir.mkdir()
+    out.mkdir()
+    _OUT[0] = out
+    if case.make is not None:
+        case.make(case_dir, out, inputs)
+    subst = {"in": str(inputs), "repo": str(REPO), "case": str(case_dir), "out": str(out)}
+    argv = [a.format(**subst) for a in case.argv]
+    before_out, before_in = _snapshot(out), _snapshot(inputs)
+    for key, value in case.env.items():
+        monkeypatch.setenv(key, value)
+    if case.patch is not None:
+        case.patch(monkeypatch)
+    res = CliRunner().invoke(cli, argv, catch_exceptions=False)
+    monkeypatch.undo()
+    fragment = case.fragment.format(**subst)
+    assert res.exit_code == case.code, res.output
+    assert "Traceback" not in res.output
+    if case.code == 0:
+        assert fragment in res.stdout, res.output
+    else:
+        err = [line for line in res.stderr.splitlines() if line.strip()]
+        if case.code == 2:
+            err = err[-1:]                       # after click's Usage / Try lines
+        assert len(err) == 1 and err[0].startswith("Error: "), res.output
+        assert fragment in err[0], err[0]
+        assert "Error" not in res.stdout
+    assert _snapshot(out) == before_out          # nothing new, nothing half-written, nothing lost
+    assert _snapshot(inputs) == before_in
+    for path in case.absent:
+        assert not Path(path.format(**subst)).exists()
+
+
+# ------------------------------------------------------------------ environment faults
+def _copy_package(dest: Path) -> Path:
+    """A copy of the sinscli package without any compiled cache."""
+    shutil.copytree(REPO / "sinscli", dest / "sinscli",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", "*.pyc"))
+    return dest
+
+
+SCRIPT = """
+import os, sys
+from sinscli.cli.main import cli
+import sinscli, sinscli.integrators.kernels as k
+print("PACKAGE", sinscli.__file__)
+print("CACHE", k._JIT["cache"], os.environ.get("NUMBA_CACHE_DIR", ""))
+try:
+    cli(["simulate", "motion", "--set", "duration=1", "-o", sys.argv[1] + "/m.parquet", "-q"])
+except SystemExit as e:
+    assert e.code in (0, None), e.code
+try:
+    cli(["integrate", sys.argv[1] + "/m.parquet", "-o", sys.argv[1] + "/a.parquet", "-q"])
+except SystemExit as e:
+    assert e.code in (0, None), e.code
+print("OK")
+"""
+
+
+def _run_isolated(pkg: Path, home: Path, tmpdir: Path, work: Path, preexec=None):
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("NUMBA_CACHE_DIR", "XDG_CACHE_HOME", "PYTHONPATH")}
+    env.update({"HOME": str(home), "TMPDIR": str(tmpdir), "PYTHONPATH": str(pkg),
+                "PYTHONDONTWRITEBYTECODE": "1"})
+    return subprocess.run([sys.executable, "-c", SCRIPT, str(work)], env=env, cwd=work,
+                          capture_output=True, text=True, timeout=600, preexec_fn=preexec)
+
+
+def test_kernels_work_when_install_and_home_cannot_be_written(tmp_path):
+    """The package's __pycache__ and ~/.cache cannot be made (a file stands in their way,
+    which stops root too): numba's cache falls back to a private temporary folder."""
+    pkg = _copy_package(tmp_path / "pkg")
+    (pkg / "sinscli" / "integrators" / "__pycache__").write_text("not a folder")
+    home = tmp_path / "home"
+    home.mkdir()
+    (home / ".cache").write_text("not a folder")
+    tmpdir = tmp_path / "tmp"
+    tmpdir.mkdir()
+    work = tmp_path / "work"
+    work.mkdir()
+    res = _run_isolated(pkg, home, tmpdir, work)
+    assert res.returncode == 0, res.stderr
+    assert f"PACKAGE {pkg}" in res.stdout and "OK" in res.stdout
+    fallback = tmpdir / f"sinscli-numba-cache-{os.getuid()}"
+    assert f"CACHE True {fallback}" in res.stdout
+    assert any(fallback.rglob("*.nbi"))                     # the cache was written there
+    assert (work / "a.parquet").exists()
+
+
+def test_kernels_work_without_any_cache(tmp_path, monkeypatch):
+    """No folder can be written at all: no cache, still correct (checked in-process on the
+    decision function, since the real temporary folder is always writable here)."""
+    import tempfile
+
+    from sinscli import numba_cache
+
+    blocked = tmp_path / "file"
+    blocked.write_text("x")
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocked / "cache"))
+    monkeypatch.setattr(tempfile, "gettempdir", lambda: str(blocked / "tmp"))
+    assert numba_cache.cache_setting(blocked / "src" / "kernels.py") is False
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "given"))
+    assert numba_cache.cache_setting(blocked / "src" / "kernels.py") is True
+
+
+def test_fallback_cache_folder_of_another_user_is_not_used(tmp_path, monkeypatch):
+    import tempfile
+
+    from sinscli import numba_cache
+
+    blocked = tmp_path / "file"
+    blocked.write_text("x")
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    target = shared / f"{numba_cache.FALLBACK_NAME}-{os.getuid()}"
+    target.mkdir(mode=0o777)
+    os.chmod(target, 0o777)                         # writable by anyone: refused
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocked / "cache"))
+    monkeypatch.setattr(tempfile, "gettempdir", lambda: str(shared))
+    assert numba_cache.cache_setting(blocked / "src" / "kernels.py") is False
+
+
+def _as_nobody():
+    os.setgid(65534)
+    os.setuid(65534)
+
+
+@pytest.mark.skipif(not hasattr(os, "setuid"), reason="POSIX only")
+def test_kernels_work_from_a_read_only_copy(tmp_path):
+    """A read-only install and home for real: as an unprivileged user (root drops to
+    nobody for the run, since permission bits do not bind root)."""
+    import tempfile
+
+    base = Path(tempfile.mkdtemp(prefix="sinscli-ro-", dir="/tmp"))
+    try:
+        os.chmod(base, 0o755)
+        pkg = _copy_package(base / "pkg")
+        home = base / "home"
+        home.mkdir()
+        work = base / "work"
+        work.mkdir()
+        tmpdir = base / "tmp"
+        tmpdir.mkdir()
+        for p in [pkg, *pkg.rglob("*")]:
+            os.chmod(p, 0o555 if p.is_dir() else 0o444)
+        os.chmod(home, 0o555)
+        os.chmod(work, 0o777)
+        os.chmod(tmpdir, 0o777)
+        preexec = _as_nobody if os.geteuid() == 0 else None
+        try:
+            res = _run_isolated(pkg, home, tmpdir, work, preexec=preexec)
+        except PermissionError:
+            pytest.skip("the unprivileged user cannot run this Python (it lives in a folder "
+                        "only root may read)")
+        if preexec is not None and "PACKAGE" not in res.stdout and "ermission" in res.stderr:
+            pytest.skip("the unprivileged user cannot read the Python environment")
+        assert res.returncode == 0, res.stderr
+        assert "CACHE True" in res.stdout and "sinscli-numba-cache-" in res.stdout
+        assert "OK" in res.stdout
+        assert not any((pkg / "sinscli" / "integrators").glob("__pycache__"))
+    finally:
+        for p in [base, *base.rglob("*")]:
+            with_mode = 0o755 if p.is_dir() else 0o644
+            try:
+                os.chmod(p, with_mode)
+            except OSError:
+                pass
+        shutil.rmtree(base, ignore_errors=True)
+
