@@ -11,6 +11,7 @@ SIMULATIONS = {
                "Coning, cone, rotation or fixed base, with exact truth."),
     "calibration": ("sinscli.cli.simulate_calibration", "calibration",
                     "A calibration session on a stand, from a schedule."),
+    "stand": ("sinscli.cli.simulate_stand", "stand", "Stand session: fixed base, rotation, coning."),
 }
 
 
