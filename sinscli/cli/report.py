@@ -62,7 +62,9 @@ def _build(build_report, run_dir, output, kwargs, created):
     from sinscli.io import atomic_set
 
     try:
-        with atomic_set(force=True):          # every file of the report, or none
+        with atomic_set(force=True) as files:    # every file of the report, or none
+            if output.is_dir():
+                files.protect(output)            # what the report deletes comes back on failure
             return build_report(run_dir, output, **kwargs)
     except BaseException:
         if created and output.is_dir() and not any(output.iterdir()):

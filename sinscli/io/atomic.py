@@ -233,6 +233,7 @@ class AtomicSet:
         self._removals: list[Path] = []
         self._failure: OutputError | None = None
         self._cleaned: set[Path] = set()
+        self._protected: dict[Path, tuple[Path, int]] = {}   # path -> (hard link, inode)
         self.committed: list[Path] = []
 
     def _clean(self, folder: Path) -> None:
@@ -291,6 +292,48 @@ class AtomicSet:
             _unlink(old)
         self._removals.append(path)
 
+    def protect(self, folder: Path | str) -> None:
+        """Keep the files now in ``folder`` as they are unless the set is renamed into
+        place: each is hard-linked to a temporary name, and put back on abort if it was
+        deleted or replaced meanwhile (a writer that deletes a stale output directly
+        instead of through :meth:`remove`)."""
+        folder = Path(folder)
+        self._clean(folder)
+        try:
+            entries = list(os.scandir(folder))
+        except OSError:
+            return
+        for entry in entries:
+            if not entry.is_file(follow_symlinks=False) or is_temporary(entry.name):
+                continue
+            path = Path(entry.path)
+            backup = temporary_name(path)
+            try:
+                os.link(path, backup)
+            except OSError:
+                continue
+            self._protected[path] = (backup, entry.inode())
+
+    def _restore(self) -> None:
+        for path, (backup, inode) in self._protected.items():
+            try:
+                same = path.lstat().st_ino == inode
+            except FileNotFoundError:
+                same = False
+            except OSError:
+                same = True
+            if same:
+                _unlink(backup)
+            else:
+                with contextlib.suppress(OSError):
+                    os.replace(backup, path)
+        self._protected.clear()
+
+    def _release(self) -> None:
+        for backup, _ in self._protected.values():
+            _unlink(backup)
+        self._protected.clear()
+
     def fail(self, error: OutputError) -> None:
         """Record a failure that was caught on the way: the set will not be renamed."""
         self._failure = self._failure or error
@@ -305,6 +348,7 @@ class AtomicSet:
             _unlink(tmp)
         self._members.clear()
         self._removals.clear()
+        self._restore()
 
     def commit(self) -> list[Path]:
         """Rename every member into place (or, after a failure, none: raises it)."""
@@ -351,6 +395,7 @@ class AtomicSet:
             _fsync_folder(folder)
         self._members.clear()
         self._removals.clear()
+        self._release()
         self.committed = [d for d, _ in items]
         return self.committed
 
