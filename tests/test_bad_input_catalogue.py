@@ -248,7 +248,7 @@ ARTEFACT_CASES = [
     Case("yaml-newer-version", ("info", "{case}/f.yaml"), 0,
          "version 7 of kind 'coning_fits' is unknown: this sinscli reads up to version 1",
          text("f.yaml", "kind: coning_fits\nversion: 7\n")),
-    Case("info-config-absent", ("info", "--config", "{case}/bad.parquet"), 1,
+    Case("info-config-absent", ("info", "--show-config", "{case}/bad.parquet"), 1,
          "bad.parquet: no resolved config in its metadata", parquet()),
 ]
 

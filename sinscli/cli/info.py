@@ -12,7 +12,7 @@ _WIDTH = 200
 
 @click.command(name="info")
 @input_argument("artefact")
-@click.option("--config", "show_config", is_flag=True,
+@click.option("--show-config", "show_config", is_flag=True,
               help="Show the whole resolved config the artefact was made with, one "
                    "key per line.")
 def info(artefact, show_config):
@@ -23,7 +23,7 @@ def info(artefact, show_config):
     \b
     Example:
       sinscli info runs/fig4_imu.parquet
-      sinscli info --config runs/fig4_imu.parquet
+      sinscli info --show-config runs/fig4_imu.parquet
     """
     if artefact.suffix.lower() in (".yaml", ".yml"):
         _yaml(artefact, show_config)
@@ -114,7 +114,7 @@ def _summary(key: str, value) -> str:
     text = _show(value)
     if len(text) <= _WIDTH:
         return text
-    hint = " (sinscli info --config shows it)" if key == "config" else ""
+    hint = " (sinscli info --show-config shows it)" if key == "config" else ""
     if isinstance(value, dict):
         names = ", ".join(map(str, value))
         if len(names) > _WIDTH:

@@ -20,15 +20,14 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import os
-import re
-import secrets
 from pathlib import Path
 
 from sinscli.errors import ArtefactError, OutputError
+from sinscli.io.temporaries import (TMP_TAG, clean_stale_temporaries, create_temporary,
+                                    folder_of, is_temporary, temporary_name, unlink)
 
-#: marks the temporary files of sinscli in a folder
-TMP_TAG = ".sinscli-tmp-"
-_TMP_RE = re.compile(r"^\..+\.sinscli-tmp-(?P<pid>\d+)-[0-9a-f]+$")
+__all__ = ["TMP_TAG", "AtomicSet", "atomic_path", "atomic_set", "check_output",
+           "clean_stale_temporaries", "is_temporary", "require_file", "temporary_name"]
 #: the atomic set that the current command writes into (None: plain atomic writes)
 _ACTIVE: contextvars.ContextVar["AtomicSet | None"] = contextvars.ContextVar(
     "sinscli_atomic_set", default=None)
@@ -44,15 +43,11 @@ def require_file(path: Path | str, expected: str, error=ArtefactError) -> Path:
     return path
 
 
-def _folder(path: Path) -> Path:
-    return path.parent if str(path.parent) else Path(".")
-
-
 def check_output(path: Path | str, force: bool) -> Path:
     """Refuse an output that exists (unless ``force``), is a folder, or whose folder does
     not exist or may not be written."""
     path = Path(path)
-    parent = _folder(path)
+    parent = folder_of(path)
     if not parent.is_dir():
         raise OutputError(f"{path}: output folder {parent} does not exist")
     if path.is_dir():
@@ -64,105 +59,6 @@ def check_output(path: Path | str, force: bool) -> Path:
     return path
 
 
-# ---------------------------------------------------------------- temporary files
-def temporary_name(path: Path | str) -> Path:
-    """A fresh temporary name beside ``path``: ``.NAME.sinscli-tmp-PID-TOKEN``."""
-    path = Path(path)
-    return path.with_name(f".{path.name}{TMP_TAG}{os.getpid()}-{secrets.token_hex(4)}")
-
-
-def is_temporary(name: str) -> bool:
-    """Whether a file name is one of sinscli's temporary names."""
-    return _TMP_RE.match(name) is not None
-
-
-def _create(path: Path) -> Path:
-    """Create an empty temporary file beside ``path`` (ordinary umask permissions)."""
-    tmp = temporary_name(path)
-    try:
-        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-    except OSError as exc:
-        raise OutputError(f"{path}: cannot write in {_folder(path)}: "
-                          f"{exc.strerror or exc}") from None
-    return tmp
-
-
-def _unlink(path: Path) -> None:
-    with contextlib.suppress(FileNotFoundError):
-        os.unlink(path)
-
-
-def _boot_time() -> float | None:
-    try:
-        with open("/proc/stat", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("btime "):
-                    return float(line.split()[1])
-    except OSError:
-        pass
-    return None
-
-
-def _process_start(pid: int) -> float | None:
-    """When process ``pid`` started (seconds since the epoch), where /proc tells."""
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        ticks = float(fields[19])                       # field 22 of proc(5): starttime
-        boot = _boot_time()
-        return None if boot is None else boot + ticks / os.sysconf("SC_CLK_TCK")
-    except (OSError, IndexError, ValueError):
-        return None
-
-
-def _stale(path: Path, pid: int) -> bool:
-    if pid == os.getpid():
-        return False                     # ours: removed by the write that made it
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return True                      # the run that made it is gone
-    except PermissionError:
-        pass                             # alive (another user's process)
-    except OSError:
-        return False
-    started = _process_start(pid)
-    try:
-        written = path.lstat().st_mtime
-    except OSError:
-        return False
-    # the PID was reused: its process started after the file was last written
-    return started is not None and started > written + 1.0
-
-
-def clean_stale_temporaries(folder: Path | str) -> list[Path]:
-    """Remove the temporary files that killed runs left in ``folder``.
-
-    Returns
-    -------
-    list of Path
-        The files removed (only names of the ``.NAME.sinscli-tmp-PID-TOKEN`` form whose
-        process is gone or whose PID was reused; never another live run's).
-    """
-    removed = []
-    try:
-        entries = list(os.scandir(folder))
-    except OSError:
-        return removed
-    for entry in entries:
-        m = _TMP_RE.match(entry.name)
-        if m is None or not entry.is_file(follow_symlinks=False):
-            continue
-        path = Path(entry.path)
-        if _stale(path, int(m["pid"])):
-            try:
-                os.unlink(path)
-                removed.append(path)
-            except OSError:
-                pass
-    return removed
-
-
 def _fsync(path: Path) -> None:
     fd = os.open(path, os.O_RDONLY)
     try:
@@ -171,7 +67,7 @@ def _fsync(path: Path) -> None:
         os.close(fd)
 
 
-def _fsync_folder(folder: Path) -> None:
+def _fsyncfolder_of(folder: Path) -> None:
     with contextlib.suppress(OSError):
         fd = os.open(folder, os.O_RDONLY)
         try:
@@ -204,17 +100,17 @@ def atomic_path(path: Path | str, force: bool = False):
         with active.member(path, force) as tmp:
             yield tmp
         return
-    clean_stale_temporaries(_folder(path))
-    tmp = _create(path)
+    clean_stale_temporaries(folder_of(path))
+    tmp = create_temporary(path)
     try:
         yield tmp
         _fsync(tmp)
         os.replace(tmp, path)
     except OSError as exc:
-        _unlink(tmp)
+        unlink(tmp)
         raise _write_failed(path, exc) from None
     except BaseException:
-        _unlink(tmp)
+        unlink(tmp)
         raise
 
 
@@ -247,11 +143,11 @@ class AtomicSet:
         """Yield the temporary file of the member ``path`` (written again: replaced);
         ``force`` as for :func:`check_output`, default the set's."""
         path = check_output(path, self.force if force is None else force)
-        self._clean(_folder(path))
-        tmp = _create(path)
+        self._clean(folder_of(path))
+        tmp = create_temporary(path)
         old = self._members.pop(path, None)
         if old is not None:
-            _unlink(old)
+            unlink(old)
         self._members[path] = tmp
         try:
             yield tmp
@@ -267,7 +163,7 @@ class AtomicSet:
             raise
 
     def _drop(self, path: Path, tmp: Path) -> None:
-        _unlink(tmp)
+        unlink(tmp)
         if self._members.get(path) == tmp:
             del self._members[path]
 
@@ -275,11 +171,11 @@ class AtomicSet:
         """The temporary file to write the member ``path`` into, for a writer that does
         not go through :func:`atomic_path` (the rename waits for the end of the set)."""
         path = check_output(path, self.force)
-        self._clean(_folder(path))
-        tmp = _create(path)
+        self._clean(folder_of(path))
+        tmp = create_temporary(path)
         old = self._members.pop(path, None)
         if old is not None:
-            _unlink(old)
+            unlink(old)
         self._members[path] = tmp
         return tmp
 
@@ -289,7 +185,7 @@ class AtomicSet:
         path = Path(path)
         old = self._members.pop(path, None)
         if old is not None:
-            _unlink(old)
+            unlink(old)
         self._removals.append(path)
 
     def protect(self, folder: Path | str) -> None:
@@ -323,7 +219,7 @@ class AtomicSet:
             except OSError:
                 same = True
             if same:
-                _unlink(backup)
+                unlink(backup)
             else:
                 with contextlib.suppress(OSError):
                     os.replace(backup, path)
@@ -331,7 +227,7 @@ class AtomicSet:
 
     def _release(self) -> None:
         for backup, _ in self._protected.values():
-            _unlink(backup)
+            unlink(backup)
         self._protected.clear()
 
     def fail(self, error: OutputError) -> None:
@@ -345,7 +241,7 @@ class AtomicSet:
     def abort(self) -> None:
         """Remove every temporary file; the destinations stay as they were."""
         for tmp in self._members.values():
-            _unlink(tmp)
+            unlink(tmp)
         self._members.clear()
         self._removals.clear()
         self._restore()
@@ -380,19 +276,19 @@ class AtomicSet:
                     with contextlib.suppress(OSError):
                         os.replace(backups.pop(dest), dest)
                 else:
-                    _unlink(dest)
+                    unlink(dest)
             for backup in backups.values():
-                _unlink(backup)
+                unlink(backup)
             failed = items[len(done)][0] if len(done) < len(items) else items[-1][0]
             self.abort()
             raise _write_failed(failed, exc) from None
         for backup in backups.values():
-            _unlink(backup)
+            unlink(backup)
         for path in self._removals:
             with contextlib.suppress(FileNotFoundError, IsADirectoryError):
                 os.unlink(path)
-        for folder in {_folder(d) for d, _ in items}:
-            _fsync_folder(folder)
+        for folder in {folder_of(d) for d, _ in items}:
+            _fsyncfolder_of(folder)
         self._members.clear()
         self._removals.clear()
         self._release()
