@@ -21,6 +21,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "report": ("sinscli.cli.report", "report", "Figures and tables from artefacts."),
     "methods": ("sinscli.cli.methods", "methods", "List the integration methods."),
     "info": ("sinscli.cli.info", "info", "Show an artefact's schema, metadata and columns."),
+    "align": ("sinscli.cli.align", "align", "Initial attitude by leveling and gyrocompassing."),
 }
 
 

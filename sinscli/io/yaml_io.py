@@ -64,6 +64,14 @@ register_yaml_kind(YamlKind("calibration", required=(
 register_yaml_kind(YamlKind("calibration_study", required=(
     "study", "triad", "runs", "units", "cases", "methods", "methods.*.method",
     "methods.*.cases", "methods.*.totals_rms")))
+# `sinscli align`: initial attitude on a static window (alignment.artefact)
+register_yaml_kind(YamlKind("alignment", required=(
+    "dcm", "quaternion", "euler_deg", "frame", "latitude_deg", "window", "gyro_bias_rad_s",
+    "accel_mean_m_s2", "heading", "expected_accuracy_deg", "detector", "source")))
+# `sinscli align --study`: predicted vs observed alignment errors (alignment.study.run_study)
+register_yaml_kind(YamlKind("alignment_study", required=(
+    "study", "units", "rows", "rows.*.class", "rows.*.window_s", "rows.*.predicted_rms_deg",
+    "rows.*.observed_rms_deg")))
 
 
 def missing_keys(doc, pattern: str) -> list[str]:

@@ -1,0 +1,133 @@
+"""`sinscli align`: initial attitude on a static window (leveling + gyrocompassing), or the
+many-seed study of its errors against the theoretical limits (``--study``)."""
+
+from __future__ import annotations
+
+import click
+
+from pathlib import Path
+
+from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
+    seed_option, set_option
+
+
+def _window(ctx, param, value):
+    if value is None:
+        return None
+    try:
+        t0, t1 = (float(v) for v in value.split(":"))
+    except ValueError:
+        raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
+    if not t1 > t0:
+        raise click.BadParameter(f"{value!r}: T1 must be after T0")
+    return [t0, t1]
+
+
+@click.command(name="align")
+@click.argument("record", required=False, type=click.Path(dir_okay=False, path_type=Path))
+@output_option(help="Alignment YAML to write (with --study: the study's YAML).")
+@config_option
+@set_option("detector.min_duration_s=5")
+@click.option("--latitude-deg", type=float, default=None,
+              help="Site latitude (deg) [default: key 'latitude_deg', else the record's "
+                   "metadata].")
+@click.option("--window", callback=_window, metavar="T0:T1", default=None,
+              help="Static window (s of the record's time stamps) [default: detected].")
+@click.option("--heading-deg", type=float, default=None,
+              help="Give the compass heading (deg, clockwise from north) instead of "
+                   "gyrocompassing.")
+@click.option("--heading", "heading_mode", type=click.Choice(["auto", "gyrocompass", "unknown"]),
+              default=None, help="auto: gyrocompass when well conditioned, else heading "
+                                 "unknown; gyrocompass: refuse instead; unknown: level only "
+                                 "[default: key 'heading', auto].")
+@click.option("--study", is_flag=True, help="Run the many-seed study of -c (no RECORD).")
+@seed_option
+@force_option
+@quiet_option
+def align(record, output, config, overrides, latitude_deg, window, heading_deg, heading_mode,
+          study, seed, force, quiet):
+    """Initial attitude of a record on a static window: roll and pitch by leveling on the
+    accelerometers, heading by gyrocompassing on the gyros' view of the Earth's rate, with
+    the gyro bias seen there and the expected accuracy from the sensor errors. The window
+    is given or detected (thresholds and measured figures are written); a window that
+    moves is refused. When gyrocompassing is ill-conditioned (gyro noise or bias above the
+    Earth's rate, latitude near a pole) the heading is flagged unknown (yaw 0) unless
+    --heading-deg gives one.
+
+    \b
+    Example:
+      sinscli align runs/ch5_fixed_base.parquet --window 0:60 -o runs/ch5_alignment.yaml
+      sinscli align runs/vqf.parquet --latitude-deg 49.0 -o runs/vqf_alignment.yaml
+      sinscli align --study -c configs/alignment/study.yaml --seed 1 \\
+          --set runs=20 -o runs/alignment_study.yaml
+    """
+    if study:
+        if record is not None:
+            raise click.UsageError("--study runs the config's simulations: give no RECORD")
+        if config is None:
+            raise click.UsageError("--study needs --config (e.g. configs/alignment/study.yaml)")
+        for name, value in (("--latitude-deg", latitude_deg), ("--window", window),
+                            ("--heading-deg", heading_deg), ("--heading", heading_mode)):
+            if value is not None:
+                raise click.UsageError(f"{name} does not apply to --study (set it in the config)")
+        return _study(config, overrides, seed, output, force, quiet)
+    if record is None:
+        raise click.UsageError("Missing argument 'RECORD' (an IMU Parquet), or give --study.")
+    if seed is not None:
+        raise click.UsageError("--seed applies to --study only (align draws no random numbers)")
+    from sinscli.alignment import AlignmentConfig, align_table, write_alignment
+    from sinscli.cli.options import load_with_set, steps, summary
+    from sinscli.cli.outputs import prepare_outputs
+    from sinscli.config import load_config, merge_overrides, to_dict
+    from sinscli.io import read_table
+
+    given = {k: v for k, v in (("latitude_deg", latitude_deg), ("window", window),
+                               ("given_heading_deg", heading_deg), ("heading", heading_mode))
+             if v is not None}
+    cfg = load_with_set(overrides, lambda ov: load_config(config, AlignmentConfig,
+                                                          merge_overrides(ov, given)), config)
+    prepare_outputs([output], [record, config], force)
+    with steps(quiet, "align", 3) as advance:
+        table = read_table(record, "imu")
+        advance("read")
+        result = align_table(table, cfg, str(record))
+        advance("aligned")
+        meta = {"command": "align", "config_file": str(config) if config else None,
+                "config": to_dict(cfg)}
+        write_alignment(output, result, force=force, meta=meta)
+        advance("written")
+    e = result.to_dict()
+    acc = e["expected_accuracy_deg"]
+    head = "unknown" if acc["heading"] is None else f"{acc['heading']:.3g}°"
+    summary(quiet, f"{output}: yaw {e['euler_deg']['yaw']:.4f}°, pitch "
+                   f"{e['euler_deg']['pitch']:.4f}°, roll {e['euler_deg']['roll']:.4f}° "
+                   f"(heading {result.heading}); window {result.window.t_start_s:g}–"
+                   f"{result.window.t_end_s:g} s ({result.window.samples} samples, "
+                   f"{result.window.found}); expected 1σ roll {acc['roll']:.3g}°, pitch "
+                   f"{acc['pitch']:.3g}°, heading {head}")
+
+
+def _study(config, overrides, seed, output, force, quiet):
+    from sinscli.alignment.study import KIND, AlignmentStudyConfig, run_study
+    from sinscli.cli.options import load_with_set, progress, summary
+    from sinscli.cli.outputs import prepare_outputs, seeded
+    from sinscli.config import load_config
+    from sinscli.io import write_yaml_artefact
+    from sinscli.memory import require_memory, session_bytes
+
+    cfg = load_with_set(overrides, lambda ov: load_config(config, AlignmentStudyConfig, ov),
+                        config)
+    prepare_outputs([output], [config], force)
+    rng, seed_meta = seeded(seed)
+    per_run = cfg.samples // (cfg.runs * len(cfg.classes))
+    require_memory(session_bytes(per_run), f"{config}: {per_run:.3g} samples per run",
+                   "shorten 'windows_s' or lower 'sample_rate_hz'")
+    total = cfg.runs * len(cfg.classes)
+    with progress(range(total), quiet, "align --study", total) as bar:
+        body = run_study(cfg, rng, getattr(bar, "update", None))
+    write_yaml_artefact(output, KIND, body, force=force,
+                        meta={"command": "align --study", "config_file": str(config),
+                              **seed_meta})
+    summary(quiet, f"{output}: {len(body['rows'])} rows ({cfg.runs} runs x "
+                   f"{len(cfg.classes)} classes x {len(cfg.windows_s)} windows), seed "
+                   f"{seed_meta['seed']}")
