@@ -1,0 +1,70 @@
+"""The many-seed alignment study: observed RMS errors (against the simulation's exact truth)
+within a factor 1.5 of the RMS of the predicted limits, with the expected trends — heading
+error falling with the window for gyrocompassing classes, tilt set by the accelerometer
+bias, a MEMS gyro never gyrocompassing."""
+
+import numpy as np
+import pytest
+
+from sinscli.alignment.study import AlignmentStudyConfig, run_study
+from sinscli.config import load_config
+from sinscli.errors import ConfigError
+
+CONFIG = "configs/alignment/study.yaml"
+
+
+@pytest.fixture(scope="module")
+def study():
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / CONFIG
+    cfg = load_config(path, AlignmentStudyConfig, {"runs": 40, "windows_s": [30.0, 150.0]})
+    return run_study(cfg, np.random.default_rng(11))
+
+
+def rows(study, cls):
+    return sorted((r for r in study["rows"] if r["class"] == cls), key=lambda r: r["window_s"])
+
+
+def test_observed_within_a_factor_1_5_of_predicted(study):
+    checked = 0
+    for r in study["rows"]:
+        for angle, ratio in r["observed_over_predicted"].items():
+            if ratio is None:
+                continue
+            assert 1 / 1.5 < ratio < 1.5, (r["class"], r["window_s"], angle, ratio)
+            checked += 1
+    assert checked == 2 * 3 + 2 * 3 + 2 * 2       # navigation, tactical: 3 angles; mems: 2
+
+
+def test_trends(study):
+    nav, tac, mems = rows(study, "navigation"), rows(study, "tactical"), rows(study, "mems")
+    for cls in (nav, tac):
+        assert all(r["gyrocompassed"] == r["runs"] for r in cls)
+        assert cls[1]["predicted_rms_deg"]["heading"] < 0.7 * cls[0]["predicted_rms_deg"]["heading"]
+        assert cls[1]["observed_rms_deg"]["heading"] < cls[0]["observed_rms_deg"]["heading"]
+        # the tilt is set by the accelerometer bias: the same for both windows
+        assert cls[1]["predicted_rms_deg"]["roll"] == pytest.approx(
+            cls[0]["predicted_rms_deg"]["roll"], rel=0.02)
+    assert nav[0]["observed_rms_deg"]["heading"] < 0.5            # degrees, 30 s, RL-28
+    assert tac[0]["observed_rms_deg"]["heading"] > 5 * nav[0]["observed_rms_deg"]["heading"]
+    # tilt ≈ accelerometer bias instability / g: 50 ug, 200 ug, 2 mg
+    for cls, ug in ((nav, 50), (tac, 200), (mems, 2000)):
+        assert cls[0]["predicted_rms_deg"]["pitch"] == pytest.approx(
+            np.degrees(ug * 1e-6 * 9.80665 / 9.81), rel=0.05)
+    for r in mems:
+        assert r["gyrocompassed"] == 0 and r["observed_rms_deg"]["heading"] is None
+        assert r["predicted_rms_deg"]["heading"] > 180.0          # what gyrocompassing would give
+
+
+def test_per_run_entries(study):
+    runs = study["runs"]
+    assert len(runs) == 40 * 3 * 2
+    assert {r["heading"] for r in runs if r["class"] == "mems"} == {"unknown"}
+
+
+def test_bad_study_configs():
+    with pytest.raises(ConfigError, match="not a whole number of samples"):
+        load_config(None, AlignmentStudyConfig, {"windows_s": [30.005]})
+    with pytest.raises(ConfigError, match="names repeat"):
+        load_config(None, AlignmentStudyConfig, {"classes": [{"name": "a"}, {"name": "a"}]})
