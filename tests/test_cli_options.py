@@ -62,7 +62,8 @@ def test_every_command_that_writes_is_listed():
     from tests.test_help_examples import LEAVES
 
     writes = {n for n, c in LEAVES.items() if any("-o" in p.opts for p in c.params)}
-    assert writes <= {n.split(" --")[0] for n in COMMANDS}
+    missing = writes - {n.split(" --")[0] for n in COMMANDS}
+    assert not missing, f"commands that write but are not in COMMANDS here: {sorted(missing)}"
 
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))

@@ -131,7 +131,8 @@ def _run(line: str, workspace, monkeypatch) -> None:
     words = shlex.split(line)[1:]
     for needed in _inputs(words):
         producer = _producer(needed)
-        assert producer is not None, f"{line}: nothing writes {needed}"
+        assert producer is not None, (f"{line}: no example writes {needed} (add the example "
+                                      "that makes it to a command's help)")
         _run(producer, workspace, monkeypatch)
     monkeypatch.chdir(workspace["dir"])
     res = CliRunner().invoke(cli, words, catch_exceptions=False)

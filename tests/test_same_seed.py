@@ -48,7 +48,11 @@ def _commands_with_seed() -> set[str]:
 
 
 def test_every_seeded_command_has_a_recipe():
-    assert _commands_with_seed() == set(RECIPES)
+    seeded = _commands_with_seed()
+    assert not seeded - set(RECIPES), f"take --seed but have no recipe in RECIPES: " \
+        f"{sorted(seeded - set(RECIPES))}"
+    assert not set(RECIPES) - seeded, f"recipes of commands without --seed: " \
+        f"{sorted(set(RECIPES) - seeded)}"
 
 
 def _run(folder: Path, argv, seed, monkeypatch):
