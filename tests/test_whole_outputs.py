@@ -168,13 +168,14 @@ def test_killed_between_writes(name, tmp_path):
     assert _listing(tmp_path) == names
 
 
-def test_sigterm_between_writes_cleans_up(tmp_path):
+@pytest.mark.parametrize("sig,code,said", [("SIGTERM", 143, "SIGTERM"), ("SIGINT", 130, "Ctrl-C")])
+def test_sigterm_or_ctrl_c_between_writes_cleans_up(sig, code, said, tmp_path):
     argv, files = _cmd(tmp_path)["sweep-coning"]
     assert _invoke(argv + ["-q"]).exit_code == 0
     before, names = _digest(files), _listing(tmp_path)
-    res = _run_killed("SIGTERM", argv + ["-q", "--force"])
-    assert res.returncode == 143, res.stderr
-    assert res.stderr.strip() == "Error: interrupted (SIGTERM); no output was left half-written"
+    res = _run_killed(sig, argv + ["-q", "--force"])
+    assert res.returncode == code, res.stderr
+    assert res.stderr.strip() == f"Error: interrupted ({said}); no output was left half-written"
     assert _listing(tmp_path) == names and _digest(files) == before
 
 
