@@ -68,3 +68,22 @@ def test_bad_study_configs():
         load_config(None, AlignmentStudyConfig, {"windows_s": [30.005]})
     with pytest.raises(ConfigError, match="names repeat"):
         load_config(None, AlignmentStudyConfig, {"classes": [{"name": "a"}, {"name": "a"}]})
+
+
+def test_report_table_from_the_study_artefact(study, tmp_path):
+    """The report item reads the study artefact `sinscli align --study` writes."""
+    from sinscli.io import write_yaml_artefact
+    from sinscli.report.build import BUILT, run_item
+    from sinscli.report.registry import discover_items
+
+    run = tmp_path / "run"
+    (run / "ch5").mkdir(parents=True)
+    write_yaml_artefact(run / "ch5" / "alignment_study.yaml", "alignment_study", study)
+    item = discover_items()["ch5_alignment_accuracy"]
+    (tmp_path / "out").mkdir()
+    res = run_item(item, run, tmp_path / "out")
+    assert res.status == BUILT, res.reason
+    md = (tmp_path / "out" / "ch5_alignment_accuracy.md").read_text()
+    assert "| mems | 30 | 40 | 0 |" in md and "unknown" in md and "> 180" in md
+    assert "within a factor 1.5 of the theoretical limits" in md
+    assert "far below the alignment errors\": reproduced" in md

@@ -56,7 +56,7 @@ classes:
       noise_density_ug_rthz: 180
       quantization_sample_mg: 0.488
 sources:
-  navigation: "as configs/thesis/ch5_fixed_base.yaml: thesis Tables 1-2 instabilities, assumed noise and pulse weights of the calibration configs"
+  navigation: "as the chapter-5 fixed-base config: thesis Tables 1-2 instabilities, assumed noise and pulse weights of the calibration configs"
   tactical: "assumption: 0.2 deg/h bias repeatability and 0.05 deg/sqrt(h) ARW (tactical FOG), 200 ug / 50 ug/sqrt(Hz) accelerometers"
   mems: "assumption: BMI160-class datasheet figures: gyro 0.007 deg/s/sqrt(Hz), 16-bit at +-2000 deg/s (0.061 deg/s LSB); residual bias after calibration 0.1 deg/s; accelerometer 180 ug/sqrt(Hz), 16-bit at +-16 g (0.488 mg LSB), 2 mg residual bias"
   sample_rate: "assumption: 100 Hz (the errors of a window mean do not depend on it, beyond the quantization of sampled outputs)"

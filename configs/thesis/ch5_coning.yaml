@@ -31,4 +31,4 @@ sources:
   coning: "thesis ch. 5: 1 deg, 2 Hz, phase shift 90 deg"
   sample_rate: "assumption: 1 kHz (the thesis does not give h)"
   duration: "assumption: 60 s at rest, then 20 s (40 periods) of coning"
-  sensors: "as ch5_fixed_base.yaml"
+  sensors: "as in the chapter-5 fixed-base config (residual RL-28/AKS-05 errors after calibration)"

@@ -34,5 +34,5 @@ sources:
   sample_rate: "assumption: 400 Hz (the thesis does not say; 200 Hz to 2 kHz is the range of the Arsenal IMU's output)"
   attitude: "assumption: yaw 30 deg, pitch 0.5 deg, roll -0.3 deg (the stand's attitude is not given)"
   duration: "60 s alignment window (assumption) + 100 s (thesis ch. 5 fixed-base run)"
-  gyro: "residual RL-28-class errors after calibration: bias instability 0.005 deg/h and scale-factor instability 3 ppm (thesis Table 2), ARW 0.003 deg/sqrt(h) and 2 arcsec pulses (assumptions of calibration_gyro_rl28.yaml)"
-  accel: "residual AKS-05-class errors after calibration: bias instability 50 ug and scale-factor instability 146 ppm (thesis Table 1), 1.37 ug/sqrt(Hz) and 0.1 mm/s pulses (assumptions of calibration_accel_aks05.yaml)"
+  gyro: "residual RL-28-class errors after calibration: bias instability 0.005 deg/h and scale-factor instability 3 ppm (thesis Table 2), ARW 0.003 deg/sqrt(h) and 2 arcsec pulses (assumptions of the RL-28 calibration study config)"
+  accel: "residual AKS-05-class errors after calibration: bias instability 50 ug and scale-factor instability 146 ppm (thesis Table 1), 1.37 ug/sqrt(Hz) and 0.1 mm/s pulses (assumptions of the AKS-05 calibration study config)"

@@ -30,4 +30,4 @@ sources:
   rotation: "thesis ch. 5: 89.967 deg/s for 1 s (the thesis reports the z axis; x and y are ours)"
   sample_rate: "assumption: 1 kHz (0.09 deg per sample at 89.967 deg/s)"
   static: "assumption: 60 s alignment window before, 10 s after"
-  sensors: "as ch5_fixed_base.yaml"
+  sensors: "as in the chapter-5 fixed-base config (residual RL-28/AKS-05 errors after calibration)"
