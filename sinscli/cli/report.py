@@ -21,7 +21,9 @@ def report(run_dir, output, items, force, quiet):
     RUN_DIR, and an index.html that shows each next to the thesis's claim.
 
     Missing or damaged artefacts do not stop the report: the items that need them are
-    listed in the index with the reason, and on stderr. The report's files are written
+    listed in the index with the reason, and on stderr; the command then exits 1 if an
+    item was damaged or failed (or an item asked for with --item was not built), naming
+    it, and 0 if items were only missing their artefacts. The report's files are written
     all or none: if one cannot be written (disk full, interrupted), the previous report
     stays as it was and the command exits 1.
 
@@ -29,10 +31,9 @@ def report(run_dir, output, items, force, quiet):
     Example:
       sinscli report runs/thesis -o runs/thesis/report --force
     """
-    import inspect
-
-    from sinscli.cli.options import progress, steps, summary
+    from sinscli.cli.options import progress, summary
     from sinscli.cli.outputs import refuse_shared
+    from sinscli.errors import ArtefactError
     from sinscli.io import clean_stale_temporaries
 
     # whether the folder may be written (empty, or --force) is build_report's check
@@ -42,20 +43,24 @@ def report(run_dir, output, items, force, quiet):
     created = not output.exists()
     if output.is_dir():
         clean_stale_temporaries(output)      # a killed run's, before the "not empty" check
-    kwargs = {"force": force, "items": list(items) or None}
-    if "progress" in inspect.signature(build_report).parameters:
-        def bar(things):
-            with progress(things, quiet, "report") as it:
-                yield from it
-        kwargs["progress"] = bar
-        result = _build(build_report, run_dir, output, kwargs, created)
-    else:
-        with steps(quiet, "report", 1) as advance:
-            result = _build(build_report, run_dir, output, kwargs, created)
-            advance("written")
+
+    def bar(things):
+        with progress(things, quiet, "report") as it:
+            yield from it
+
+    result = _build(build_report, run_dir, output,
+                    {"force": force, "items": list(items) or None, "progress": bar}, created)
     for line in result.problems():
         click.echo(f"  {line}", err=True)
     summary(quiet, result.line())
+    # the index is written either way; an item that could not be built (damaged or
+    # failed, or missing when asked for by --item) makes the run a failure
+    bad = [r for r in result.results
+           if r.status in ("damaged", "failed") or (items and r.status != "built")]
+    if bad:
+        names = ", ".join(f"{r.item.name} ({r.status})" for r in bad)
+        raise ArtefactError(f"{output}: {len(bad)} report item(s) not built: {names}; "
+                            f"the rest is in {result.index}")
 
 
 def _build(build_report, run_dir, output, kwargs, created):

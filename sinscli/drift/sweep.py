@@ -12,12 +12,13 @@ from sinscli.config import spec
 from sinscli.drift.models import model11, model13, resolved
 from sinscli.errors import ConfigError
 from sinscli.io.schemas import Column, Schema, register_schema
+from sinscli.motion.config import MAX_MU_RAD
 
 
 @dataclass(frozen=True)
 class MuGrid:
     min: float = spec(1e-3, gt=0.0, doc="smallest μ = ω h (rad)")
-    max: float = spec(1.0, gt=0.0, le=3.0, doc="largest μ (rad)")
+    max: float = spec(1.0, gt=0.0, le=MAX_MU_RAD, doc="largest μ (rad)")
     points: int = spec(61, ge=1, le=2001)
 
 
@@ -64,9 +65,10 @@ class SweepConfig:
                 raise ConfigError(f"key {key!r} is empty")
         if (self.mu is None) == (self.frequency is None):
             raise ConfigError("give exactly one of keys 'mu' and 'frequency'")
-        if self.frequency is not None and self.frequency.max * self.frequency.h > 3.0:
+        if self.frequency is not None and self.frequency.max * self.frequency.h > MAX_MU_RAD:
             raise ConfigError(f"keys 'frequency.max' and 'frequency.h' give μ = ω h = "
-                              f"{self.frequency.max * self.frequency.h:.3g} rad; at most 3 rad "
+                              f"{self.frequency.max * self.frequency.h:.3g} rad; at most "
+                              f"{MAX_MU_RAD:g} rad "
                               "(beyond it a method has under one update per half period)")
         mu_min = self.mu.min if self.mu is not None else self.frequency.min * self.frequency.h
         samples = self.periods * 2 * math.pi / mu_min

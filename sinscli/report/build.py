@@ -8,13 +8,12 @@ half-written).
 
 from __future__ import annotations
 
-import contextlib
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sinscli.errors import ArtefactError
-from sinscli.io import atomic_path, check_output
+from sinscli.errors import ArtefactError, OutputError
+from sinscli.io import atomic_path, atomic_set, check_output
 from sinscli.report import thesis
 from sinscli.report.format import markdown_table
 from sinscli.report.html import render_index
@@ -87,11 +86,12 @@ def _save_table(out: Output, item: Item, out_dir: Path) -> list[Path]:
     return [csv, md]
 
 
-def _remove_stale(item: Item, out_dir: Path) -> None:
-    """Files of an item that failed this time must not pass for current results."""
+def _remove_stale(item: Item, out_dir: Path, files) -> None:
+    """Files of an item that failed this time must not pass for current results; they go
+    when the report's set of files is renamed into place, not before."""
     for name in item.output_files():
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(out_dir / name)
+        if (out_dir / name).exists():
+            files.remove(out_dir / name)
 
 
 def run_item(item: Item, run_dir: Path, out_dir: Path) -> ItemResult:
@@ -127,6 +127,8 @@ def run_item(item: Item, run_dir: Path, out_dir: Path) -> ItemResult:
         for key, msg in src.absent.items():
             out.notes.append(f"optional input {key} not used: {msg}")
         return ItemResult(item, BUILT, "", files, out, paths)
+    except OutputError:
+        raise                 # a file that cannot be written is not a damaged input
     except ArtefactError as exc:
         return ItemResult(item, DAMAGED, str(exc).splitlines()[0], sources=paths)
     except Exception as exc:  # a bug in one item must not lose the others
@@ -152,7 +154,7 @@ def list_artefacts(run_dir: Path, out_dir: Path) -> list[Path]:
 
 
 def build_report(run_dir: Path | str, out_dir: Path | str, force: bool = False,
-                 items: list[str] | None = None) -> ReportSummary:
+                 items: list[str] | None = None, progress=None) -> ReportSummary:
     """Every registered figure and table of ``run_dir`` into ``out_dir`` with an index.
 
     Parameters
@@ -161,6 +163,10 @@ def build_report(run_dir: Path | str, out_dir: Path | str, force: bool = False,
     out_dir : report folder (created if absent); refused if it already holds files and
         not ``force`` (a report overwrites its own item files).
     items : names of the items to build (default: all registered).
+    progress : optional callable wrapping the iterable of items (a progress bar).
+
+    Every file of the report is written all or none (one :func:`sinscli.io.atomic_set`,
+    joined with the caller's if there is one).
 
     Returns a :class:`ReportSummary`; items whose inputs are missing or damaged are
     listed there and in the index, never raised.
@@ -191,14 +197,15 @@ def build_report(run_dir: Path | str, out_dir: Path | str, force: bool = False,
 
     chosen = sorted((registry[n] for n in (items or registry)), key=lambda it: (it.order, it.name))
     results = []
-    for item in chosen:
-        res = run_item(item, run_dir, out_dir)
-        if res.status != BUILT:
-            _remove_stale(item, out_dir)
-        results.append(res)
-    artefacts = list_artefacts(run_dir, out_dir)
-    html = render_index(run_dir, out_dir, results, artefacts, title=thesis.REPORT_TITLE,
-                        intro=thesis.REPORT_INTRO, claim_heading=thesis.CLAIM_HEADING)
-    with atomic_path(index, force=True) as tmp:
-        tmp.write_text(html, encoding="utf-8")
+    with atomic_set(force=True) as files:
+        for item in (chosen if progress is None else progress(chosen)):
+            res = run_item(item, run_dir, out_dir)
+            if res.status != BUILT:
+                _remove_stale(item, out_dir, files)
+            results.append(res)
+        artefacts = list_artefacts(run_dir, out_dir)
+        html = render_index(run_dir, out_dir, results, artefacts, title=thesis.REPORT_TITLE,
+                            intro=thesis.REPORT_INTRO, claim_heading=thesis.CLAIM_HEADING)
+        with atomic_path(index, force=True) as tmp:
+            tmp.write_text(html, encoding="utf-8")
     return ReportSummary(run_dir, out_dir, index, results)
