@@ -416,9 +416,77 @@ def _denied(self, *a, **k):
     raise PermissionError(errno.EACCES, "Permission denied", str(self))
 
 
-#: the whole catalogue; other modules' cases (e.g. plausibility) may be appended here
+# ------------------------------------------------------------------ plausibility
+REAL = "{repo}/configs/real"
+FERRARIS_CSV = REAL + "/example_ferraris_session.csv"
+
+
+def real_mapping(name="map.yaml", drop=(), csv=None, **changes):
+    """A make() writing the real Ferraris mapping with absolute paths and some keys changed
+    (declared units that do not fit the data); ``csv`` = an edit of the CSV text."""
+    def make(case, out, inp):
+        real = REPO / "configs" / "real"
+        doc = yaml.safe_load((real / "ferraris_mapping.yaml").read_text())
+        doc["sections_json"] = str(real / doc["sections_json"])
+        doc["schedule"] = str((real / doc["schedule"]).resolve())
+        doc.update(changes)
+        for key in drop:
+            doc.pop(key)
+        (case / name).write_text(yaml.safe_dump(doc))
+        if csv is not None:
+            (case / "rec.csv").write_text(csv((real / "example_ferraris_session.csv").read_text()))
+    return make
+
+
+def _ms_column(text: str) -> str:
+    lines = text.splitlines()
+    return "\n".join([lines[0] + ",t_ms"] + [f"{r},{int(r.split(',')[0]) * 1000.0 / 102.4!r}"
+                                             for r in lines[1:]]) + "\n"
+
+
+def reversed_spatial(case, out, inp):
+    """A simulated spatial session and its schedule with the spin direction reversed."""
+    res = CliRunner().invoke(cli, ["simulate", "calibration", "-c",
+                                   str(REPO / "configs/calibration/spatial.yaml"), "--seed", "1",
+                                   "--set", "sample_rate_hz=20", "-o", str(case / "sp.parquet"),
+                                   "-q"], catch_exceptions=False)
+    assert res.exit_code == 0, res.output
+    doc = yaml.safe_load((REPO / "configs/calibration/spatial.yaml").read_text())
+    for position in doc["positions"]:
+        position["spin_deg_s"] = -position["spin_deg_s"]
+    (case / "reversed.yaml").write_text(yaml.safe_dump(doc, sort_keys=False))
+
+
+PLAUSIBILITY_CASES = [
+    Case("import-accel-declared-g", ("import", FERRARIS_CSV, "--map", "{case}/map.yaml", "-o", OUT),
+         1, "median |f| over the static holds is 95.1 m/s^2 with accel_unit 'g'",
+         real_mapping(accel_unit="g")),
+    Case("import-gyro-declared-rad-s", ("import", FERRARIS_CSV, "--map", "{case}/map.yaml",
+                                        "-o", OUT), 1, "gyro_unit 'deg/s' would give",
+         real_mapping(gyro_unit="rad/s")),
+    Case("import-time-ms-declared-s", ("import", "{case}/rec.csv", "--map", "{case}/map.yaml",
+                                       "-o", OUT), 1,
+         "gives a sample rate of 0.1024 Hz, outside the plausible IMU band 1 Hz ... 100 kHz",
+         real_mapping(drop=("sample_rate_hz",), csv=_ms_column, source="rec.csv",
+                      columns={"gyro": ["gyr_x", "gyr_y", "gyr_z"],
+                               "accel": ["acc_x", "acc_y", "acc_z"], "time": "t_ms"},
+                      time_unit="s")),
+    Case("import-sample-rate-key-outside-band", ("import", FERRARIS_CSV, "--map",
+                                                 "{case}/map.yaml", "-o", OUT), 1,
+         "gives a sample rate of 0.5 Hz, outside the plausible IMU band",
+         real_mapping(sample_rate_hz=0.5)),
+    Case("calibrate-reversed-schedule", ("calibrate", "{case}/sp.parquet", "--schedule",
+                                         "{case}/reversed.yaml", "-o", "{out}/c.yaml"), 1,
+         "moving section(s) reversed", reversed_spatial),
+    Case("calibrate-no-check-with-study", ("calibrate", "--study", "-c",
+                                           "{repo}/configs/thesis/calibration_accel_aks05.yaml",
+                                           "--no-check", "all", "-o", OUT), 2,
+         "--no-check do not apply to --study"),
+]
+
+#: the whole catalogue
 CASES: list[Case] = (ARTEFACT_CASES + CONFIG_CASES + SET_CASES + OUTPUT_CASES + MEMORY_CASES
-                     + COMMAND_CASES + FAULT_CASES)
+                     + COMMAND_CASES + FAULT_CASES + PLAUSIBILITY_CASES)
 
 
 def _snapshot(folder: Path) -> dict:

@@ -260,3 +260,25 @@ def test_cli_report_help():
     res = CliRunner().invoke(cli, ["report", "--help"])
     assert res.exit_code == 0
     assert "sinscli report runs/thesis -o runs/thesis/report --force" in res.output
+
+
+def test_cli_report_exits_1_naming_items_not_built(run_dir, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(run_dir, run)
+    (run / "fig5" / "sweep.parquet").write_text("not parquet")
+    shutil.rmtree(run / "phase")
+    out = tmp_path / "rep"
+    res = CliRunner().invoke(cli, ["report", str(run), "-o", str(out), "--item", "fig6_ratio",
+                                   "--item", "all_methods_fits"])
+    assert res.exit_code == 1, res.output
+    last = res.output.strip().splitlines()[-1]
+    assert last == (f"Error: {out}: 1 report item(s) not built: fig6_ratio (damaged); "
+                    f"the rest is in {out / 'index.html'}")
+    assert (out / "all_methods_fits.csv").exists() and (out / "index.html").exists()
+    # items only missing their artefacts, when not asked for by name: still exit 0
+    res = CliRunner().invoke(cli, ["report", str(run), "-o", str(tmp_path / "all"),
+                                   "--item", "all_methods_fits"])
+    assert res.exit_code == 0, res.output
+    res = CliRunner().invoke(cli, ["report", str(run), "-o", str(tmp_path / "ph"),
+                                   "--item", "phase_delta_vs_epsilon"])
+    assert res.exit_code == 1 and "phase_delta_vs_epsilon (missing)" in res.output
