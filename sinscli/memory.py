@@ -34,6 +34,9 @@ INTEGRATION_BYTES_PER_SAMPLE = 900
 SWEEP_BYTES_PER_SAMPLE = 800
 #: `calibrate --study`: bytes per row of the per-run table (runs x methods x cases)
 STUDY_BYTES_PER_ROW = 1500
+#: `import`: bytes per byte of CSV text (measured 4.4 for a 61 MB, 10^6-row, 7-column
+#: CSV: 405 MB peak against 137 MB for the imports alone)
+IMPORT_BYTES_PER_CSV_BYTE = 6
 
 _UNITS = {"": 1, "K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
 
@@ -130,3 +133,8 @@ def sweep_bytes(samples_per_case: float) -> float:
 def study_bytes(rows: int) -> float:
     """Peak memory of `calibrate --study` writing ``rows`` per-run rows."""
     return rows * STUDY_BYTES_PER_ROW
+
+
+def import_bytes(csv_bytes: int) -> float:
+    """Peak memory of `import` for a CSV of ``csv_bytes`` bytes of text."""
+    return csv_bytes * IMPORT_BYTES_PER_CSV_BYTE

@@ -337,6 +337,10 @@ OUTPUT_CASES = [
 
 MEMORY = {"SINSCLI_MEMORY_LIMIT": "2G"}
 MEMORY_CASES = [
+    Case("memory-import", ("import", "{repo}/configs/real/example_ferraris_session.csv", "--map",
+                           "{repo}/configs/real/ferraris_mapping.yaml", "-o", OUT), 1,
+         "example_ferraris_session.csv: 0.9955 MB of CSV text: the run needs about 5.97 MB of memory",
+         env={"SINSCLI_MEMORY_LIMIT": "1M"}),
     Case("memory-simulate-motion", (*SIM, "--set", "duration=2e5", "-o", OUT), 1,
          "2e+07 samples (keys 'duration' 200000 s / 'sample_interval' 0.01 s): the run needs "
          "about", env=MEMORY),

@@ -39,6 +39,12 @@ def import_cmd(recording, mapping, output, no_check, force, quiet):
     from sinscli.plausibility.base import summary
 
     prepare_outputs([output], [recording, mapping], force)
+    if recording.is_file():
+        from sinscli.memory import import_bytes, require_memory
+
+        size = recording.stat().st_size
+        require_memory(import_bytes(size), f"{recording}: {size / 1e6:.4g} MB of CSV text",
+                       "split the recording")
     data, units, meta = import_csv(recording, mapping, no_check)
     write_table(output, data, "imu", units, {**meta, "command": "import"}, force=force)
     warn_overrides(meta["plausibility"])
