@@ -23,6 +23,10 @@ TRUTH_Q = ("truth_q0", "truth_q1", "truth_q2", "truth_q3")
 #: IMU axes
 TRUTH_GYRO = ("truth_gyro_x", "truth_gyro_y", "truth_gyro_z")
 TRUTH_ACCEL = ("truth_accel_x", "truth_accel_y", "truth_accel_z")
+#: reference attitude from another system (e.g. motion capture) of a real recording:
+#: quaternion of the reference system's body -> reference, scalar first, in the record's
+#: frame convention; NaN where the reference had no fix
+REF_Q = ("ref_q0", "ref_q1", "ref_q2", "ref_q3")
 
 #: gyro kind (metadata ``gyro_kind``) -> unit of the gyro columns; the units a CSV may
 #: hold are :data:`sinscli.importing.CSV_GYRO_UNITS`
@@ -82,8 +86,10 @@ IMU = Schema(
              Column(SECTION, ("-",), required=False, kind="str"),
              *(Column(c, ("-",), required=False) for c in TRUTH_Q),
              *(Column(c, ("rad/s",), required=False) for c in TRUTH_GYRO),
-             *(Column(c, ("m/s^2",), required=False) for c in TRUTH_ACCEL)),
+             *(Column(c, ("m/s^2",), required=False) for c in TRUTH_ACCEL),
+             *(Column(c, ("-",), required=False) for c in REF_Q)),
     time_column=T,
+    nan_ok=REF_Q,
     check=_check_imu,
 )
 
