@@ -87,3 +87,24 @@ def test_report_table_from_the_study_artefact(study, tmp_path):
     assert "| mems | 30 | 40 | 0 |" in md and "unknown" in md and "> 180" in md
     assert "within a factor 1.5 of the theoretical limits" in md
     assert "far below the alignment errors\": reproduced" in md
+
+
+def write_study_artefact(run_dir):
+    """A small alignment-study artefact where the report expects it (for tests of the whole
+    report, tests/test_report.py): two classes, two windows, numbers of the right size."""
+    from sinscli.io import write_yaml_artefact
+
+    rows = []
+    for cls, tilt, heading, n in (("navigation", 0.0029, (0.26, 0.12), 10),
+                                  ("mems", 0.115, (2150.0, 2150.0), 0)):
+        for w, h in zip((30.0, 100.0), heading):
+            rows.append({"class": cls, "window_s": w, "runs": 10, "gyrocompassed": n,
+                         "predicted_rms_deg": {"roll": tilt, "pitch": tilt, "heading": h},
+                         "observed_rms_deg": {"roll": 1.05 * tilt, "pitch": 0.95 * tilt,
+                                              "heading": 1.1 * h if n else None},
+                         "observed_over_predicted": {"roll": 1.05, "pitch": 0.95,
+                                                     "heading": 1.1 if n else None}})
+    (run_dir / "ch5").mkdir(parents=True, exist_ok=True)
+    write_yaml_artefact(run_dir / "ch5" / "alignment_study.yaml", "alignment_study", {
+        "study": {"name": "test", "runs": 10, "windows_s": [30.0, 100.0], "latitude_deg": 50.45,
+                  "tilt_sigma_deg": 2.0}, "units": {"angles": "deg"}, "rows": rows})

@@ -51,6 +51,9 @@ COMMANDS = {
     "calibrate": (["calibrate", "{made}/session.parquet", "-o", "{out}/c.yaml"], None),
     "import": (["import", C / "real/example_ferraris_session.csv", "--map",
                 C / "real/ferraris_mapping.yaml", "-o", "{out}/f.parquet"], None),
+    "align": (["align", "{made}/session.parquet", "-o", "{out}/al.yaml"], "align"),
+    "align --study": (["align", "--study", "-c", C / "alignment/study.yaml", "--set", "runs=2",
+                       "--set", "windows_s=[5]", "-o", "{out}/as.yaml"], "align --study"),
 }
 
 

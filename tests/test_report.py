@@ -121,6 +121,9 @@ def run_dir(tmp_path_factory):
             for f in np.linspace(0.5, 60, 60)]
     _write_sweep(run / "fig7", rows, FitConfig(mu_min=0, mu_max=0.1), {"methods": ["SAKS3h4"]})
     _write_calibration(run)
+    from test_alignment_study import write_study_artefact
+
+    write_study_artefact(run)
     return run
 
 

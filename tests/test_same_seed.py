@@ -25,6 +25,10 @@ RECIPES = {
         ["simulate", "stand", "-c", REPO / "configs/thesis/ch5_coning.yaml",
          "--set", "sample_rate_hz=50", "-o", "st.parquet"],
         ["st.parquet"]),
+    "align": (
+        ["align", "--study", "-c", REPO / "configs/alignment/study.yaml", "--set", "runs=2",
+         "--set", "windows_s=[5]", "-o", "st.yaml"],
+        ["st.yaml"]),
     "calibrate": (
         ["calibrate", "--study", "-c", REPO / "configs/thesis/calibration_gyro_rl28.yaml",
          "--set", "runs=3", "-o", "runs.parquet"],

@@ -23,7 +23,7 @@ from sinscli.alignment.accuracy import ANGLES, body_errors, expected_accuracy
 from sinscli.alignment.artefact import Alignment, Window
 from sinscli.alignment.config import AlignmentConfig, DetectorConfig, GyrocompassConfig
 from sinscli.alignment.detector import (SI_KEYS, AlignmentError, check_static, detect_static,
-                                        window_figures)
+                                        gaps, window_figures)
 from sinscli.alignment.leveling import gyrocompass as triad_gyrocompass
 from sinscli.alignment.leveling import level, local_axes, yaw_from_heading
 from sinscli.earth import EARTH_RATE_RAD_S
@@ -157,6 +157,12 @@ def align(gyro, accel, t, sample_interval_s: float, latitude: float, *, height_m
         rows, found = detect_static(gyro, accel, t, fs, det, g, where)
         label = f"{where}: detected window"
     gw, aw, tw = gyro[rows], accel[rows], t[rows]
+    jumps = gaps(tw, dt)
+    if len(jumps):
+        k = int(jumps[0])
+        raise AlignmentError(f"{label} spans a gap in the time stamps: none from "
+                             f"{tw[k]:.6g} to {tw[k + 1]:.6g} s (the IMU may have moved "
+                             "there); align on one side of it")
     figures = window_figures(gw, aw, tw, fs, det, g)
     check_static(figures, det, label)
     n = len(tw)
@@ -235,8 +241,8 @@ def align(gyro, accel, t, sample_interval_s: float, latitude: float, *, height_m
 def align_table(table, cfg: AlignmentConfig, where: str = "record") -> Alignment:
     """:func:`align` on an IMU table: rates and specific force from its columns (increments
     divided by ``sample_interval_s``); latitude, height and sensor error levels from ``cfg``
-    or else from the record's metadata (``latitude_rad``, ``height_m``,
-    ``stand_session.sensors``)."""
+    or else from the record's metadata (``latitude_rad``, ``height_m``, a calibration
+    session's ``calibration_session.schedule.site``, ``stand_session.sensors``)."""
     from sinscli.config import build
     from sinscli.io.schemas import ACCEL, GYRO, T
     from sinscli.motion.stand import STAND_KEY
@@ -258,11 +264,14 @@ def align_table(table, cfg: AlignmentConfig, where: str = "record") -> Alignment
         gyro = gyro / dt
     if meta.get("accel_kind") == "increment":
         accel = accel / dt
-    latitude = cfg.latitude if cfg.latitude is not None else meta.get("latitude_rad")
+    site = (((meta.get("calibration_session") or {}).get("schedule") or {}).get("site") or {})
+    latitude = next((v for v in (cfg.latitude, meta.get("latitude_rad"), site.get("latitude"))
+                     if v is not None), None)
     if latitude is None:
         raise AlignmentError(f"{where}: no latitude: give --latitude-deg (or key "
                              "'latitude_deg'); the record's metadata has no 'latitude_rad'")
-    height = cfg.height_m if cfg.height_m is not None else float(meta.get("height_m") or 0.0)
+    height = next((float(v) for v in (cfg.height_m, meta.get("height_m"), site.get("height_m"))
+                   if v is not None), 0.0)
     gyro_spec, accel_spec, source = cfg.gyro, cfg.accel, "config"
     sensors = (meta.get(STAND_KEY) or {}).get("sensors")
     if gyro_spec is None and accel_spec is None and isinstance(sensors, dict):

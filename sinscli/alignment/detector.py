@@ -87,6 +87,12 @@ def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1))
 
 
+def gaps(t: np.ndarray, dt: float) -> np.ndarray:
+    """Indices ``i`` where the stamps jump, ``t[i + 1] - t[i] > 1.5 dt`` (no samples in
+    between: a calibration session between positions, a dropped stretch)."""
+    return np.flatnonzero(np.diff(t) > 1.5 * dt)
+
+
 def window_figures(gyro, accel, t, fs, det: DetectorConfig, gravity: float) -> dict:
     """The motion figures of one window (largest over its sub-windows, with the time of
     the sub-window where each peaks) and its gravity figure."""
@@ -147,22 +153,26 @@ def detect_static(gyro, accel, t, fs, det: DetectorConfig, gravity: float,
         No window qualifies: names the longest quiet stretch and the smallest figures of
         the record against their thresholds.
     """
-    sub = sub_windows(gyro, accel, fs, det)
-    ok = sub.static(det)
-    m = len(ok)
     margin = int(round(det.margin_s * fs))
-    runs, i = [], 0
-    while i < m:
-        if not ok[i]:
-            i += 1
-            continue
-        j = i
-        while j < m and ok[j]:
-            j += 1
-        a = sub.edges[i] + (margin if i > 0 else 0)
-        b = sub.edges[j] - (margin if j < m else 0)
-        runs.append((a, b))
-        i = j
+    runs, quiet, total = [], 0, 0
+    pieces = np.concatenate([[0], gaps(t, 1.0 / fs) + 1, [len(t)]])
+    for p0, p1 in zip(pieces[:-1], pieces[1:]):       # never across a gap in the stamps
+        sub = sub_windows(gyro[p0:p1], accel[p0:p1], fs, det)
+        ok = sub.static(det)
+        m = len(ok)
+        quiet, total = quiet + int(ok.sum()), total + m
+        i = 0
+        while i < m:
+            if not ok[i]:
+                i += 1
+                continue
+            j = i
+            while j < m and ok[j]:
+                j += 1
+            a = p0 + sub.edges[i] + (margin if i > 0 else 0)
+            b = p0 + sub.edges[j] - (margin if j < m else 0)
+            runs.append((a, b))
+            i = j
     good, rejected = [], []
     for a, b in runs:
         if b - a < det.min_duration_s * fs:
@@ -176,7 +186,7 @@ def detect_static(gyro, accel, t, fs, det: DetectorConfig, gravity: float,
             continue
         good.append((a, b))
     found = {"candidates": [[float(t[a]), float(t[b - 1])] for a, b in good],
-             "static_fraction": float(ok.mean()) if m else 0.0}
+             "static_fraction": quiet / total if total else 0.0}
     if not good:
         if rejected:
             a, b, why = max(rejected, key=lambda r: r[1] - r[0])
@@ -184,6 +194,7 @@ def detect_static(gyro, accel, t, fs, det: DetectorConfig, gravity: float,
                        f"({(b - a) / fs:.3g} s), is rejected: {why}")
         else:
             k = _SHOW
+            sub = sub_windows(gyro, accel, fs, det)
             longest = ("no sub-window is quiet: smallest gyro rate "
                        f"{sub.gyro_rate.min() * k['gyro_rate'][2]:.4g} °/s (threshold "
                        f"{det.gyro_rate_threshold * k['gyro_rate'][2]:.4g}), gyro spread "

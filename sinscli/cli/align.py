@@ -27,7 +27,7 @@ def _window(ctx, param, value):
 @click.argument("record", required=False, type=click.Path(dir_okay=False, path_type=Path))
 @output_option(help="Alignment YAML to write (with --study: the study's YAML).")
 @config_option
-@set_option("detector.min_duration_s=5")
+@set_option("detector.min_duration_s=20")
 @click.option("--latitude-deg", type=float, default=None,
               help="Site latitude (deg) [default: key 'latitude_deg', else the record's "
                    "metadata].")
@@ -57,9 +57,11 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
     \b
     Example:
       sinscli align runs/ch5_fixed_base.parquet --window 0:60 -o runs/ch5_alignment.yaml
-      sinscli align runs/vqf.parquet --latitude-deg 49.0 -o runs/vqf_alignment.yaml
-      sinscli align --study -c configs/alignment/study.yaml --seed 1 \\
-          --set runs=20 -o runs/alignment_study.yaml
+      sinscli align runs/ch5_fixed_base.parquet -c configs/alignment/navigation.yaml \\
+          --force -o runs/ch5_alignment_nav.yaml
+      sinscli align runs/ch5_fixed_base.parquet --heading unknown -o runs/ch5_level.yaml
+      sinscli align --study -c configs/alignment/study.yaml --seed 1 --set runs=5 \\
+          -o runs/alignment_study.yaml
     """
     if study:
         if record is not None:
