@@ -277,3 +277,34 @@ def test_increment_and_rate_records_agree():
     b = align_table(rate, AlignmentConfig(), "rate")
     assert np.abs(a.dcm - b.dcm).max() < 1e-12
     assert GYRO[0] in inc.data
+
+
+def test_gaps_in_the_stamps_split_the_detector_and_refuse_a_window():
+    tab, _ = stand_record(seconds=20.0)
+    tab.data = tab.data[(tab.data["t"] <= 8.0) | (tab.data["t"] > 12.0)].reset_index(drop=True)
+    a = align_table(tab, AlignmentConfig(), "gappy")
+    assert a.window.t_end_s == pytest.approx(8.0)
+    assert [c[0] for c in a.detector["found"]["candidates"]] == [pytest.approx(0.005),
+                                                                  pytest.approx(12.005)]
+    with pytest.raises(AlignmentError, match="spans a gap in the time stamps: none from 8 to "
+                                             "12.005 s"):
+        align_table(tab, AlignmentConfig(window=(5, 15)), "gappy")
+
+
+def test_latitude_from_a_calibration_session_and_the_shipped_configs():
+    from pathlib import Path
+
+    from sinscli.config import load_config
+
+    tab, _ = stand_record(seconds=5.0)
+    del tab.meta["latitude_rad"], tab.meta["height_m"]
+    tab.meta["calibration_session"] = {"schedule": {"site": {"latitude": 0.7, "height_m": 10.0}}}
+    a = align_table(tab, AlignmentConfig(), "session")
+    assert a.latitude == 0.7 and a.height_m == 10.0
+    root = Path(__file__).resolve().parents[1] / "configs" / "alignment"
+    nav = load_config(root / "navigation.yaml", AlignmentConfig)
+    tab, _ = stand_record(seconds=60.0)
+    n = align_table(tab, nav, "nav")
+    assert n.heading == "gyrocompass" and n.sensor_errors == "config"
+    mems = load_config(root / "mems.yaml", AlignmentConfig)
+    assert mems.gyro.noise_density == pytest.approx(math.radians(0.007))
