@@ -173,6 +173,7 @@ def test_seed_repeats_and_differs():
      "rad per sample"),
     ({"segments": []}, "at least one segment"),
     ({"segments": [{"kind": "spin", "duration_s": 1.0}]}, "choose one of"),
+    ({"gyro_kind": "rate", "accel_kind": "increment"}, "one time base"),
 ])
 def test_bad_configs_are_refused(over, match):
     with pytest.raises(ConfigError, match=match):

@@ -28,8 +28,9 @@ ended (attitude continuous):
 
 Outputs: gyro ``increment`` rows hold the increment over ``[t_k - h, t_k]`` (``t`` is the
 interval's end, so the initial attitude ``truth_initial_q`` is the truth at ``t_0 - h = 0``),
-``rate`` rows the rate at ``t_k = k h``; accelerometers likewise as velocity
-``increment`` (m/s) or ``specific_force`` (m/s^2). The true inputs (means over the interval,
+``rate`` rows the rate at ``t_k = k h``; accelerometers as velocity ``increment`` (m/s,
+with increment gyros) or ``specific_force`` (m/s^2: the mean over the row's interval with
+increment gyros — an integrating accelerometer — or the value at ``t_k`` with rate gyros). The true inputs (means over the interval,
 or instantaneous values) go through :func:`sinscli.sensors.models.triad_output`: bias, scale
 factor, cross-coupling, white noise and quantization. The instabilities (``dB``, ``dk``)
 are drawn once per session here — a turn-on to turn-on repeatability — and folded into the
@@ -104,6 +105,10 @@ class StandSessionConfig:
             raise ConfigError("key 'initial_euler' needs 3 values (yaw, pitch, roll)")
         if not self.segments:
             raise ConfigError("key 'segments' needs at least one segment")
+        if self.accel_kind == "increment" and self.gyro_kind == "rate":
+            raise ConfigError("key 'accel_kind' is 'increment' but 'gyro_kind' is 'rate': a "
+                              "record has one time base (increments over [t - h, t], rates at "
+                              "t); use accel_kind specific_force with rate gyros")
         h = 1.0 / self.sample_rate_hz
         for i, seg in enumerate(self.segments):
             n = seg.duration_s * self.sample_rate_hz
