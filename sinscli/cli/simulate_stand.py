@@ -27,7 +27,8 @@ def stand(config, seed, output, overrides, force, quiet):
       sinscli simulate stand -c configs/thesis/ch5_fixed_base.yaml --seed 1 \\
           -o runs/ch5_fixed_base.parquet
       sinscli simulate stand -c configs/thesis/ch5_rotation_z.yaml --seed 1 \\
-          --set gyro_kind=rate -o runs/ch5_rotation_z_rate.parquet
+          --set gyro_kind=rate --set accel_kind=specific_force \\
+          -o runs/ch5_rotation_z_rate.parquet
     """
     if config is None:
         raise click.UsageError("Missing option '--config' (a stand-session YAML, e.g. "
