@@ -308,3 +308,21 @@ def test_latitude_from_a_calibration_session_and_the_shipped_configs():
     assert n.heading == "gyrocompass" and n.sensor_errors == "config"
     mems = load_config(root / "mems.yaml", AlignmentConfig)
     assert mems.gyro.noise_density == pytest.approx(math.radians(0.007))
+
+
+@pytest.mark.parametrize("convention", ["enu-rfu", "ned-frd"])
+def test_known_biases_predict_the_error_exactly(convention):
+    """With only systematic errors (spec biases, no noise), the expected accuracy is the
+    magnitude of the error the algorithm makes, angle by angle (first order)."""
+    from sinscli.sensors.models import AccelSpec, GyroSpec
+
+    e = np.array([0.6, 0.02, -0.03])
+    c = dcm_from_euler(e, convention)
+    f, w = exact_inputs(c, 0.88, convention)
+    bf, bw = np.array([3e-4, -5e-4, 2e-4]), np.array([2e-8, -1e-8, 3e-8])
+    gyro, accel, t, dt = constant_record(f + bf, w + bw)
+    a = align(gyro, accel, t, dt, 0.88, frame=convention, window=(0, 10),
+              gyro_errors=GyroSpec(bias=tuple(bw)), accel_errors=AccelSpec(bias=tuple(bf)))
+    err = np.abs(wrap(a.euler - e))
+    acc = a.expected_accuracy
+    assert [acc["heading"], acc["pitch"], acc["roll"]] == pytest.approx(err, rel=2e-3)

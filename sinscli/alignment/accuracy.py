@@ -32,8 +32,10 @@ The errors of the means over a window of ``T`` seconds, per body axis ``i``:
   window (standard deviation of block means / sqrt(blocks): exact for white noise,
   pessimistic for pulse quantization).
 
-Each angle's expected error (1σ) is the root sum of squares of the systematic part and the
-standard deviation of the random parts; the terms are reported separately.
+Each angle's expected error (1σ) is the root sum of squares of its systematic part (the
+signed sum of the systematic errors' effects) and the standard deviation of the random
+parts; the terms (accelerometer bias-like, accelerometer noise, gyro bias-like, gyro noise)
+are reported separately, each as its own such figure.
 """
 
 from __future__ import annotations
@@ -124,7 +126,8 @@ def expected_accuracy(c: np.ndarray, latitude: float, gravity: float, accel: tup
              "accel_noise": angles(z, accel[2], z, z),
              "gyro_bias": angles(z, z, gyro[0], gyro[1]),
              "gyro_noise": angles(z, z, z, gyro[2])}
-    total = np.sqrt(sum(v ** 2 for v in terms.values()))
+    # the systematic parts add with their signs, the random ones in quadrature
+    total = angles(accel[0], accel[1] + accel[2], gyro[0], gyro[1] + gyro[2])
     east = float(np.sqrt((p @ np.diag(gyro[2]) @ p.T)[0, 0]))
     return {"total": dict(zip(ANGLES, map(float, total))),
             "terms": {k: dict(zip(ANGLES, map(float, v))) for k, v in terms.items()},
