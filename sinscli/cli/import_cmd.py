@@ -1,4 +1,4 @@
-"""`sinscli import`: a CSV recording into the IMU Parquet schema."""
+"""`sinscli import`: a recording (CSV or .npz) into the IMU Parquet schema."""
 
 from __future__ import annotations
 
@@ -9,49 +9,95 @@ import click
 from sinscli.cli.checks import no_check_option
 from sinscli.cli.options import force_option, input_argument, output_option, quiet_option
 
+#: what replaces ``.parquet`` in the name of segment K's output (``--split-gaps``)
+SEGMENT_SUFFIX = ".seg{k}.parquet"
+
 
 @click.command(name="import")
 @input_argument("recording")
 @click.option("--map", "mapping", required=True,
               type=click.Path(dir_okay=False, path_type=Path),
-              help="YAML mapping: columns, units, sample rate or time column, sections, "
-                   "schedule.")
-@output_option(help="IMU Parquet to write.")
+              help="YAML mapping: columns or arrays, units, sample rate or time column, CSV "
+                   "dialect, reference attitude, sensor ranges, sections, schedule.")
+@output_option(help="IMU Parquet to write (with --split-gaps: the name the segments' "
+                    "NAME.seg1.parquet, NAME.seg2.parquet ... are made from).")
+@click.option("--sort", is_flag=True,
+              help="Sort rows by time instead of refusing rows out of order (mapping key "
+                   "sort: true).")
+@click.option("--split-gaps", is_flag=True,
+              help="Write one IMU Parquet per segment between gaps in the time stamps "
+                   "instead of refusing them (mapping key time_base.gaps: split).")
 @no_check_option()
 @force_option
 @quiet_option
-def import_cmd(recording, mapping, output, no_check, force, quiet):
-    """Turn a CSV recording into an IMU Parquet through a YAML mapping (columns, units,
-    sample rate or time column, rate or increment outputs, section labels from a column or
-    a JSON of sample ranges, and the calibration schedule it followed). Before anything is
-    written the declared units must fit the data (sample rate, gravity at rest, the
-    schedule's turns and their directions); --no-check NAME overrides one check.
+def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, quiet):
+    """Turn a recording into an IMU Parquet through a YAML mapping: a CSV in any dialect
+    (delimiter, header rows, comments; sniffed when not given) or a NumPy .npz; gyro and
+    accelerometer units, rates or increments; a sample rate, the archive's rate key or a
+    time column (its unit and first stamp kept; the sample interval fitted by least
+    squares, jitter within the tolerance accepted and reported, gaps refused or split);
+    a reference attitude (quaternion or Euler angles) converted to the record's frames;
+    sensor ranges (samples at the rail refused or flagged); section labels and the
+    calibration schedule. Before anything is written the declared units must fit the
+    data (sample rate, gravity at rest, the schedule's turns and their directions);
+    --no-check NAME overrides one check.
 
     \b
-    Example:
+    Examples:
       sinscli import configs/real/example_ferraris_session.csv \\
           --map configs/real/ferraris_mapping.yaml -o runs/ferraris_session.parquet
+      sinscli import configs/real/vqf_imu_data.npz \\
+          --map configs/real/vqf_mapping.yaml -o runs/vqf.parquet
     """
     from sinscli.cli.checks import warn_overrides
-    from sinscli.cli.outputs import prepare_outputs
-    from sinscli.importing import import_csv
-    from sinscli.io import write_table
+    from sinscli.cli.outputs import prepare_outputs, sibling
+    from sinscli.io import atomic_set, write_table
     from sinscli.plausibility.base import summary
+    from sinscli.recordings.importer import import_recording, memory_needed
 
     prepare_outputs([output], [recording, mapping], force)
     if recording.is_file():
-        from sinscli.memory import import_bytes, require_memory
+        from sinscli.memory import require_memory
 
-        size = recording.stat().st_size
-        require_memory(import_bytes(size), f"{recording}: {size / 1e6:.4g} MB of CSV text",
-                       "split the recording")
-    data, units, meta = import_csv(recording, mapping, no_check)
-    write_table(output, data, "imu", units, {**meta, "command": "import"}, force=force)
-    warn_overrides(meta["plausibility"])
-    if not quiet:
-        n_sec = data["section"].nunique() - int((data["section"] == "").any()) \
-            if "section" in data else 0
-        click.echo(f"{output}: {len(data)} samples at {1.0 / meta['sample_interval_s']:g} Hz, "
-                   f"{n_sec} section(s)")
-        if summary(meta["plausibility"]):
-            click.echo(f"  {summary(meta['plausibility'])}")
+        need, what = memory_needed(recording)
+        require_memory(need, f"{recording}: {what}", "split the recording")
+    tables = import_recording(recording, mapping, no_check, sort=sort, split=split_gaps)
+    split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
+    paths = ([sibling(output, SEGMENT_SUFFIX.format(k=k + 1)) for k in range(len(tables))]
+             if split else [output])
+    prepare_outputs(paths, [recording, mapping], force)
+    with atomic_set(force):
+        for path, table in zip(paths, tables):
+            write_table(path, table.data, "imu", table.units,
+                        {**table.meta, "command": "import"}, force=force)
+    warn_overrides(tables[0].meta["plausibility"])
+    if quiet:
+        return
+    for path, table in zip(paths, tables):
+        click.echo(f"{path}: {_line(table)}")
+    meta = tables[0].meta
+    if summary(meta["plausibility"]):
+        click.echo(f"  {summary(meta['plausibility'])}")
+    for key in (k for k in ("gyro", "accel") if k in meta.get("saturation", {})):
+        s = meta["saturation"][key]
+        if s["samples"]:
+            click.echo(f"  warning: {s['samples']} {key} sample(s) at the rail "
+                       f"({', '.join(s['columns'])}), flagged in the metadata", err=True)
+
+
+def _line(table) -> str:
+    """The summary of one table: samples, rate, jitter, gaps, sections."""
+    data, meta = table.data, table.meta
+    tb = meta["time_base"]
+    n_sec = data["section"].nunique() - int((data["section"] == "").any()) \
+        if "section" in data else 0
+    text = f"{len(data)} samples at {1.0 / meta['sample_interval_s']:g} Hz"
+    if tb["method"] != "sample rate given":
+        text += (f" (fitted; median step {tb['median_step_s'] * 1e3:.4g} ms; jitter rms "
+                 f"{tb['residual_rms_s'] * 1e6:.3g} us, max {tb['residual_max_s'] * 1e6:.3g} "
+                 f"us; t0 {meta['t0_s']:.9g} s)")
+    if "segment" in meta:
+        seg = meta["segment"]
+        text += (f", segment {seg['index']} of {seg['count']} (t {seg['t_start_s']:.6g} ... "
+                 f"{seg['t_end_s']:.6g} s)")
+    return text + f", {n_sec} section(s)"

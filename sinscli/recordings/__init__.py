@@ -1,0 +1,72 @@
+"""Real recordings -> the IMU Parquet schema, through a small YAML mapping.
+
+``sinscli import RECORDING --map MAPPING.yaml -o OUT.parquet`` reads a CSV (any common
+dialect) or a NumPy ``.npz`` archive. The mapping says where each quantity is, in which
+unit, and how time is given. Paths in a mapping are relative to the mapping file.
+Examples: ``configs/real/ferraris_mapping.yaml`` (CSV, rate given),
+``configs/real/vqf_mapping.yaml`` (``.npz``, rate stored in the archive)::
+
+    columns: {gyro: gyr, accel: acc}      # .npz: one (N, 3) array each
+    gyro_unit: rad/s
+    accel_unit: m/s^2
+    sample_rate_key: sampling_rate
+
+Keys
+----
+``columns``
+    ``gyro``, ``accel``: three column names (CSV), or three 1-D arrays or one (N, 3)
+    array (``.npz``); ``time``: the time column; ``section``: a column of section labels.
+``gyro_unit``
+    ``rad/s``, ``deg/s`` (rates), ``rad``, ``deg`` (increments per sample) or ``raw``.
+``accel_unit``
+    ``m/s^2``, ``g``, ``mg`` (of standard gravity 9.80665) (specific force), ``m/s``
+    (velocity increments) or ``raw``. Everything is stored in SI.
+time: exactly one of
+    ``sample_rate_hz``; ``sample_rate_key`` (the archive's scalar array holding the rate
+    in Hz); ``columns.time`` with ``time_unit`` (``s``, ``ms``, ``us``, ``ns``). Stamps get
+    the fitted time base of :mod:`.time_base` (``time_base.jitter_tolerance``, default a
+    quarter interval; ``time_base.gaps: refuse | split``). ``t`` starts at 0; the first
+    stamp is kept as ``t0_s``.
+``sort``
+    ``true``: sort rows by time (stable) instead of refusing rows out of order (also
+    ``--sort``). Repeated stamps are refused either way.
+``format``
+    ``auto`` (``.npz`` by the file name, else CSV), ``csv`` or ``npz``.
+``csv``
+    the dialect: ``delimiter`` (``,``, ``;``, ``tab``, ``|``, ``whitespace``),
+    ``header_rows``, ``name_row``, ``comment``, ``skip_rows``, ``decimal``; sniffed when
+    left out (:mod:`.csv_dialect`).
+``frame``
+    the record's frame convention (``enu-rfu`` default, ``ned-frd``).
+``reference``
+    another system's attitude in the same rows, stored as ``ref_q0..ref_q3``
+    (:mod:`.reference`): ``columns``, ``kind`` (``quaternion``, ``euler``), ``order``,
+    ``sequence``, ``angle_unit``, ``direction``, ``convention``.
+``gyro_range_deg_s`` (or ``gyro_range``, rad/s), ``accel_range_g``, ``saturation``, ``saturation_fraction``
+    full-scale ranges: samples at the rail refused or flagged (:mod:`.saturation`).
+``sections_json``, ``schedule``, ``schedule_overrides``, ``static_factor``
+    section labels from a JSON ``{label: {start, end}}`` of row ranges (0-based, end
+    exclusive, rows of the file as written), and the calibration schedule followed.
+``description``, ``source``
+    free text.
+
+Checks
+------
+Before anything is written: every named column or array exists (the message lists what
+the file has and how it was read), values are numbers (missing or non-numeric values are
+refused by row and column; a reference may be NaN where it had no fix), all arrays have
+the same rows, rows are in time order, the time base has no gap and no jitter beyond the
+tolerance, no sample is at the rail, and the declared units fit the data
+(:mod:`sinscli.plausibility`: sample rate, gravity at rest, the schedule's turns; every
+check's figures go into the metadata under ``plausibility``).
+
+Metadata
+--------
+``sample_interval_s`` (fitted, s), ``t0_s`` (s) and ``t0`` (the first stamp as written),
+``time_base`` (:func:`.time_base.record`), ``csv_dialect``, ``reference``,
+``saturation``, ``segment`` (split recordings: index, count, rows), ``plausibility``,
+``calibration_session``, ``mapping_config``.
+
+Modules: :mod:`.mapping`, :mod:`.csv_dialect`, :mod:`.sources`, :mod:`.time_base`,
+:mod:`.reference`, :mod:`.saturation`, :mod:`.sections`, :mod:`.importer`.
+"""

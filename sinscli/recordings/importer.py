@@ -1,0 +1,297 @@
+"""A recording and its mapping -> IMU tables (one, or one per segment); see
+:mod:`sinscli.recordings` for the mapping and :mod:`.time_base` for the time axis."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sinscli.config import load_config, to_dict
+from sinscli.errors import ArtefactError, ConfigError
+from sinscli.io.atomic import require_file
+from sinscli.io.schemas import (ACCEL, ACCEL_KIND_UNITS, GYRO, GYRO_KIND_UNITS, REF_Q,
+                                SECTION, T)
+from sinscli.recordings import saturation, time_base
+from sinscli.recordings.mapping import (CSV_ACCEL_UNITS, CSV_GYRO_UNITS, TIME_UNITS, Mapping,
+                                        file_format, load_mapping)
+
+
+@dataclass
+class Imported:
+    """One IMU table: the data (pandas), units per column, and the metadata."""
+
+    data: object
+    units: dict
+    meta: dict
+
+
+def _same_rows(values: np.ndarray, n: int, source, key: str, names, mp: str) -> np.ndarray:
+    if len(values) != n:
+        raise ArtefactError(f"{source.where}: {source.noun} {', '.join(names)} (mapping {mp} "
+                            f"{key}) has {len(values)} rows, the gyro {n}")
+    return values
+
+
+def _time(source, mapping: Mapping, n: int, mp: str):
+    """Stamps relative to the first row (s, float), the first row's stamp as given, and
+    the same in s. Integer stamps are subtracted as integers (exact)."""
+    name = mapping.columns.time
+    if source.noun == "column" and not source.has(name):
+        raise source.missing(name, "columns.time", mp)
+    values, _ = source.floats((name,), "columns.time", mp, 1)
+    values = _same_rows(values[:, 0], n, source, "columns.time", (name,), mp)
+    ints = source.integers(name)
+    factor = TIME_UNITS[mapping.time_unit]
+    return values, ints, factor
+
+
+def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
+                     sort: bool = False, split: bool = False) -> list[Imported]:
+    """Read a recording (CSV in any dialect, or ``.npz``) through its mapping.
+
+    Parameters
+    ----------
+    path, mapping_path : the recording and its YAML mapping
+    no_check : plausibility checks to override (``"all"`` for every one)
+    sort : sort rows by time (also mapping ``sort: true``) instead of refusing rows out of
+        order
+    split : write one table per segment when the time base has gaps (also mapping
+        ``time_base.gaps: split``) instead of refusing
+
+    Returns
+    -------
+    list of Imported
+        One per segment (one without gaps); each with the IMU schema's columns in SI, and
+        metadata ``sample_interval_s`` (s, fitted), ``t0_s`` (s), ``time_base``,
+        ``plausibility`` and, where the mapping gives them, ``reference``, ``saturation``,
+        ``calibration_session``, ``segment`` (see :mod:`sinscli.recordings`).
+
+    Raises
+    ------
+    sinscli.errors.SinsError
+        One line naming the file and the column, array or key at fault, with the measured
+        figure: a missing column or array, a value that is not a number, rows out of order
+        or repeated, gaps or jitter beyond the tolerance, samples at the rail, a reference
+        quaternion that is not a unit one, a plausibility check that fails.
+    """
+    import pandas as pd
+
+    from sinscli.recordings.sources import open_source
+
+    path, mapping_path = Path(path), Path(mapping_path)
+    mapping = load_mapping(mapping_path)
+    mp, base, cols = str(mapping_path), mapping_path.parent, mapping.columns
+    fmt = file_format(mapping, path)
+    require_file(path, "an .npz archive" if fmt == "npz" else "a CSV file")
+    if fmt == "csv" and mapping.sample_rate_key is not None:
+        raise ConfigError(f"{mp}: sample_rate_key names an array of an .npz archive; "
+                          f"{path} is read as CSV (give sample_rate_hz or columns.time)")
+    source = open_source(path, fmt, mapping.csv)
+    # a column the mapping names but the file lacks: refused before any value is read
+    for key, names in (("columns.gyro", cols.gyro), ("columns.accel", cols.accel or ()),
+                       ("columns.time", (cols.time,) if cols.time else ()),
+                       ("columns.section", (cols.section,) if cols.section else ()),
+                       ("reference.columns", mapping.reference.columns
+                        if mapping.reference else ())):
+        for name in names:
+            if not source.has(name):
+                raise source.missing(name, key, mp)
+    gyro, g_labels = source.floats(cols.gyro, "columns.gyro", mp, 3)
+    n = len(gyro)
+    if n < 2:
+        raise ArtefactError(f"{path}: {n} data row(s), need at least 2")
+    accel = a_labels = None
+    if cols.accel:
+        accel, a_labels = source.floats(cols.accel, "columns.accel", mp, 3)
+        _same_rows(accel, n, source, "columns.accel", cols.accel, mp)
+    ref = mapping.reference
+    ref_values = ref_labels = None
+    if ref is not None:
+        width = 4 if ref.kind == "quaternion" else 3
+        ref_values, ref_labels = source.floats(ref.columns, "reference.columns", mp, width,
+                                               nan_ok=True)
+        _same_rows(ref_values, n, source, "reference.columns", ref.columns, mp)
+    labels = None
+    if mapping.sections_json is not None:
+        from sinscli.recordings.sections import read_sections_json
+
+        labels = read_sections_json(base / mapping.sections_json, n)
+    elif cols.section is not None:
+        labels = _same_rows(source.labels(cols.section, "columns.section", mp), n, source,
+                            "columns.section", (cols.section,), mp)
+
+    # -- time: order, offset, fitted grid ---------------------------------------------------
+    perm = None
+    tol = mapping.time_base.jitter_tolerance
+    split = split or mapping.time_base.gaps == "split"
+    t0_meta: dict = {}
+    if cols.time:
+        values, ints, factor = _time(source, mapping, n, mp)
+        perm, order_info = time_base.order(values if ints is None else ints,
+                                           sort or mapping.sort, source.row, str(path),
+                                           cols.time, mp)
+        if perm is not None:
+            values = values[perm]
+            ints = ints[perm] if ints is not None else None
+        first = ints[0] if ints is not None else values[0]
+        rel = (ints - ints[0]).astype(float) if ints is not None else values - values[0]
+        t = rel * factor
+        t0 = float(first) * factor
+        t0_meta = {"column": cols.time, "value": first.item(), "unit": mapping.time_unit}
+        what = f"time column {cols.time!r} ({mapping.time_unit})"
+        tb = time_base.fit_time_base(t, tol, what)
+    else:
+        if mapping.sample_rate_hz is not None:
+            rate, what = mapping.sample_rate_hz, f"sample_rate_hz (mapping {mp})"
+        else:
+            rate = source.scalar(mapping.sample_rate_key, "sample_rate_key", mp)
+            what = f"array {mapping.sample_rate_key!r} (sample_rate_key, mapping {mp})"
+        tb = time_base.given_rate(n, rate, what, tol)
+        t, t0, order_info = np.arange(n) * tb.h, 0.0, {"sorted": False, "steps_back": 0}
+
+    def row(i: int) -> str:
+        return source.row(int(perm[i]) if perm is not None else int(i))
+
+    def take(a):
+        return a if a is None or perm is None else a[perm]
+
+    gyro, accel, ref_values, labels = take(gyro), take(accel), take(ref_values), take(labels)
+    time_base.enforce(tb, t, row, t0, str(path), split, mp)
+
+    # -- the table ---------------------------------------------------------------------------
+    g_kind, g_factor = CSV_GYRO_UNITS[mapping.gyro_unit]
+    gyro = gyro * g_factor
+    data = {T: t, **{c: gyro[:, j] for j, c in enumerate(GYRO)}}
+    units = {T: "s", **{c: GYRO_KIND_UNITS[g_kind] for c in GYRO}}
+    a_kind = "specific_force"
+    if accel is not None:
+        a_kind, a_factor = CSV_ACCEL_UNITS[mapping.accel_unit]
+        accel = accel * a_factor
+        data.update({c: accel[:, j] for j, c in enumerate(ACCEL)})
+        units.update({c: ACCEL_KIND_UNITS[a_kind] for c in ACCEL})
+    if labels is not None:
+        data[SECTION] = labels
+        units[SECTION] = "-"
+    meta = {"gyro_kind": g_kind, "accel_kind": a_kind, "sample_interval_s": tb.h,
+            "frame": mapping.frame, "calibrated": False, "source": str(path), "mapping": mp,
+            "mapping_config": to_dict(mapping), "format": fmt, "t0_s": t0}
+    if t0_meta:
+        meta["t0"] = t0_meta
+    if fmt == "csv":
+        meta["csv_dialect"] = source.dialect.record()
+    meta["time_base"] = {**time_base.record(tb, t, row, t0), "order": order_info}
+    if ref is not None:
+        from sinscli.recordings.reference import convert
+
+        q, meta["reference"] = convert(ref_values, ref, mapping.frame, str(path), ref_labels,
+                                       row)
+        data.update({c: q[:, j] for j, c in enumerate(REF_Q)})
+        units.update({c: "-" for c in REF_Q})
+    sat = _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, tb.h, t, row,
+                      str(path), mp)
+    if sat:
+        meta["saturation"] = sat
+    schedule = _schedule(mapping, base, mp, meta)
+    frame = pd.DataFrame(data)
+    meta["plausibility"] = _plausibility(path, mapping, mp, frame, tb.h, g_kind, a_kind,
+                                         schedule, no_check)
+    if len(tb.starts) == 1:
+        return [Imported(frame, units, meta)]
+    out = []
+    count = len(tb.starts)
+    for k, (a, b) in enumerate(zip(tb.starts, tb.stops)):
+        seg_meta = {**meta, "time_base": {**time_base.record(tb, t, row, t0, k),
+                                          "order": order_info},
+                    "segment": {"index": k + 1, "count": count, "first_row": row(int(a)),
+                                "last_row": row(int(b) - 1), "rows": int(b - a),
+                                "t_start_s": float(t[a]), "t_end_s": float(t[b - 1])}}
+        out.append(Imported(frame.iloc[int(a):int(b)].reset_index(drop=True), units, seg_meta))
+    return out
+
+
+def _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, h, t, row, where, mp):
+    g_rate = gyro / h if g_kind == "increment" else gyro
+    g_unit, g_f = saturation.gyro_display(mapping.gyro_unit)
+    sensors = [("gyro", g_rate, g_labels, mapping.gyro_range, g_unit, g_f, "gyro_range")]
+    if accel is not None:
+        a_rate = accel / h if a_kind == "increment" else accel
+        a_unit, a_f = saturation.accel_display()
+        full = mapping.accel_range_g / a_f if mapping.accel_range_g is not None else None
+        sensors.append(("accel", a_rate, a_labels, full, a_unit, a_f, "accel_range_g"))
+    return saturation.check(sensors, mapping.saturation_fraction, mapping.saturation, t, row,
+                            where, mp)
+
+
+def _schedule(mapping: Mapping, base: Path, mp: str, meta: dict):
+    """The calibration schedule the mapping names, resolved now (not at calibration)."""
+    if mapping.schedule is None:
+        return None
+    from sinscli.calibration.schedules import ScheduleSpec, resolve
+    from sinscli.calibration.session import SESSION_KEY
+
+    path = base / mapping.schedule
+    if not path.exists():
+        raise ConfigError(f"{mp}: schedule {mapping.schedule!r}: no such file {path}")
+    sched_spec = load_config(path, ScheduleSpec, mapping.schedule_overrides)
+    schedule = resolve(sched_spec, str(path))
+    session = {"schedule": to_dict(sched_spec)}
+    if mapping.static_factor is not None:
+        session["static_factor"] = mapping.static_factor
+    meta[SESSION_KEY] = session
+    return schedule
+
+
+def _plausibility(path, mapping: Mapping, mp: str, data, dt: float, g_kind: str, a_kind: str,
+                  schedule, no_check) -> dict:
+    """Every plausibility check on the imported (SI) data (:mod:`sinscli.plausibility`)."""
+    from sinscli.plausibility.base import Declared, enforce
+    from sinscli.plausibility.recording import Recording, check_recording
+
+    cols, source = mapping.columns, f"mapping {mp}"
+    if cols.time:
+        rate_key = f"time column {cols.time!r}"
+        time = Declared(mapping.time_unit, "time_unit", source, dict(TIME_UNITS))
+    elif mapping.sample_rate_hz is not None:
+        rate_key, time = f"sample_rate_hz ({source})", None
+    else:
+        rate_key, time = f"array {mapping.sample_rate_key!r} (sample_rate_key, {source})", None
+    gyro = data[list(GYRO)].to_numpy(dtype=float)
+    gyro = gyro / dt if g_kind == "increment" else gyro
+    accel = None
+    if cols.accel:
+        accel = data[list(ACCEL)].to_numpy(dtype=float)
+        accel = accel / dt if a_kind == "increment" else accel
+    rec = Recording(
+        where=str(path), dt=dt, rate_key=rate_key, time=time, gyro=gyro,
+        gyro_unit=Declared.from_table(mapping.gyro_unit, "gyro_unit", source, CSV_GYRO_UNITS,
+                                      dt),
+        accel=accel,
+        accel_unit=Declared.from_table(mapping.accel_unit, "accel_unit", source,
+                                       CSV_ACCEL_UNITS, dt),
+        labels=data[SECTION].to_numpy() if SECTION in data else None, schedule=schedule)
+    return enforce(check_recording(rec), no_check)
+
+
+def import_csv(csv_path: Path | str, mapping_path: Path | str, no_check=()):
+    """One table from a recording without gaps: ``(data, units, meta)`` of
+    :func:`import_recording` (kept for the callers of the CSV-only importer)."""
+    (one,) = import_recording(csv_path, mapping_path, no_check)
+    return one.data, one.units, one.meta
+
+
+def memory_needed(path: Path) -> tuple[float, str]:
+    """Peak memory of importing ``path`` (bytes) and what it was estimated from: the CSV's
+    size (:func:`sinscli.memory.import_bytes`), or an archive's uncompressed arrays with
+    the same factor (each number's 4 to 8 bytes take the place of a CSV field's ~10)."""
+    import zipfile
+
+    from sinscli.memory import import_bytes
+
+    if zipfile.is_zipfile(path):
+        with zipfile.ZipFile(path) as z:
+            size = sum(i.file_size for i in z.infolist())
+        return import_bytes(size), f"{size / 1e6:.4g} MB of arrays (uncompressed)"
+    size = path.stat().st_size
+    return import_bytes(size), f"{size / 1e6:.4g} MB of CSV text"
