@@ -2,9 +2,26 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
 
 from sinscli.cli.options import force_option, input_argument, output_option, quiet_option
+
+
+def _span(ctx, param, value):
+    if value is None:
+        return None
+    try:
+        t0, t1 = (float(v) for v in value.split(":"))
+    except ValueError:
+        raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
+    if not t1 > t0:
+        raise click.BadParameter(f"{value!r}: T1 must be after T0")
+    return (t0, t1)
+
+
+_FILE = click.Path(dir_okay=False, path_type=Path)
 
 
 @click.command(name="integrate")
@@ -12,94 +29,135 @@ from sinscli.cli.options import force_option, input_argument, output_option, qui
 @output_option(help="Attitude Parquet.")
 @click.option("-m", "--method", default="SAKS3h4", show_default=True,
               help="Integration method (see `sinscli methods`).")
-@click.option("--initial", type=click.Choice(["truth", "level"]), default=None,
-              help="Initial attitude: the record's truth, or level with zero yaw "
-                   "[default: level].")
+@click.option("--initial", type=click.Choice(["truth", "level", "reference"]), default=None,
+              help="Initial attitude: the record's truth, level with zero yaw, or the "
+                   "reference attitude (ref_q columns) at its first fix [default: level].")
 @click.option("--initial-euler-deg", nargs=3, type=float, default=None,
-              metavar="YAW PITCH ROLL", help="Initial Euler–Krylov angles (deg).")
+              metavar="YAW PITCH ROLL", help="Initial Euler–Krylov angles of the body (deg).")
+@click.option("--initial-quaternion", nargs=4, type=float, default=None,
+              metavar="Q0 Q1 Q2 Q3", help="Initial attitude of the body, scalar first.")
+@click.option("--initial-dcm", nargs=9, type=float, default=None, metavar="C00 … C22",
+              help="Initial DCM body -> reference, row by row.")
+@click.option("--alignment", type=_FILE, default=None,
+              help="Initial attitude of the IMU from `sinscli align` (the integration must "
+                   "start on its window).")
+@click.option("--alignment-bias", is_flag=True,
+              help="Remove the alignment's gyro_bias_rad_s from the gyros.")
+@click.option("--bias-window", callback=_span, metavar="T0:T1", default=None,
+              help="Remove the mean gyro rate of this static window (s) as a bias.")
+@click.option("--calibration", type=_FILE, default=None,
+              help="Apply a `sinscli calibrate` YAML (biases, scale factors, cross-couplings).")
+@click.option("--mounting-euler-deg", nargs=3, type=float, default=None,
+              metavar="YAW PITCH ROLL",
+              help="Fixed mounting: the body's attitude relative to the IMU (deg).")
+@click.option("--estimate-mounting", callback=_span, metavar="T0:T1", default=None,
+              help="Estimate the mounting against the reference attitude over this window "
+                   "(s) by least squares.")
 @click.option("--earth-rate/--no-earth-rate", default=False,
-              help="Integrate relative to the geographic frame (needs --latitude-deg).")
+              help="Integrate relative to the geographic frame (needs --latitude-deg or "
+                   "--alignment).")
 @click.option("--latitude-deg", type=click.FloatRange(-90, 90), default=None,
               help="Latitude for the Earth-rate term (deg).")
+@click.option("--rate-to-increment", type=click.Choice(["cubic", "trapezoid"]), default=None,
+              help="Turn rate samples into increments over the actual intervals for an "
+                   "increment method (error: cubic h^5 w''''·11/720, trapezoid h^3 w''/12).")
+@click.option("--section", default=None, help="Integrate only this section of the record.")
+@click.option("--window", callback=_span, metavar="T0:T1", default=None,
+              help="Integrate only the samples stamped in this window (s).")
+@click.option("--dcm/--no-dcm", default=True, show_default=True,
+              help="Also write the raw DCM elements c00..c22.")
 @force_option
 @quiet_option
-def integrate(record, output, method, initial, initial_euler_deg, earth_rate, latitude_deg,
-              force, quiet):
-    """Attitude from a record's gyro outputs by a chosen kinematic equation and method.
+def integrate(record, output, method, initial, initial_euler_deg, initial_quaternion,
+              initial_dcm, alignment, alignment_bias, bias_window, calibration,
+              mounting_euler_deg, estimate_mounting, earth_rate, latitude_deg,
+              rate_to_increment, section, window, dcm, force, quiet):
+    """Attitude from a record's gyro outputs by a chosen kinematic equation and method:
+    calibration applied, gyro bias removed, rates turned into increments for an increment
+    method, from an initial attitude (truth, level, given, an alignment or a reference),
+    relative to inertial space or the geographic frame, through a mounting rotation given
+    or estimated; errors against the truth or a reference attitude where the record has one.
 
     The initial attitude used (and where it came from) is said on stderr and recorded in
-    the attitude's metadata under 'initial_attitude'.
+    the attitude's metadata under 'initial_attitude'; given angles, quaternion or DCM are
+    the body's, truth, alignment and reference the IMU's.
 
     \b
     Example:
       sinscli integrate runs/fig4_imu.parquet -m poisson-rk4 --initial truth \\
           -o runs/fig4_attitude.parquet
+      sinscli integrate runs/ch5_fixed_base.parquet --alignment runs/ch5_alignment.yaml \\
+          --earth-rate -o runs/ch5_fixed_base_attitude.parquet
+      sinscli integrate runs/ch5_rotation_z_rate.parquet --rate-to-increment cubic \\
+          --initial truth --bias-window 0:50 -o runs/ch5_rotation_z_rate_attitude.parquet
     """
     import numpy as np
 
-    from sinscli.attitude import dcm_from_euler, euler_from_dcm, quat_from_dcm
     from sinscli.cli.options import steps, summary
     from sinscli.cli.outputs import prepare_outputs
+    from sinscli.errors import SinsError
     from sinscli.integrators import get_method
-    from sinscli.integrators.record import initial_from_truth, integrate_record
     from sinscli.io import read_table, write_table
     from sinscli.memory import integration_bytes, require_memory
-
-    from sinscli.errors import SinsError
+    from sinscli.pipeline import PipelineSpec, run_pipeline
 
     try:
         get_method(method)  # an unknown method fails before any reading
     except SinsError as exc:
         raise SinsError(f"-m/--method: {exc}") from None
-    if initial is not None and initial_euler_deg is not None:
-        raise click.UsageError("give --initial or --initial-euler-deg, not both")
+    given = [n for n, v in (("--initial", initial), ("--initial-euler-deg", initial_euler_deg),
+                            ("--initial-quaternion", initial_quaternion),
+                            ("--initial-dcm", initial_dcm), ("--alignment", alignment))
+             if v is not None]
+    if len(given) > 1:
+        raise click.UsageError(f"give {given[0]} or {given[1]}, not both")
     if initial_euler_deg is not None and not np.all(np.isfinite(initial_euler_deg)):
         raise click.BadParameter("angles must be finite", param_hint="'--initial-euler-deg'")
-    if earth_rate and latitude_deg is None:
+    if alignment_bias and alignment is None:
+        raise click.UsageError("--alignment-bias needs --alignment")
+    if alignment_bias and bias_window is not None:
+        raise click.UsageError("give --alignment-bias or --bias-window, not both")
+    if mounting_euler_deg is not None and estimate_mounting is not None:
+        raise click.UsageError("give --mounting-euler-deg or --estimate-mounting, not both")
+    if section is not None and window is not None:
+        raise click.UsageError("give --section or --window, not both")
+    if earth_rate and latitude_deg is None and alignment is None:
         raise click.BadParameter("--earth-rate needs --latitude-deg", param_hint="'--latitude-deg'")
     if latitude_deg is not None and not earth_rate:
         raise click.BadParameter("used only with --earth-rate", param_hint="'--latitude-deg'")
     if latitude_deg is not None and not np.isfinite(latitude_deg):
         raise click.BadParameter("must be finite", param_hint="'--latitude-deg'")
-    prepare_outputs([output], [record], force)
+    if initial == "reference" and earth_rate and bias_window is not None:
+        raise click.UsageError("--bias-window with --earth-rate needs the attitude on the "
+                               "window before integrating: not with --initial reference")
+    spec = PipelineSpec(method=method, initial=initial, initial_euler_deg=initial_euler_deg,
+                        initial_quaternion=initial_quaternion, initial_dcm=initial_dcm,
+                        alignment=alignment, alignment_bias=alignment_bias,
+                        calibration=calibration, bias_window=bias_window,
+                        mounting_euler_deg=mounting_euler_deg,
+                        estimate_mounting=estimate_mounting, earth_rate=earth_rate,
+                        latitude_deg=latitude_deg, rate_to_increment=rate_to_increment,
+                        section=section, window=window, dcm=dcm)
+    prepare_outputs([output], [record, alignment, calibration], force)
     with steps(quiet, "integrate", 3) as advance:
         table = read_table(record, "imu")
         advance("read")
         require_memory(integration_bytes(len(table.data)),
                        f"{record}: {len(table.data):.3g} gyro samples",
                        "integrate a shorter record")
-        conv = table.meta.get("frame", "enu-rfu")
-        if initial_euler_deg is not None:
-            c0 = dcm_from_euler(np.radians(initial_euler_deg), conv)
-            source = "--initial-euler-deg"
-        elif initial == "truth":
-            c0 = _about(record, initial_from_truth, table)
-            source = "truth (metadata 'truth_initial_q' of the record)"
-        else:
-            c0 = np.eye(3)
-            source = "level, zero yaw (--initial level)" if initial == "level" else \
-                "level, zero yaw (the default; --initial truth or --initial-euler-deg to change)"
-        euler_deg = [float(v) + 0.0 for v in np.degrees(euler_from_dcm(c0, conv))]
-        frame_rate = None
-        if earth_rate:
-            from sinscli.earth import earth_rate_reference
-            frame_rate = earth_rate_reference(np.radians(latitude_deg), conv)
-        df, units, meta = _about(record, integrate_record, table, method, c0, frame_rate)
+        df, units, meta, lines = _about(record, run_pipeline, table, spec, str(record))
         advance("integrated")
-        meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate,
-                     "latitude_deg": latitude_deg,
-                     "initial_attitude": {"source": source, "frame": conv,
-                                          "euler_deg": euler_deg,
-                                          "q": [float(v) for v in quat_from_dcm(c0)]}})
+        meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate})
         write_table(output, df, "attitude", units, meta, force=force)
         advance("written")
-    summary(quiet, f"initial attitude: {source}: yaw {euler_deg[0]:.6g}, pitch "
-                   f"{euler_deg[1]:.6g}, roll {euler_deg[2]:.6g} deg ({conv})", err=True)
+    for line in lines:
+        summary(quiet, line, err=True)
     summary(quiet, f"wrote {output} ({len(df)} attitudes, method {meta['method']})", err=True)
 
 
 def _about(record, func, *args):
-    """``func(*args)``; a domain error that does not name the record is prefixed with it."""
+    """``func(*args)``; a domain error that does not name the record or an option is
+    prefixed with the record."""
     from sinscli.errors import ArtefactError, ResourceError, SinsError
 
     try:
@@ -107,6 +165,7 @@ def _about(record, func, *args):
     except (ArtefactError, ResourceError):
         raise
     except SinsError as exc:
-        if str(exc).startswith(str(record)):
+        text = str(exc)
+        if text.startswith((str(record), "-")) or text.split(" ")[0].endswith(":"):
             raise
         raise SinsError(f"{record}: {exc}") from None

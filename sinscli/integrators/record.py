@@ -1,4 +1,9 @@
-"""Integrate an IMU table (the `sinscli integrate` library function)."""
+"""The attitude table `sinscli integrate` writes: its schema (declared here, once) and the
+columns of an attitude history.
+
+The pipeline that fills it (calibration, bias, mounting, rate-to-increment conversion,
+initial attitude, reference errors) is :mod:`sinscli.pipeline`.
+"""
 
 from __future__ import annotations
 
@@ -7,21 +12,32 @@ import numpy as np
 from sinscli.errors import SinsError
 from sinscli.io.schemas import Column, Schema, register_schema
 
+#: Euler–Krylov angle errors against the truth (computed minus true, wrapped to (−π, π])
 ERRORS = ("err_yaw", "err_pitch", "err_roll")
+#: rotation angle between the computed and the true attitude, [0, π]
+ERR_ANGLE = "err_angle"
+#: the same against another system's reference attitude (NaN where it had no fix)
+REF_ERRORS = ("ref_err_yaw", "ref_err_pitch", "ref_err_roll")
+REF_ERR_ANGLE = "ref_err_angle"
 DCM = tuple(f"c{i}{j}" for i in range(3) for j in range(3))
 
-#: attitude time series written by `sinscli integrate`: orthonormalised attitude as a
-#: quaternion, Euler–Krylov angles, the method's raw DCM and, for a record with truth,
-#: the angle errors (computed minus true)
+#: attitude time series written by `sinscli integrate`, one row per update instant:
+#: orthonormalised attitude as a quaternion and Euler–Krylov angles; the method's raw DCM
+#: (unless --no-dcm); for a record with truth the errors against it; for a record with a
+#: reference attitude (ref_q columns) the errors against that (NaN where it had no fix)
 ATTITUDE = register_schema(Schema(
     name="attitude",
     version=1,
     columns=(Column("t", ("s",)),
              *(Column(f"q{i}", ("-",)) for i in range(4)),
              Column("yaw", ("rad",)), Column("pitch", ("rad",)), Column("roll", ("rad",)),
-             *(Column(c, ("-",)) for c in DCM),
-             *(Column(c, ("rad",), required=False) for c in ERRORS)),
+             *(Column(c, ("-",), required=False) for c in DCM),
+             *(Column(c, ("rad",), required=False) for c in ERRORS),
+             Column(ERR_ANGLE, ("rad",), required=False),
+             *(Column(c, ("rad",), required=False) for c in REF_ERRORS),
+             Column(REF_ERR_ANGLE, ("rad",), required=False)),
     time_column="t",
+    nan_ok=(*REF_ERRORS, REF_ERR_ANGLE),
 ))
 
 
@@ -42,71 +58,55 @@ def initial_from_truth(table) -> np.ndarray:
     return dcm_from_quat(q)
 
 
-def integrate_record(table, method: str, initial_dcm: np.ndarray, frame_rate=None):
-    """Attitude table (pandas) and units from an IMU table.
+def attitude_columns(t: np.ndarray, c: np.ndarray, conv: str, quat: np.ndarray | None = None,
+                     dcm: bool = True) -> dict:
+    """The columns t, q0..q3, yaw, pitch, roll (and c00..c22) of an attitude history.
 
-    Returns columns t, q0..q3 (orthonormalised attitude as a quaternion), yaw, pitch, roll
-    (rad, read from the raw DCM elements), c00..c22 (the raw DCM) and, when the record
-    holds truth quaternions, err_yaw, err_pitch, err_roll (rad; computed minus true,
-    wrapped to (−π, π]).
+    Parameters
+    ----------
+    t : (K,) s, the update instants.
+    c : (K, 3, 3) DCMs body → reference as computed (a Poisson method's are not
+        orthonormal: that is part of its error).
+    conv : frame convention of the Euler–Krylov angles.
+    quat : (K, 4) the method's own quaternions (quaternion methods), or None.
+    dcm : also the raw DCM elements.
+
+    Yaw is read from the raw elements (an on-board program would; it keeps a Poisson
+    method's non-orthonormality visible) except at gimbal lock, where those elements are
+    rounding noise and the Euler split of the orthonormalised DCM is used.
     """
-    import pandas as pd
+    from sinscli.attitude import euler_from_dcm, orthonormalize, quat_from_dcm, yaw_from_elements
 
-    from sinscli.attitude import (dcm_from_quat, euler_from_dcm, orthonormalize, quat_from_dcm,
-                                  yaw_from_elements)
-    from sinscli.integrators import get_method, integrate
-    from sinscli.io.schemas import GYRO, T, TRUTH_Q
-
-    m = get_method(method)
-    meta = table.meta
-    kind = meta["gyro_kind"]
-    if kind == "raw":
-        raise SinsError("gyro outputs are raw (uncalibrated): calibrate the record first")
-    h = float(meta["sample_interval_s"])
-    data = table.data
-    if len(data) < 2:
-        raise SinsError(f"the record has {len(data)} sample(s): nothing to integrate")
-    gyro = data[list(GYRO)].to_numpy(dtype=float)
-    t = data[T].to_numpy(dtype=float)
-    t0 = t[0] - h if kind == "increment" else t[0]
-    dt = np.diff(t)
-    if len(dt) and np.max(np.abs(dt - h)) > 1e-6 * h + 1e-9:
-        row = int(np.argmax(np.abs(dt - h))) + 1
-        raise SinsError(f"column 't' is not uniformly sampled at sample_interval_s = {h} "
-                        f"(row {row}); resample the record first")
-    hist = integrate(gyro, h, m, kind, initial_dcm=initial_dcm, frame_rate=frame_rate, t0=t0)
-    conv = meta.get("frame", "enu-rfu")
-    c = hist.dcm
     ortho = orthonormalize(c)
     euler = euler_from_dcm(ortho, conv)
-    # yaw from the raw elements keeps a Poisson method's non-orthonormality visible, but at
-    # gimbal lock those elements are rounding noise: there the Euler split is used
     free = np.cos(euler[:, 1]) > 1e-6
     euler[free, 0] = yaw_from_elements(c[free], conv)
-    q = quat_from_dcm(ortho) if hist.quat is None else hist.quat / np.linalg.norm(hist.quat, axis=1)[:, None]
-    cols = {T: hist.t, "q0": q[:, 0], "q1": q[:, 1], "q2": q[:, 2], "q3": q[:, 3],
-            "yaw": euler[:, 0], "pitch": euler[:, 1], "roll": euler[:, 2]}
-    for name, value in zip(DCM, c.reshape(-1, 9).T):
-        cols[name] = value
-    if all(col in data.columns for col in TRUTH_Q):
-        # truth at the update instants: the record's samples at the same times
-        tq = data[list(TRUTH_Q)].to_numpy(dtype=float)
-        truth_t = t
-        idx = np.searchsorted(truth_t, hist.t - 1e-9 * h)
-        ok = (idx < len(truth_t)) & (np.abs(truth_t[np.minimum(idx, len(truth_t) - 1)] - hist.t) < 1e-6 * h)
-        true_c = np.full((len(hist.t), 3, 3), np.nan)
-        true_c[ok] = dcm_from_quat(tq[idx[ok]])
-        if not ok[0] and meta.get("truth_initial_q") is not None:
-            # increments: the initial instant t₀ − h has no sample row; its truth is kept
-            # in the metadata
-            true_c[0] = initial_from_truth(table)
-            ok[0] = True
-        true_e = np.full((len(hist.t), 3), np.nan)
-        true_e[ok] = euler_from_dcm(true_c[ok], conv)
-        err = np.angle(np.exp(1j * (euler - true_e)))
-        keep = ok
-        cols = {k: v[keep] for k, v in cols.items()}
-        for i, name in enumerate(ERRORS):
-            cols[name] = err[keep, i]
-    return pd.DataFrame(cols), ATTITUDE.units(), {"method": m.name, "frame": conv,
-                                       "update_interval_s": m.span * h}
+    q = quat_from_dcm(ortho) if quat is None else quat / np.linalg.norm(quat, axis=1)[:, None]
+    cols = {"t": np.asarray(t, float), "q0": q[:, 0], "q1": q[:, 1], "q2": q[:, 2],
+            "q3": q[:, 3], "yaw": euler[:, 0], "pitch": euler[:, 1], "roll": euler[:, 2]}
+    if dcm:
+        for name, value in zip(DCM, c.reshape(-1, 9).T):
+            cols[name] = value
+    return cols
+
+
+def error_columns(cols: dict, c_true: np.ndarray, conv: str, names=ERRORS,
+                  angle: str = ERR_ANGLE) -> dict:
+    """Errors of the attitude in ``cols`` against ``c_true`` (K, 3, 3): the Euler–Krylov
+    angle differences (computed minus true, wrapped to (−π, π]) under ``names`` and the
+    rotation angle between the two attitudes under ``angle``; NaN where ``c_true`` is NaN."""
+    from sinscli.attitude import euler_from_dcm, quat_conjugate, quat_from_dcm, quat_multiply
+
+    ok = np.all(np.isfinite(c_true), axis=(1, 2))
+    euler = np.stack([cols["yaw"], cols["pitch"], cols["roll"]], axis=1)
+    true_e = np.full_like(euler, np.nan)
+    true_e[ok] = euler_from_dcm(c_true[ok], conv)
+    err = np.angle(np.exp(1j * (euler - true_e)))
+    out = {n: err[:, i] for i, n in enumerate(names)}
+    q = np.stack([cols[f"q{i}"] for i in range(4)], axis=1)
+    ang = np.full(len(q), np.nan)
+    if ok.any():
+        rel = quat_multiply(quat_conjugate(q[ok]), quat_from_dcm(c_true[ok]))
+        ang[ok] = 2.0 * np.arctan2(np.linalg.norm(rel[:, 1:], axis=1), np.abs(rel[:, 0]))
+    out[angle] = ang
+    return out

@@ -1,0 +1,73 @@
+"""A constant gyro bias to remove before integrating: from an alignment, or measured on a
+static window of the record.
+
+On a static window the gyros read ``w = b + Cᵀ W_ie`` (bias plus the Earth's rate in body
+axes, ``C`` the attitude there). Integrating **relative to the geographic frame**
+(``--earth-rate``) the Earth's rate is a term of its own, so the bias is
+``b = mean(w) − Cᵀ W_ie`` with ``C`` the attitude integrated over the window (found by a
+first pass without the bias: its error changes ``Cᵀ W_ie`` by second-order amounts only).
+Integrating **relative to inertial space** the Earth's rate is a true rate and cannot be
+told from the bias without the attitude and latitude, so ``b = mean(w)`` takes it in: the
+attitude will then not turn with the Earth (at most 15 °/h — far below a MEMS gyro's
+bias, which is what this mode is for; the metadata says so).
+
+A window that moves is refused with the static figures and thresholds of
+:mod:`sinscli.alignment.detector` (its defaults: :class:`~sinscli.alignment.DetectorConfig`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sinscli.errors import SinsError
+
+
+def window_rows(t: np.ndarray, window, option: str, where: str) -> slice:
+    """Rows whose stamps lie in ``window = (t0, t1)`` (s); SinsError naming the option when
+    the window lies outside the record or holds fewer than two samples."""
+    t0, t1 = window
+    tol = 1e-9 * max(1.0, abs(t0), abs(t1))
+    if t0 < t[0] - tol - (t[1] - t[0] if len(t) > 1 else 0.0) or t1 > t[-1] + tol:
+        raise SinsError(f"{option} {t0:g}:{t1:g} s lies outside the record ({where}: time "
+                        f"stamps {t[0]:g} to {t[-1]:g} s)")
+    idx = np.flatnonzero((t >= t0 - tol) & (t <= t1 + tol))
+    if len(idx) < 2:
+        raise SinsError(f"{option} {t0:g}:{t1:g} s holds {len(idx)} sample(s) of {where}")
+    return slice(int(idx[0]), int(idx[-1]) + 1)
+
+
+def check_window_static(rate: np.ndarray, accel: np.ndarray | None, t: np.ndarray, fs: float,
+                        option: str, gravity: float) -> dict:
+    """The static figures of a window (rates rad/s, specific force m/s² or None); refuses
+    one that moves. Without accelerometers only the gyro figures are checked."""
+    from sinscli.alignment import DetectorConfig
+    from sinscli.alignment.detector import check_static, window_figures
+
+    det = DetectorConfig()
+    if accel is None:
+        f = np.tile([0.0, 0.0, gravity], (len(rate), 1))
+        figures = window_figures(rate, f, t, fs, det, gravity)
+    else:
+        figures = window_figures(rate, accel, t, fs, det, gravity)
+    check_static(figures, det, f"{option} {t[0]:g}:{t[-1]:g} s")
+    return {k: v for k, v in figures.items() if accel is not None or k != "gravity"}
+
+
+def window_bias(rate: np.ndarray, c_window: np.ndarray | None, w_ie_ref: np.ndarray | None):
+    """(bias rad/s (3,), note): the mean rate of a static window less the Earth's rate in
+    body axes when the attitude there ``c_window`` and the Earth rate in reference axes
+    ``w_ie_ref`` are given (geographic frame), else the plain mean (inertial space)."""
+    mean = np.asarray(rate, dtype=float).mean(axis=0)
+    if c_window is None or w_ie_ref is None:
+        return mean, ("mean gyro rate of the window (inertial space: the Earth's rate, at "
+                      "most 15 °/h, is taken in with the bias)")
+    return mean - c_window.T @ w_ie_ref, ("mean gyro rate of the window minus the Earth's "
+                                          "rate projected with the attitude integrated there")
+
+
+def alignment_bias(alignment, where: str) -> tuple[np.ndarray, str]:
+    """The alignment's ``gyro_bias_rad_s`` and its note."""
+    b = np.asarray(alignment.gyro_bias, dtype=float)
+    if b.shape != (3,) or not np.all(np.isfinite(b)):
+        raise SinsError(f"{where}: key 'gyro_bias_rad_s' is not 3 finite numbers")
+    return b, f"the alignment's gyro_bias_rad_s ({alignment.gyro_bias_note})"

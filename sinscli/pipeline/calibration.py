@@ -1,0 +1,169 @@
+"""Apply a calibration (the YAML ``sinscli calibrate`` writes) to a record's outputs.
+
+The calibration's model is ``U = B + K x`` per triad (``U`` the output, ``x`` the true
+input along the IMU axes, ``B`` the bias, ``K`` the 3 × 3 matrix of scale factors on its
+diagonal and cross-couplings off it), so the calibrated input is
+
+    x = K⁻¹ (U − B)
+
+(thesis models (1)–(2); :data:`sinscli.calibration.calibrate.MODEL`). The calibration is
+estimated on rates and specific forces (a session recorded as increments is divided by its
+sample interval first, :func:`sinscli.calibration.session.signals`), so ``B`` is per second
+whatever the session's column unit says; an increment record is calibrated as
+``Δx_k = K⁻¹ (ΔU_k − B h_k)`` with ``h_k`` the row's actual interval, which is the same
+model integrated over the interval.
+
+What must match, or the calibration is refused naming both sides:
+
+- **units**: a calibration made on raw counts applies to raw outputs only (and turns them
+  into rad/s and m/s²), one made on SI outputs to SI outputs only (rates or increments);
+- **sensor layout**: which source columns feed which axis, and the body-axis convention
+  (``frame``). The calibration names its session; the session's metadata gives its layout
+  (``mapping_config.columns`` of an imported record, else the native layout of a simulated
+  one). When that session file cannot be found the layout is not checked, and the
+  attitude's metadata says so.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sinscli.errors import ArtefactError, SinsError
+
+#: unit family of a calibration's triad unit (the session column's unit) and of a record kind
+_FAMILY = {"rad/s": "SI", "rad": "SI", "m/s^2": "SI", "m/s": "SI", "raw": "raw"}
+_TRIADS = {"gyro": ("gyro_kind", ("gyro_x", "gyro_y", "gyro_z")),
+           "accel": ("accel_kind", ("accel_x", "accel_y", "accel_z"))}
+
+
+def layout(meta: dict) -> dict:
+    """The sensor layout of an IMU record: body-axis convention and, per triad, the source
+    columns (in axis order) of an imported record or ``native`` for a simulated one."""
+    cols = (meta.get("mapping_config") or {}).get("columns") or {}
+    out = {"frame": meta.get("frame") or "enu-rfu"}
+    for triad in _TRIADS:
+        src = cols.get(triad)
+        out[f"{triad}_columns"] = list(src) if src else "native"
+    return out
+
+
+def _session_layout(doc: dict, path: Path) -> tuple[dict | None, str]:
+    """The layout of the calibration's session, and where it was found (or why not)."""
+    from sinscli.io import read_table
+
+    if isinstance(doc.get("layout"), dict):
+        return doc["layout"], f"{path}: key 'layout'"
+    session = doc.get("session")
+    if not session:
+        return None, f"{path} names no session"
+    s = Path(str(session))
+    for cand in (s, path.parent / s, path.parent / s.name):
+        if cand.is_file():
+            try:
+                return layout(read_table(cand).meta), str(cand)
+            except ArtefactError:
+                continue
+    return None, f"session {session} (named by {path}) not found"
+
+
+def load_calibration(path: Path | str) -> dict:
+    """The calibration artefact (kind ``calibration``), its triads checked: a 3-vector
+    bias and an invertible 3 × 3 matrix each (ArtefactError naming the file and key)."""
+    from sinscli.io import read_yaml_artefact
+
+    path = Path(path)
+    doc = read_yaml_artefact(path, "calibration")
+    found = [t for t in _TRIADS if isinstance(doc.get(t), dict)]
+    if not found:
+        raise ArtefactError(f"{path}: no 'gyro' or 'accel' coefficients")
+    for triad in found:
+        try:
+            b = np.asarray(doc[triad]["bias"], dtype=float)
+            k = np.asarray(doc[triad]["matrix"], dtype=float)
+        except (KeyError, TypeError, ValueError):
+            raise ArtefactError(f"{path}: key '{triad}' needs numeric 'bias' and 'matrix'") from None
+        if b.shape != (3,) or k.shape != (3, 3) or not (np.all(np.isfinite(b))
+                                                         and np.all(np.isfinite(k))):
+            raise ArtefactError(f"{path}: key '{triad}': bias must be 3 and matrix 3 x 3 finite "
+                                f"numbers (got {b.shape} and {k.shape})")
+        cond = float(np.linalg.cond(k))
+        if not cond < 1e8:
+            raise ArtefactError(f"{path}: key '{triad}.matrix' is singular (condition number "
+                                f"{cond:.3g})")
+    return doc
+
+
+def check_compatible(doc: dict, path: Path | str, meta: dict, where: str) -> dict:
+    """Refuse a calibration made for other units or another sensor layout than the record's.
+
+    Returns the check's figures (for the attitude's metadata): per triad the calibration's
+    and the record's unit, and the two layouts (or why the calibration's is unknown).
+    """
+    path = Path(path)
+    units = meta.get("units", {})
+    out = {"file": str(path)}
+    for triad, (kind_key, cols) in _TRIADS.items():
+        if not isinstance(doc.get(triad), dict):
+            continue
+        cal_unit = (doc.get("units") or {}).get(triad) or (doc[triad].get("units") or {}).get("bias")
+        rec_unit = units.get(cols[0])
+        if rec_unit is None:
+            continue                     # no such columns in the record (accel absent)
+        if _FAMILY.get(cal_unit) != _FAMILY.get(rec_unit):
+            raise SinsError(f"{path}: the calibration was made for {triad} outputs in "
+                            f"{cal_unit!r}, but {where} has {triad} outputs in {rec_unit!r} "
+                            f"({kind_key} {meta.get(kind_key)!r}): other units")
+        out[triad] = {"calibration_unit": cal_unit, "record_unit": rec_unit}
+    mine = layout(meta)
+    theirs, found = _session_layout(doc, path)
+    out["record_layout"] = mine
+    out["calibration_layout"] = theirs
+    out["layout_from"] = found
+    if theirs is None:
+        out["layout_checked"] = False
+        return out
+    for key in mine:
+        if key in theirs and theirs[key] != mine[key]:
+            raise SinsError(f"{path}: the calibration was made for another sensor layout: "
+                            f"{key} {theirs[key]} (its session, {found}) but {mine[key]} in "
+                            f"{where}")
+    out["layout_checked"] = True
+    return out
+
+
+def apply_calibration(values: np.ndarray, intervals: np.ndarray | None, bias, matrix) -> np.ndarray:
+    """Calibrated triad outputs ``K⁻¹ (U − B)`` (rates) or ``K⁻¹ (ΔU − B h)`` (increments).
+
+    Parameters
+    ----------
+    values : (N, 3) outputs U, in the calibration's units (raw, rad/s, m/s², or the
+        increments rad, m/s).
+    intervals : None for rates; (N,) s, each row's integration interval for increments.
+    bias : (3,) B, per second for increments. matrix : (3, 3) K.
+
+    Returns
+    -------
+    (N, 3) calibrated values (rad/s or m/s², or rad or m/s for increments).
+    """
+    u = np.asarray(values, dtype=float)
+    b = np.asarray(bias, dtype=float)
+    if intervals is not None:
+        u = u - np.asarray(intervals, dtype=float)[:, None] * b
+    else:
+        u = u - b
+    return np.linalg.solve(np.asarray(matrix, dtype=float), u.T).T
+
+
+def calibrate_outputs(doc: dict, triad: str, values: np.ndarray, kind: str,
+                      intervals: np.ndarray) -> tuple[np.ndarray, str]:
+    """Apply ``doc``'s coefficients of ``triad`` to outputs of ``kind`` (``rate``,
+    ``increment``, ``specific_force`` or ``raw``); returns the values and their new kind
+    (raw outputs become rates / specific force, as the calibration's nominal inputs are)."""
+    t = doc[triad]
+    inc = kind == "increment"
+    out = apply_calibration(values, intervals if inc else None, t["bias"], t["matrix"])
+    if kind == "raw":
+        kind = "rate" if triad == "gyro" else "specific_force"
+    return out, kind

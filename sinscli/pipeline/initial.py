@@ -1,0 +1,88 @@
+"""Where the initial attitude of an integration comes from, checked.
+
+Sources (exactly one; the default is level with zero yaw):
+
+- ``truth``: a simulated record's exact attitude at the integration's start (metadata
+  ``truth_initial_q`` at the record's start, else the truth column of the row there);
+- ``level``: the identity (level, zero yaw) — the default when nothing is given;
+- ``reference``: another system's attitude (``ref_q`` columns) at its first fix, carried
+  to the start through the gyros (:mod:`sinscli.pipeline.mounting`);
+- given angles, a quaternion or a DCM (``--initial-euler-deg``, ``--initial-quaternion``,
+  ``--initial-dcm``): the attitude of the **body** (the IMU turned by the mounting, if one
+  is given: the IMU's is then ``B₀ Mᵀ``);
+- an alignment (``--alignment``, :func:`sinscli.alignment.read_alignment`): the **IMU**'s
+  attitude on its static window, which the integration must start in.
+
+Truth, alignment and reference describe the IMU, since that is what they measured.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sinscli.errors import SinsError
+
+#: a given quaternion's norm, or a given DCM's |CᵀC − I|, may be off by this much (typed
+#: numbers); it is then normalised
+GIVEN_TOLERANCE = 1e-3
+
+
+def given_attitude(conv: str, euler_deg=None, quaternion=None, dcm=None) -> tuple[np.ndarray, str]:
+    """(DCM body → reference, source label) of a given attitude; SinsError naming the option
+    for non-finite values, a quaternion that is not unit or a DCM that is not a rotation."""
+    from sinscli.attitude import dcm_from_euler, dcm_from_quat, orthonormality_error, orthonormalize
+
+    if euler_deg is not None:
+        e = np.asarray(euler_deg, dtype=float)
+        if not np.all(np.isfinite(e)):
+            raise SinsError("--initial-euler-deg: angles must be finite")
+        return dcm_from_euler(np.radians(e), conv), "--initial-euler-deg"
+    if quaternion is not None:
+        q = np.asarray(quaternion, dtype=float)
+        n = float(np.linalg.norm(q)) if np.all(np.isfinite(q)) else float("nan")
+        if not abs(n - 1.0) <= GIVEN_TOLERANCE:
+            raise SinsError(f"--initial-quaternion: |q| = {n:.6g}, not a unit quaternion "
+                            f"(within {GIVEN_TOLERANCE:g}); give q0 q1 q2 q3, scalar first")
+        return dcm_from_quat(q / n), "--initial-quaternion"
+    c = np.asarray(dcm, dtype=float).reshape(3, 3)
+    if not np.all(np.isfinite(c)):
+        raise SinsError("--initial-dcm: elements must be finite")
+    err = float(orthonormality_error(c))
+    if not err <= GIVEN_TOLERANCE or np.linalg.det(c) <= 0:
+        raise SinsError(f"--initial-dcm: not a rotation (|C^T C - I| = {err:.3g}, det "
+                        f"{np.linalg.det(c):.6g}); give the 9 elements row by row")
+    return orthonormalize(c), "--initial-dcm"
+
+
+def truth_at(table, row: int, increments: bool) -> np.ndarray:
+    """The true attitude at the start of an integration from ``row`` of a simulated record:
+    for increments the instant before the row's interval (metadata ``truth_initial_q`` for
+    the first row, else the truth of the previous row), for rates the row's own instant."""
+    from sinscli.attitude import dcm_from_quat
+    from sinscli.integrators.record import initial_from_truth
+    from sinscli.io.schemas import TRUTH_Q
+
+    data = table.data
+    r = row - 1 if increments else row
+    if all(c in data.columns for c in TRUTH_Q) and r >= 0:
+        return dcm_from_quat(data[list(TRUTH_Q)].to_numpy(dtype=float)[r])
+    if row > 0:
+        raise SinsError("the record has no truth columns for a start after its first row; "
+                        "give --initial-euler-deg instead of --initial truth")
+    return initial_from_truth(table)
+
+
+def alignment_attitude(path, conv: str, t_start: float, h: float, where: str):
+    """The alignment artefact at ``path`` (read and checked), refused when its frame is not
+    the record's or when the integration does not start on its window."""
+    from sinscli.alignment import read_alignment
+
+    a = read_alignment(path)
+    if a.frame != conv:
+        raise SinsError(f"{path}: the alignment is in frame {a.frame!r}, {where} in {conv!r}")
+    w = a.window
+    if not (w.t_start_s - 2 * h <= t_start <= w.t_end_s + 2 * h):
+        raise SinsError(f"{path}: the alignment holds on its static window {w.t_start_s:g}–"
+                        f"{w.t_end_s:g} s, but the integration starts at {t_start:g} s "
+                        "(integrate from a start on that window, or align there)")
+    return a

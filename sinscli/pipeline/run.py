@@ -1,0 +1,323 @@
+"""The integration pipeline behind ``sinscli integrate``: a record's gyro outputs to an
+attitude history, in the thesis's order (calibrate → initial attitude → integrate →
+Euler–Krylov angles).
+
+For the span integrated (the whole record, a ``section`` or a time window):
+
+1. the time base is checked (:mod:`sinscli.pipeline.timebase`);
+2. a calibration is applied to the outputs (:mod:`sinscli.pipeline.calibration`);
+3. a gyro bias is removed — the alignment's, or a static window's
+   (:mod:`sinscli.pipeline.bias`);
+4. rate samples feeding an increment method are turned into increments over the actual
+   intervals when asked (:mod:`sinscli.pipeline.conversion`);
+5. the method integrates the IMU's attitude from the initial one
+   (:mod:`sinscli.pipeline.initial`), relative to inertial space or, with the Earth's rate
+   removed, to the geographic frame (the frame's turn is an exact left factor,
+   :func:`sinscli.integrators.integrate.frame_step`);
+6. a mounting rotation ``M`` (given, or estimated by least squares against a reference
+   attitude, :mod:`sinscli.pipeline.mounting`) gives the body's attitude ``C M``;
+7. against the truth of a simulated record and the reference attitude of a real one
+   (``ref_q`` columns), the Euler–Krylov and rotation-angle errors are written per update.
+
+Each update is stamped with the record's own time stamp of its end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sinscli.errors import SinsError
+
+
+@dataclass(frozen=True)
+class PipelineSpec:
+    """What to do with a record (CLI options, SI angles in degrees where the name says)."""
+
+    method: str = "SAKS3h4"
+    initial: str | None = None              # truth | level | reference
+    initial_euler_deg: tuple | None = None
+    initial_quaternion: tuple | None = None
+    initial_dcm: tuple | None = None
+    alignment: Path | str | None = None
+    alignment_bias: bool = False
+    calibration: Path | str | None = None
+    bias_window: tuple | None = None
+    mounting_euler_deg: tuple | None = None
+    estimate_mounting: tuple | None = None
+    earth_rate: bool = False
+    latitude_deg: float | None = None
+    rate_to_increment: str | None = None
+    section: str | None = None
+    window: tuple | None = None
+    dcm: bool = True
+
+
+@dataclass
+class _Span:
+    a: int                      # first row
+    b: int                      # one past the last row
+    label: dict
+
+
+def _span(data, spec: PipelineSpec, where: str) -> _Span:
+    from sinscli.io.schemas import SECTION, T
+    from sinscli.pipeline.bias import window_rows
+
+    n = len(data)
+    if spec.section is not None:
+        if SECTION not in data.columns:
+            raise SinsError(f"--section {spec.section}: {where} has no 'section' column")
+        labels = data[SECTION].astype(str).to_numpy()
+        idx = np.flatnonzero(labels == spec.section)
+        if not len(idx):
+            known = sorted(set(labels) - {""})
+            raise SinsError(f"--section {spec.section}: no such section in {where} (it has "
+                            f"{', '.join(known) or 'none'})")
+        if idx[-1] - idx[0] + 1 != len(idx):
+            raise SinsError(f"--section {spec.section}: its rows are not contiguous in {where}")
+        return _Span(int(idx[0]), int(idx[-1]) + 1, {"section": spec.section})
+    if spec.window is not None:
+        s = window_rows(data[T].to_numpy(float), spec.window, "--window", where)
+        return _Span(s.start, s.stop, {"window_s": list(spec.window)})
+    return _Span(0, n, {"whole": True})
+
+
+def _stamp_rows(kind: str, converted: bool, span: int, a: int, updates: int) -> np.ndarray:
+    """Row index of each update instant (−1: the instant before the record's first row)."""
+    j = np.arange(updates)
+    if kind == "increment" and not converted:
+        return np.where(j == 0, a - 1, a + j * span - 1)
+    return a + j * span
+
+
+def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
+    """Integrate an IMU table as ``spec`` says.
+
+    Returns
+    -------
+    df : pandas.DataFrame, the ``attitude`` schema (:mod:`sinscli.integrators.record`).
+    units : dict. meta : dict (method, frame, update interval, span, time base,
+        calibration, bias, mounting, conversion, reference errors, initial attitude).
+    lines : list of str, the summary lines (the initial attitude first).
+    """
+    import pandas as pd
+
+    from sinscli.attitude import dcm_from_euler, dcm_from_quat, euler_from_dcm, quat_from_dcm
+    from sinscli.integrators import get_method, integrate
+    from sinscli.integrators.record import ATTITUDE, attitude_columns
+    from sinscli.io.schemas import ACCEL, GYRO, REF_Q, T
+    from sinscli.pipeline import calibration as cal
+    from sinscli.pipeline.timebase import check_time_base
+
+    m = get_method(spec.method)
+    data, meta = table.data, table.meta
+    conv = meta.get("frame") or "enu-rfu"
+    h = float(meta["sample_interval_s"])
+    t_all = data[T].to_numpy(dtype=float)
+    out_meta = {"time_base": check_time_base(t_all, h, meta)}
+    lines: list[str] = []
+    kind, akind = meta["gyro_kind"], meta.get("accel_kind")
+    step = np.concatenate([[h], np.diff(t_all)])               # each row's interval
+    gyro = data[list(GYRO)].to_numpy(dtype=float)
+    accel = data[list(ACCEL)].to_numpy(dtype=float) if all(c in data.columns for c in ACCEL) else None
+    if spec.calibration is not None:
+        doc = cal.load_calibration(spec.calibration)
+        info = cal.check_compatible(doc, spec.calibration, meta, where)
+        if isinstance(doc.get("gyro"), dict):
+            gyro, kind = cal.calibrate_outputs(doc, "gyro", gyro, kind, step)
+        if accel is not None and isinstance(doc.get("accel"), dict):
+            accel, akind = cal.calibrate_outputs(doc, "accel", accel, akind, step)
+        out_meta["calibration"] = info
+        lines.append(f"calibration {spec.calibration} applied ({', '.join(t for t in ('gyro', 'accel') if t in info)}; layout "
+                     + ("checked" if info["layout_checked"] else f"not checked: {info['layout_from']}") + ")")
+    if kind == "raw":
+        raise SinsError("gyro outputs are raw (uncalibrated): calibrate the record first "
+                        "(--calibration FILE)")
+    increments = kind == "increment"
+    rate_all = gyro / step[:, None] if increments else gyro
+    if accel is not None and akind == "increment":
+        accel = accel / step[:, None]
+    sp = _span(data, spec, where)
+    if sp.b - sp.a < 2:
+        raise SinsError(f"the record has {sp.b - sp.a} sample(s): nothing to integrate")
+    t_start = (t_all[sp.a - 1] if sp.a > 0 else t_all[0] - h) if increments else t_all[sp.a]
+    mount = np.eye(3)
+    if spec.mounting_euler_deg is not None:
+        mount = dcm_from_euler(np.radians(np.asarray(spec.mounting_euler_deg, float)), conv)
+    c0, source, alignment = _initial(table, spec, conv, mount, t_start, h, increments, sp.a, where)
+    lat = spec.latitude_deg
+    if spec.earth_rate and lat is None and alignment is not None:
+        lat = float(np.degrees(alignment.latitude))
+    frame_rate = None
+    if spec.earth_rate:
+        from sinscli.earth import earth_rate_reference
+
+        if alignment is not None and not alignment.heading_known:
+            raise SinsError(f"{spec.alignment}: the alignment's heading is unknown, so the "
+                            "direction of the Earth's horizontal rate is too: integrate "
+                            "relative to inertial space (no --earth-rate), or align with "
+                            "--heading-deg")
+        frame_rate = earth_rate_reference(np.radians(lat), conv)
+    out_meta["latitude_deg"] = lat
+    # --- the data the method integrates (before the bias) -------------------------------
+    if m.input == "increment" and kind == "rate":
+        if spec.rate_to_increment is None:
+            raise SinsError(f"method {m.name!r} takes gyro increments, the data are rates: "
+                            "give --rate-to-increment cubic (or trapezoid) to integrate the "
+                            "rate samples over the actual intervals, or choose a method for "
+                            "rates (`sinscli methods`)")
+        converted = True
+    else:
+        if spec.rate_to_increment is not None:
+            raise SinsError(f"--rate-to-increment: the data are {kind}s and method {m.name!r} "
+                            f"takes {m.input}s: nothing to convert")
+        converted = False
+    bias, bias_info = _bias(spec, alignment, rate_all, accel, t_all, h, where)
+
+    def integrate_span(b, c_init, rate_of_frame):
+        rates = rate_all[sp.a:sp.b] - b
+        if converted:
+            from sinscli.pipeline.conversion import rates_to_increments
+
+            v, k_in = rates_to_increments(rates, t_all[sp.a:sp.b], spec.rate_to_increment), "increment"
+        elif increments:
+            v, k_in = rates * step[sp.a:sp.b, None], "increment"
+        else:
+            v, k_in = rates, kind
+        hist = integrate(v, h, m, k_in, initial_dcm=c_init, frame_rate=rate_of_frame)
+        return hist, _stamp_rows(kind, converted, m.span, sp.a, len(hist.t))
+
+    reference = spec.initial == "reference"
+    c_init = np.eye(3) if reference else c0
+    if bias_info is not None and bias_info.pop("needs_attitude"):
+        hist, rows = integrate_span(np.zeros(3), c_init, frame_rate)
+        bias = _window_bias_geographic(spec, hist, rows, rate_all, t_all, frame_rate, where)
+        bias_info.update(bias_rad_s=bias.tolist())
+    hist, rows = integrate_span(bias, c_init, None if reference else frame_rate)
+    if converted:
+        from sinscli.pipeline.conversion import leading_error_estimate
+
+        out_meta["rate_to_increment"] = leading_error_estimate(
+            rate_all[sp.a:sp.b] - bias, t_all[sp.a:sp.b], spec.rate_to_increment)
+    t_upd = np.where(rows >= 0, t_all[np.maximum(rows, 0)], t_all[0] - h)
+    c_imu = hist.dcm
+    ref = None
+    if all(c in data.columns for c in REF_Q):
+        q = data[list(REF_Q)].to_numpy(dtype=float)[np.maximum(rows, 0)]
+        q[rows < 0] = np.nan
+        fix = np.all(np.isfinite(q), axis=1)
+        ref = np.full((len(rows), 3, 3), np.nan)
+        ref[fix] = dcm_from_quat(q[fix] / np.linalg.norm(q[fix], axis=1)[:, None])
+    elif reference or spec.estimate_mounting is not None:
+        what = "--initial reference" if reference else "--estimate-mounting"
+        raise SinsError(f"{what}: {where} has no reference attitude (columns "
+                        f"{', '.join(REF_Q)})")
+    from sinscli.pipeline.reference import carry_reference, estimate_mounting
+
+    if spec.estimate_mounting is not None:
+        mount, est = estimate_mounting(spec, hist, c_imu, t_upd, ref, frame_rate, reference,
+                                       conv, where)
+        out_meta["mounting"] = est
+        lines.append(est["summary"])
+    elif spec.mounting_euler_deg is not None:
+        from sinscli.pipeline.mounting import describe
+
+        out_meta["mounting"] = {"given": True, **describe(mount, conv)}
+    if reference:
+        c_imu, c0, anchor = carry_reference(hist, t_upd, ref, mount, frame_rate, where)
+        source = f"reference (ref_q at its first fix, t = {anchor:g} s, through the gyros)"
+    body = c_imu @ mount
+    cols = attitude_columns(t_upd, body, conv, hist.quat if (hist.quat is not None and not reference
+                                                             and spec.mounting_euler_deg is None
+                                                             and spec.estimate_mounting is None)
+                            else None, dcm=spec.dcm)
+    from sinscli.pipeline.reference import reference_errors, truth_errors
+
+    cols, keep = truth_errors(cols, table, rows, mount, conv, increments)
+    if ref is not None:
+        err_cols, ref_info = reference_errors(cols, ref[keep], conv)
+        cols.update(err_cols)
+        out_meta["reference"] = ref_info
+        lines.append(ref_info["summary"])
+    if bias_info is not None:
+        out_meta["gyro_bias"] = bias_info
+        lines.append(f"gyro bias removed: [{', '.join(f'{v:.4g}' for v in bias)}] rad/s "
+                     f"({bias_info['source']})")
+    b0 = c0 @ mount
+    euler_deg = [float(v) + 0.0 for v in np.degrees(euler_from_dcm(b0, conv))]
+    out_meta.update({
+        "method": m.name, "frame": conv, "update_interval_s": m.span * h,
+        "span": {**sp.label, "rows": [sp.a, sp.b], "t_start_s": float(t_start),
+                 "t_end_s": float(t_upd[-1])},
+        "initial_attitude": {"source": source, "frame": conv, "euler_deg": euler_deg,
+                             "q": [float(v) for v in quat_from_dcm(b0)]}})
+    lines.insert(0, f"initial attitude: {source}: yaw {euler_deg[0]:.6g}, pitch "
+                    f"{euler_deg[1]:.6g}, roll {euler_deg[2]:.6g} deg ({conv})")
+    return pd.DataFrame(cols), ATTITUDE.units(), out_meta, lines
+
+
+def _initial(table, spec, conv, mount, t_start, h, increments, row, where):
+    """(IMU initial DCM or None for the reference, source label, alignment or None)."""
+    from sinscli.pipeline.initial import alignment_attitude, given_attitude, truth_at
+
+    if spec.alignment is not None:
+        a = alignment_attitude(spec.alignment, conv, t_start, h, where)
+        return a.dcm, (f"alignment {spec.alignment} (window {a.window.t_start_s:g}–"
+                       f"{a.window.t_end_s:g} s, heading {a.heading})"), a
+    if any(v is not None for v in (spec.initial_euler_deg, spec.initial_quaternion,
+                                   spec.initial_dcm)):
+        c, source = given_attitude(conv, spec.initial_euler_deg, spec.initial_quaternion,
+                                   spec.initial_dcm)
+        return c @ mount.T, source, None
+    if spec.initial == "truth":
+        return truth_at(table, row, increments), \
+            "truth (metadata 'truth_initial_q' of the record)" if row == 0 else \
+            "truth (the record's truth at the start)", None
+    if spec.initial == "reference":
+        return None, "reference", None
+    if spec.initial == "level":
+        return np.eye(3), "level, zero yaw (--initial level)", None
+    return np.eye(3), ("level, zero yaw (the default; --initial truth or --initial-euler-deg "
+                       "to change)"), None
+
+
+def _bias(spec, alignment, rate_all, accel, t_all, h, where):
+    """(bias rad/s, info or None); info['needs_attitude'] when the Earth's rate must come
+    out of a window's mean with the attitude integrated there."""
+    from sinscli.pipeline.bias import alignment_bias, check_window_static, window_bias, window_rows
+
+    if spec.alignment_bias:
+        b, note = alignment_bias(alignment, str(spec.alignment))
+        return b, {"source": f"alignment {spec.alignment}", "note": note,
+                   "bias_rad_s": b.tolist(), "needs_attitude": False}
+    if spec.bias_window is None:
+        return np.zeros(3), None
+    s = window_rows(t_all, spec.bias_window, "--bias-window", where)
+    from sinscli.earth import normal_gravity
+
+    g = float(normal_gravity(np.radians(spec.latitude_deg or 45.0)))
+    figures = check_window_static(rate_all[s], None if accel is None else accel[s], t_all[s],
+                                  1.0 / h, "--bias-window", g)
+    b, note = window_bias(rate_all[s], None, None)
+    return b, {"source": f"--bias-window {spec.bias_window[0]:g}:{spec.bias_window[1]:g} s",
+               "note": note, "bias_rad_s": b.tolist(), "window_rows": [s.start, s.stop],
+               "static_figures": figures, "needs_attitude": bool(spec.earth_rate)}
+
+
+def _window_bias_geographic(spec, hist, rows, rate_all, t_all, frame_rate, where):
+    """A window's bias less the Earth's rate projected with the first pass's attitude."""
+    from sinscli.attitude import orthonormalize
+    from sinscli.pipeline.bias import window_bias, window_rows
+
+    s = window_rows(t_all, spec.bias_window, "--bias-window", where)
+    inside = (rows >= s.start) & (rows < s.stop)
+    if not inside.any():
+        raise SinsError(f"--bias-window {spec.bias_window[0]:g}:{spec.bias_window[1]:g} s: with "
+                        "--earth-rate the window must lie in the span integrated (its "
+                        "attitude is needed to take the Earth's rate out)")
+    c_w = orthonormalize(hist.dcm[inside].mean(axis=0))
+    b, _ = window_bias(rate_all[s], c_w, frame_rate)
+    return b
