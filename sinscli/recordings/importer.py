@@ -137,8 +137,10 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
             ints = ints[perm] if ints is not None else None
         first = ints[0] if ints is not None else values[0]
         rel = (ints - ints[0]).astype(float) if ints is not None else values - values[0]
-        t = rel * factor
-        t0 = float(first) * factor
+        # ms, us, ns: divided by 1e3, 1e6, 1e9 (exact), so integer stamps are rounded once
+        per_s = round(1.0 / factor) if factor < 1.0 else None
+        t = rel / per_s if per_s else rel * factor
+        t0 = float(first) / per_s if per_s else float(first) * factor
         t0_meta = {"column": cols.time, "value": first.item(), "unit": mapping.time_unit}
         what = f"time column {cols.time!r} ({mapping.time_unit})"
         tb = time_base.fit_time_base(t, tol, what)
@@ -149,7 +151,7 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
             rate = source.scalar(mapping.sample_rate_key, "sample_rate_key", mp)
             what = f"array {mapping.sample_rate_key!r} (sample_rate_key, mapping {mp})"
         tb = time_base.given_rate(n, rate, what, tol)
-        t, t0, order_info = np.arange(n) * tb.h, 0.0, {"sorted": False, "steps_back": 0}
+        t, t0, order_info = np.arange(n) / rate, 0.0, {"sorted": False, "steps_back": 0}
 
     def row(i: int) -> str:
         return source.row(int(perm[i]) if perm is not None else int(i))
@@ -197,7 +199,7 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
     frame = pd.DataFrame(data)
     meta["plausibility"] = _plausibility(path, mapping, mp, frame, tb.h, g_kind, a_kind,
                                          schedule, no_check)
-    if len(tb.starts) == 1:
+    if not split:
         return [Imported(frame, units, meta)]
     out = []
     count = len(tb.starts)

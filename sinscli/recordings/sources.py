@@ -166,6 +166,8 @@ class NpzSource(Source):
         arrays = [self._array(n, key, mapping) for n in names]
         if len(names) == 1:
             a = arrays[0]
+            if width == 1 and a.ndim == 1:
+                a = a[:, None]
             if a.ndim != 2 or a.shape[1] != width:
                 hint = " (transposed? store it as N x k)" if a.ndim == 2 and \
                     a.shape[0] == width else ""
@@ -191,7 +193,7 @@ class NpzSource(Source):
             r, j = (int(v) for v in np.argwhere(bad)[0])
             raise ArtefactError(f"{self.where}: {self.noun} {labels[j]!r} has "
                                 f"{int(bad[:, j].sum())} NaN or infinite value(s), first at "
-                                f"row {r} ({out[r, j]!r})")
+                                f"row {r} ({float(out[r, j])!r})")
         return out, labels
 
     def labels(self, name, key, mapping):

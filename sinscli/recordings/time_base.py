@@ -230,8 +230,8 @@ def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, w
             f"{where}: {tb.source} jitters beyond the tolerance: the stamp at {row(i)} "
             f"(t = {t[i]:.6g} s) is {_ms(float(tb.residual[i]))} off the fitted uniform grid, "
             f"more than {tb.tolerance:g} x the {_ms(tb.h)} sample interval = {_ms(limit)} "
-            f"({int(beyond.sum())} stamp(s) beyond it; residual rms {_ms(rms)}; mapping "
-            f"{mapping} time_base.jitter_tolerance, below 0.5)")
+            f"({int(beyond.sum())} stamp(s) beyond it; residual rms {_ms(rms)}); a larger "
+            f"tolerance, below 0.5, is mapping {mapping} time_base.jitter_tolerance")
 
 
 def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, column: str,

@@ -1,0 +1,235 @@
+"""The time base of real recordings: the sample interval fitted by least squares, jitter
+within the tolerance accepted and reported, gaps refused (naming the first gap's time and
+length) or split into segments, rows out of order refused or sorted, the first stamp kept.
+
+Truths: the real Ferraris session is sampled at 102.4 Hz (configs/real/README.md); the
+time columns are made here from the sample index with numpy (rounded to milliseconds,
+jittered by a seeded 0.1 us noise, shifted to Unix time in ns), so every expected figure
+is computed from those numbers, not by the code under test."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from sinscli.cli.main import cli
+from sinscli.errors import ArtefactError
+from sinscli.io import read_table
+from sinscli.recordings.importer import import_recording
+from sinscli.recordings.time_base import fit_time_base
+
+REPO = Path(__file__).resolve().parents[1]
+REAL = REPO / "configs" / "real"
+CSV = REAL / "example_ferraris_session.csv"
+FS = 102.4
+LINES = CSV.read_text().splitlines()
+RAW = np.loadtxt(CSV, delimiter=",", skiprows=1)
+N = len(RAW)
+MS = np.round(np.arange(N) * 1000.0 / FS).astype(np.int64)         # ms-rounded stamps
+
+
+def run(*args):
+    return CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
+
+
+def one_line(res) -> str:
+    lines = res.output.strip().splitlines()
+    assert len(lines) == 1, res.output
+    return lines[0]
+
+
+def timed(tmp_path, stamps, rows=None, name="rec.csv", unit="ms", **mapping) -> tuple:
+    """The real CSV (rows ``rows`` of it, default all) with a time column ``t`` holding
+    ``stamps`` (one per kept row), and a mapping without sections (rows may be missing)."""
+    rows = np.arange(N) if rows is None else np.asarray(rows)
+    body = [LINES[0] + ",t"] + [f"{LINES[1 + i]},{s!r}" if not isinstance(s, str)
+                                else f"{LINES[1 + i]},{s}" for i, s in zip(rows, stamps)]
+    csv = tmp_path / name
+    csv.write_text("\n".join(body) + "\n")
+    doc = {"columns": {"gyro": ["gyr_x", "gyr_y", "gyr_z"], "accel": ["acc_x", "acc_y", "acc_z"],
+                       "time": "t"}, "gyro_unit": "deg/s", "accel_unit": "m/s^2",
+           "time_unit": unit, **mapping}
+    m = tmp_path / (name + ".yaml")
+    m.write_text(yaml.safe_dump(doc))
+    return csv, m
+
+
+# -- the fit --------------------------------------------------------------------------------
+
+def test_ms_rounded_stamps_of_102_4_hz_give_102_4_hz_not_100(tmp_path):
+    """Steps of 9 and 10 ms: their median says 100 Hz; the fit says 102.4 Hz."""
+    assert np.median(np.diff(MS)) == 10 and set(np.diff(MS)) == {9, 10}
+    csv, m = timed(tmp_path, [int(v) for v in MS])
+    (one,) = import_recording(csv, m)
+    tb = one.meta["time_base"]
+    assert tb["median_step_s"] == pytest.approx(0.010)
+    assert 1.0 / one.meta["sample_interval_s"] == pytest.approx(FS, rel=1e-7)
+    assert tb["sample_interval_s"] == one.meta["sample_interval_s"]
+    # the residual is the rounding: 0.5 ms at most (and the fit's own error, < 1 us),
+    # rms 1/sqrt(12) ms
+    assert tb["residual_max_s"] <= 0.5e-3 + 1e-6
+    assert tb["residual_rms_s"] == pytest.approx(1e-3 / np.sqrt(12), rel=0.02)
+    assert tb["within_tolerance"] and tb["gaps"] == [] and tb["segments"] == 1
+    assert tb["jitter_tolerance"] == 0.25
+    assert tb["jitter_tolerance_s"] == pytest.approx(0.25 / FS, rel=1e-6)
+    assert one.data["t"].iloc[0] == 0.0 and one.meta["t0_s"] == 0.0
+    assert np.array_equal(one.data["t"].to_numpy(), MS / 1e3)          # stamps, not the grid
+    assert tb["step_min_s"] == pytest.approx(0.009) and tb["step_max_s"] == pytest.approx(0.010)
+    # the CLI says the rate it fitted
+    res = run("import", csv, "--map", m, "-o", tmp_path / "o.parquet")
+    assert res.exit_code == 0 and f"{N} samples at 102.4 Hz (fitted; median step 10 ms" \
+        in res.output, res.output
+    back = read_table(tmp_path / "o.parquet").meta
+    assert back["time_base"] == tb and back["sample_interval_s"] == tb["sample_interval_s"]
+
+
+def test_the_fit_is_least_squares_of_time_on_index():
+    """Against numpy's polyfit on a segment-free record with an uneven jitter."""
+    rng = np.random.default_rng(3)
+    k = np.arange(5000)
+    t = 0.004 * k + rng.uniform(-4e-4, 4e-4, k.size)
+    tb = fit_time_base(t - t[0], 0.25, "t")
+    slope, intercept = np.polyfit(k, t - t[0], 1)
+    assert tb.h == pytest.approx(slope, rel=1e-12)
+    assert tb.intercepts[0] == pytest.approx(intercept, abs=1e-12)
+    assert np.allclose(tb.residual, (t - t[0]) - (intercept + slope * k), atol=1e-12)
+
+
+def test_0_1_us_jitter_accepted_and_reported_on_unix_ns_stamps(tmp_path):
+    """Unix time in ns (integers, 1.7e18: beyond float64's integer precision) with 0.1 us
+    of jitter: subtracted exactly, t0 kept, the jitter measured."""
+    rng = np.random.default_rng(1)
+    t0_ns = 1_700_000_000_123_456_789
+    offs = np.round(np.arange(N) * 1e9 / FS + rng.normal(0.0, 100.0, N)).astype(np.int64)
+    stamps = t0_ns + offs
+    csv, m = timed(tmp_path, [int(v) for v in stamps], unit="ns")
+    (one,) = import_recording(csv, m)
+    tb = one.meta["time_base"]
+    assert one.meta["t0_s"] == pytest.approx(stamps[0] / 1e9, abs=1e-6)
+    assert one.meta["t0"] == {"column": "t", "value": int(stamps[0]), "unit": "ns"}
+    assert np.array_equal(one.data["t"].to_numpy(), (stamps - stamps[0]).astype(float) / 1e9)
+    assert 1.0 / tb["sample_interval_s"] == pytest.approx(FS, rel=1e-8)
+    assert tb["residual_rms_s"] == pytest.approx(1e-7, rel=0.05)
+    assert tb["within_tolerance"] and tb["residual_max_s"] < 1e-6
+
+
+def test_jitter_beyond_the_tolerance_refused_naming_the_stamp(tmp_path):
+    late = MS.copy()
+    late[300] += 4                                              # 4 ms = 0.41 intervals
+    csv, m = timed(tmp_path, [int(v) for v in late])
+    out = tmp_path / "out"
+    out.mkdir()
+    res = run("import", csv, "--map", m, "-o", out / "o.parquet")
+    assert res.exit_code == 1
+    line = one_line(res)
+    assert "time column 't' (ms) jitters beyond the tolerance: the stamp at data row 300 " \
+           f"(line 302) (t = {late[300] / 1000:g} s) is " in line, line
+    assert "off the fitted uniform grid, more than 0.25 x the 9.766 ms sample interval = " \
+           "2.441 ms (1 stamp(s) beyond it" in line and "time_base.jitter_tolerance" in line
+    assert list(out.iterdir()) == []
+    # a larger tolerance accepts it, and the metadata says how far off it was
+    csv, m = timed(tmp_path, [int(v) for v in late], name="wide.csv",
+                   time_base={"jitter_tolerance": 0.45})
+    (one,) = import_recording(csv, m)
+    tb = one.meta["time_base"]
+    assert tb["residual_max_row"] == "data row 300 (line 302)"
+    assert tb["residual_max_s"] == pytest.approx(late[300] / 1000 - 300 / FS, abs=2e-5)
+
+
+# -- gaps -----------------------------------------------------------------------------------
+
+KEEP = np.r_[0:5000, 5100:N]             # 100 samples (0.977 s) lost after row 4999
+
+
+def test_gap_refused_naming_its_time_and_length(tmp_path):
+    csv, m = timed(tmp_path, [int(v) for v in MS[KEEP]], rows=KEEP)
+    out = tmp_path / "out"
+    out.mkdir()
+    res = run("import", csv, "--map", m, "-o", out / "o.parquet")
+    assert res.exit_code == 1
+    length_ms = MS[5100] - MS[4999]
+    assert one_line(res).endswith(
+        f"rec.csv: 1 gap(s) in time column 't' (ms), the first after data row 4999 (line 5001) "
+        f"at t = {MS[4999] / 1000:g} s: {length_ms} ms without a sample (about 100 missing at "
+        f"102.4 Hz; a gap is a step over 14.65 ms); split the recording into segments with "
+        f"--split-gaps (mapping {m} time_base.gaps: split)"), res.output
+    assert list(out.iterdir()) == []
+
+
+def test_gap_split_into_segments_on_request(tmp_path):
+    csv, m = timed(tmp_path, [int(v) for v in MS[KEEP]], rows=KEEP)
+    out = tmp_path / "out"
+    out.mkdir()
+    res = run("import", csv, "--map", m, "-o", out / "o.parquet", "--split-gaps")
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in out.iterdir()) == ["o.seg1.parquet", "o.seg2.parquet"]
+    one, two = (read_table(out / f"o.seg{k}.parquet") for k in (1, 2))
+    assert len(one.data) == 5000 and len(two.data) == N - 5100
+    assert np.array_equal(one.data["t"], MS[:5000] / 1000.0)
+    assert np.array_equal(two.data["t"], MS[5100:] / 1000.0)         # one time axis
+    assert np.allclose(np.degrees(two.data["gyro_x"]), RAW[5100:, 1], rtol=1e-15)
+    for k, t in ((1, one), (2, two)):
+        seg, tb = t.meta["segment"], t.meta["time_base"]
+        assert seg["index"] == k and seg["count"] == 2
+        assert 1.0 / t.meta["sample_interval_s"] == pytest.approx(FS, rel=1e-6)
+        assert tb["gaps"] == [] and tb["within_tolerance"] and tb["segments"] == 1
+        (gap,) = tb["recording_gaps"]
+        assert gap["after_row"] == "data row 4999 (line 5001)"
+        assert gap["t_s"] == MS[4999] / 1000 and gap["length_s"] == pytest.approx(
+            (MS[5100] - MS[4999]) / 1000) and gap["missing_samples"] == 100
+    assert two.meta["segment"]["first_row"] == "data row 5000 (line 5002)"
+    assert one.meta["t0_s"] == two.meta["t0_s"] == 0.0
+    # the fitted grid of segment 2 starts at its first stamp (within the rounding)
+    assert two.meta["time_base"]["fit_intercept_s"] == pytest.approx(5100 / FS, abs=6e-4)
+    # the mapping key does the same
+    csv, m = timed(tmp_path, [int(v) for v in MS[KEEP]], rows=KEEP, name="k.csv",
+                   time_base={"gaps": "split"})
+    assert [len(t.data) for t in import_recording(csv, m)] == [5000, N - 5100]
+
+
+def test_split_without_gaps_writes_one_segment(tmp_path):
+    csv, m = timed(tmp_path, [int(v) for v in MS])
+    res = run("import", csv, "--map", m, "-o", tmp_path / "o.parquet", "--split-gaps", "-q")
+    assert res.exit_code == 0 and res.output == ""
+    assert not (tmp_path / "o.parquet").exists()
+    assert read_table(tmp_path / "o.seg1.parquet").meta["segment"]["count"] == 1
+
+
+# -- order ----------------------------------------------------------------------------------
+
+def test_rows_out_of_order_refused_or_sorted(tmp_path):
+    swapped = np.arange(N)
+    swapped[[700, 701]] = [701, 700]
+    csv, m = timed(tmp_path, [int(v) for v in MS[swapped]], rows=swapped)
+    with pytest.raises(ArtefactError, match=r"rows out of time order: column 't' goes back at "
+                       r"data row 701 \(line 703\) \(6836 after 6846; 1 such step\(s\)\); sort "
+                       r"them with --sort \(mapping .* sort: true\)"):
+        import_recording(csv, m)
+    (good,) = import_recording(*timed(tmp_path, [int(v) for v in MS], name="good.csv"))
+    res = run("import", csv, "--map", m, "-o", tmp_path / "s.parquet", "--sort")
+    assert res.exit_code == 0, res.output
+    back = read_table(tmp_path / "s.parquet")
+    assert back.data.equals(good.data)                       # the rows of the ordered file
+    assert back.meta["time_base"]["order"] == {"sorted": True, "steps_back": 1, "rows_moved": 2}
+    csv, m = timed(tmp_path, [int(v) for v in MS[swapped]], rows=swapped, name="k.csv",
+                   sort=True)
+    assert import_recording(csv, m)[0].data.equals(good.data)
+
+
+def test_repeated_stamp_refused_even_when_sorting(tmp_path):
+    rep = MS.copy()
+    rep[51] = rep[50]
+    csv, m = timed(tmp_path, [int(v) for v in rep], sort=True)
+    with pytest.raises(ArtefactError, match=r"column 't' repeats the stamp 488 at data row 50 "
+                       r"\(line 52\) and data row 51 \(line 53\) \(1 repeated stamp\(s\)\)"):
+        import_recording(csv, m)
+
+
+def test_rate_given_has_an_exact_time_base():
+    (one,) = import_recording(CSV, REAL / "ferraris_mapping.yaml")
+    tb = one.meta["time_base"]
+    assert tb["method"] == "sample rate given" and tb["residual_max_s"] == 0.0
+    assert one.meta["sample_interval_s"] == 1 / FS and one.meta["t0_s"] == 0.0
+    assert np.array_equal(one.data["t"], np.arange(N) / FS)
