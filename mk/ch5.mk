@@ -28,3 +28,70 @@ $(CH5_DIR)/alignment_study.yaml: configs/alignment/study.yaml \
 	$(SINS) align --study -c $< --seed 1 -o $@ --force --quiet
 
 THESIS_ARTEFACTS += $(CH5_DIR)/alignment_study.yaml
+
+# The attitude pipeline on each session (thesis ch. 5): from its alignment, relative to the
+# geographic frame (Earth rate removed), by SAKS3h4; the fixed base also relative to inertial
+# space (no Earth-rate term: the attitude turns with the Earth). Report items ch5_*.
+# $(call ch5_attitude_rule,NAME,OUTPUT SUFFIX,OPTIONS)
+define ch5_attitude_rule
+$$(CH5_DIR)/$(1).$(2).parquet: $$(CH5_DIR)/$(1).parquet $$(CH5_DIR)/$(1).alignment.yaml \
+		$$(SRC_integrate) | $$(STAMP)
+	$$(SINS) integrate $$< -m SAKS3h4 --alignment $$(CH5_DIR)/$(1).alignment.yaml $(3) \
+		-o $$@ --force --quiet
+THESIS_ARTEFACTS += $$(CH5_DIR)/$(1).$(2).parquet
+endef
+
+$(foreach case,fixed_base rotation_x rotation_y rotation_z coning,\
+	$(eval $(call ch5_attitude_rule,$(case),attitude,--earth-rate)))
+$(eval $(call ch5_attitude_rule,fixed_base,attitude_inertial,--no-earth-rate))
+
+# The real recordings (configs/real). The Ferraris session (imported and calibrated in
+# mk/calibration.mk): each hand turn integrated on its own section, with the session's own
+# calibration and without it (rate samples to increments by the cubic rule for SAKS3h4).
+REAL_DIR := $(CH5_DIR)/real
+FERRARIS_SESSION := $(RUNS)/calibration/ferraris_session.parquet
+FERRARIS_CAL := $(RUNS)/calibration/ferraris_calibration.yaml
+
+# $(call ferraris_turn_rule,SECTION)
+define ferraris_turn_rule
+$$(REAL_DIR)/ferraris_$(1).calibrated.parquet: $$(FERRARIS_SESSION) $$(FERRARIS_CAL) \
+		$$(SRC_integrate) | $$(STAMP)
+	@mkdir -p $$(@D)
+	$$(SINS) integrate $$< -m SAKS3h4 --section $(1) --rate-to-increment cubic \
+		--calibration $$(FERRARIS_CAL) -o $$@ --force --quiet
+
+$$(REAL_DIR)/ferraris_$(1).uncalibrated.parquet: $$(FERRARIS_SESSION) $$(SRC_integrate) | $$(STAMP)
+	@mkdir -p $$(@D)
+	$$(SINS) integrate $$< -m SAKS3h4 --section $(1) --rate-to-increment cubic -o $$@ \
+		--force --quiet
+THESIS_ARTEFACTS += $$(REAL_DIR)/ferraris_$(1).calibrated.parquet \
+	$$(REAL_DIR)/ferraris_$(1).uncalibrated.parquet
+endef
+
+$(foreach section,x_rot y_rot z_rot,$(eval $(call ferraris_turn_rule,$(section))))
+
+# The hand-held VQF recording: imported, aligned by leveling on the rest it starts with
+# (heading unknown: a MEMS gyro cannot see the Earth's rate; the latitude, not recorded, is
+# a mid-latitude placeholder that only sets gravity), and integrated relative to inertial
+# space with the alignment's gyro bias removed and without.
+VQF_MAP := configs/real/vqf_mapping.yaml
+
+$(REAL_DIR)/vqf.parquet: $(VQF_MAP) $(REFS_$(VQF_MAP)) $(SRC_import) | $(STAMP)
+	@mkdir -p $(@D)
+	$(SINS) import configs/real/vqf_imu_data.npz --map $< -o $@ --force --quiet
+
+$(REAL_DIR)/vqf.alignment.yaml: $(REAL_DIR)/vqf.parquet $(SRC_align) | $(STAMP)
+	$(SINS) align $< --latitude-deg 49 --heading unknown -o $@ --force --quiet
+
+$(REAL_DIR)/vqf.attitude.parquet: $(REAL_DIR)/vqf.parquet $(REAL_DIR)/vqf.alignment.yaml \
+		$(SRC_integrate) | $(STAMP)
+	$(SINS) integrate $< -m SAKS3h4 --alignment $(REAL_DIR)/vqf.alignment.yaml \
+		--alignment-bias --rate-to-increment cubic -o $@ --force --quiet
+
+$(REAL_DIR)/vqf.attitude_no_bias.parquet: $(REAL_DIR)/vqf.parquet $(REAL_DIR)/vqf.alignment.yaml \
+		$(SRC_integrate) | $(STAMP)
+	$(SINS) integrate $< -m SAKS3h4 --alignment $(REAL_DIR)/vqf.alignment.yaml \
+		--rate-to-increment cubic -o $@ --force --quiet
+
+THESIS_ARTEFACTS += $(REAL_DIR)/vqf.parquet $(REAL_DIR)/vqf.alignment.yaml \
+	$(REAL_DIR)/vqf.attitude.parquet $(REAL_DIR)/vqf.attitude_no_bias.parquet
