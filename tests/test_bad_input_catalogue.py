@@ -488,9 +488,122 @@ PLAUSIBILITY_CASES = [
          "--no-check do not apply to --study"),
 ]
 
+# ------------------------------------------------------------------ recordings (import)
+def stamped(edit=None, name="rec.csv", rows=None, **mapping):
+    """A make() writing the first 2000 rows of the real Ferraris CSV (``rows`` of them)
+    with a millisecond time column ``t`` (102.4 Hz, rounded), ``edit(stamps)`` applied,
+    and a mapping without sections (``mapping`` keys added)."""
+    def make(case, out, inp):
+        lines = (REPO / "configs/real/example_ferraris_session.csv").read_text().splitlines()
+        keep = np.arange(2000) if rows is None else np.asarray(rows)
+        stamps = np.round(keep * 1000.0 / 102.4).astype(np.int64)
+        if edit is not None:
+            stamps = edit(stamps)
+        body = [lines[0] + ",t"] + [f"{lines[1 + k]},{int(s)}" for k, s in zip(keep, stamps)]
+        (case / name).write_text("\n".join(body) + "\n")
+        doc = {"columns": {"gyro": ["gyr_x", "gyr_y", "gyr_z"],
+                           "accel": ["acc_x", "acc_y", "acc_z"], "time": "t"},
+               "gyro_unit": "deg/s", "accel_unit": "m/s^2", "time_unit": "ms", **mapping}
+        (case / "map.yaml").write_text(yaml.safe_dump(doc))
+    return make
+
+
+def _late(stamps):
+    stamps = stamps.copy()
+    stamps[300] += 4
+    return stamps
+
+
+def _swapped(stamps):
+    stamps = stamps.copy()
+    stamps[[700, 701]] = stamps[[701, 700]]
+    return stamps
+
+
+def _repeated(stamps):
+    stamps = stamps.copy()
+    stamps[51] = stamps[50]
+    return stamps
+
+
+def archive(name="a.npz", edit=None, **mapping):
+    """A make() writing an .npz (gyr 100 x 3 rad/s, acc 100 x 3 m/s^2, fs 100 Hz), the
+    arrays edited by ``edit(dict)``, and its mapping (``mapping`` keys replace the
+    defaults)."""
+    def make(case, out, inp):
+        arrays = {"gyr": np.zeros((100, 3)), "acc": np.tile([0.0, 0.0, 9.81], (100, 1)),
+                  "fs": np.float64(100.0)}
+        if edit is not None:
+            edit(arrays)
+        np.savez(case / name, **arrays)
+        doc = {"columns": {"gyro": "gyr", "accel": "acc"}, "gyro_unit": "rad/s",
+               "sample_rate_key": "fs", **mapping}
+        (case / "map.yaml").write_text(yaml.safe_dump(doc))
+    return make
+
+
+def _nan_at_17(arrays):
+    arrays["gyr"][17, 1] = np.nan
+
+
+def _transposed(arrays):
+    arrays["gyr"] = arrays["gyr"].T.copy()
+
+
+IMPORT = ("import", "{case}/rec.csv", "--map", "{case}/map.yaml", "-o", OUT)
+IMPORT_NPZ = ("import", "{case}/a.npz", "--map", "{case}/map.yaml", "-o", OUT)
+KEEP = [*range(1000), *range(1100, 2000)]
+RECORDING_CASES = [
+    Case("import-gap", IMPORT, 1, "1 gap(s) in time column 't' (ms), the first after data row "
+         "999 (line 1001) at t = 9.756 s: 986 ms without a sample (about 100 missing at "
+         "102.4 Hz", stamped(rows=KEEP)),
+    Case("import-gap-split-existing-segment", (*IMPORT, "--split-gaps"), 1,
+         "o.seg2.parquet: output exists (use --force to overwrite)",
+         both(stamped(rows=KEEP), previous("o.seg2.parquet"))),
+    Case("import-jitter-beyond-tolerance", IMPORT, 1, "jitters beyond the tolerance: the "
+         "stamp at data row 300 (line 302) (t = 2.934 s) is 4.307 ms off the fitted uniform "
+         "grid, more than 0.25 x the 9.766 ms sample interval = 2.441 ms", stamped(_late)),
+    Case("import-jitter-tolerance-out-of-range", IMPORT, 1,
+         "key 'time_base.jitter_tolerance' must be < 0.5 (got 0.6)",
+         stamped(time_base={"jitter_tolerance": 0.6})),
+    Case("import-rows-out-of-order", IMPORT, 1, "rows out of time order: column 't' goes back "
+         "at data row 701 (line 703) (6836 after 6846; 1 such step(s)); sort them with --sort",
+         stamped(_swapped)),
+    Case("import-repeated-stamp", (*IMPORT, "--sort"), 1, "column 't' repeats the stamp 488 at "
+         "data row 50 (line 52) and data row 51 (line 53)", stamped(_repeated)),
+    Case("import-saturated-gyro", IMPORT, 1, "gyro column 'gyr_z' is at the rail at data row "
+         "1419 (line 1421) (t = 13.857 s): 410.4 deg/s, |value| >= 0.99 x the range 400 deg/s "
+         "(gyro_range, mapping {case}/map.yaml); 27 sample(s) saturated in gyr_z",
+         stamped(gyro_range_deg_s=400)),
+    Case("import-unknown-time-unit", IMPORT, 1, "key 'time_unit' is 'min'; choose one of s, "
+         "ms, us, ns", stamped(time_unit="min")),
+    Case("import-unknown-reference-order", IMPORT, 1, "key 'reference.order' is 'wxyz'; "
+         "choose one of scalar_first, scalar_last",
+         stamped(reference={"columns": ["a", "b", "c", "d"], "order": "wxyz"})),
+    Case("import-reference-column-missing", IMPORT, 1, "rec.csv: no column 'qw' (mapping "
+         "{case}/map.yaml reference.columns); the CSV has n_samples, gyr_x",
+         stamped(reference={"columns": ["qw", "qx", "qy", "qz"], "order": "scalar_first"})),
+    Case("import-npz-array-missing", IMPORT_NPZ, 1, "a.npz: no array 'gyro' (mapping "
+         "{case}/map.yaml columns.gyro); the archive has gyr 100x3, acc 100x3, fs scalar",
+         archive(columns={"gyro": "gyro"})),
+    Case("import-npz-rate-key-missing", IMPORT_NPZ, 1, "a.npz: no array 'sampling_rate' "
+         "(mapping {case}/map.yaml sample_rate_key)", archive(sample_rate_key="sampling_rate")),
+    Case("import-npz-nan", IMPORT_NPZ, 1, "a.npz: array 'gyr[:, 1]' has 1 NaN or infinite "
+         "value(s), first at row 17 (nan)", archive(edit=_nan_at_17)),
+    Case("import-npz-transposed", IMPORT_NPZ, 1, "a.npz: array 'gyr' (mapping {case}/map.yaml "
+         "columns.gyro) has shape (3, 100), expected (N, 3) (transposed? store it as N x k)",
+         archive(edit=_transposed)),
+    Case("import-npz-unknown-unit", IMPORT_NPZ, 1, "key 'accel_unit' is 'ft/s^2'; choose one "
+         "of", archive(accel_unit="ft/s^2")),
+    Case("import-csv-rate-key", ("import", FERRARIS_CSV, "--map", "{case}/map.yaml", "-o", OUT),
+         1, "sample_rate_key names an array of an .npz archive; "
+         "{repo}/configs/real/example_ferraris_session.csv is read as CSV", archive()),
+]
+
 #: the whole catalogue
 CASES: list[Case] = (ARTEFACT_CASES + CONFIG_CASES + SET_CASES + OUTPUT_CASES + MEMORY_CASES
-                     + COMMAND_CASES + FAULT_CASES + PLAUSIBILITY_CASES)
+                     + COMMAND_CASES + FAULT_CASES + PLAUSIBILITY_CASES
+                     + RECORDING_CASES)
 
 
 def _snapshot(folder: Path) -> dict:

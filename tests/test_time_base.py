@@ -233,3 +233,30 @@ def test_rate_given_has_an_exact_time_base():
     assert tb["method"] == "sample rate given" and tb["residual_max_s"] == 0.0
     assert one.meta["sample_interval_s"] == 1 / FS and one.meta["t0_s"] == 0.0
     assert np.array_equal(one.data["t"], np.arange(N) / FS)
+
+
+@pytest.mark.parametrize("edit,fragment", [
+    (lambda m: m.update(t0_s=float("nan")), "metadata 't0_s' must be a finite number"),
+    (lambda m: m["time_base"].update(sample_interval_s=0.01),
+     "metadata 'time_base.sample_interval_s' is 0.01 but 'sample_interval_s'"),
+    (lambda m: m["time_base"].update(jitter_tolerance_s=-1.0),
+     "metadata 'time_base.jitter_tolerance_s' must be a finite number >= 0"),
+    (lambda m: m["time_base"].pop("fit_intercept_s"),
+     "metadata 'time_base.fit_intercept_s' must be a finite number (got None)"),
+    (lambda m: m["time_base"].update(gaps="none"), "metadata 'time_base.gaps' must be a list"),
+])
+def test_damaged_time_metadata_is_refused_on_reading(tmp_path, edit, fragment):
+    import json
+
+    import pyarrow.parquet as pq
+
+    csv, m = timed(tmp_path, [int(v) for v in MS])
+    out = tmp_path / "o.parquet"
+    assert run("import", csv, "--map", m, "-o", out, "-q").exit_code == 0
+    table = pq.read_table(out)
+    meta = json.loads(table.schema.metadata[b"sinscli"])
+    edit(meta)
+    pq.write_table(table.replace_schema_metadata({b"sinscli": json.dumps(meta).encode()}),
+                   tmp_path / "bad.parquet")
+    with pytest.raises(ArtefactError, match=fragment.replace("(", r"\(").replace(")", r"\)")):
+        read_table(tmp_path / "bad.parquet")

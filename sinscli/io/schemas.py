@@ -75,6 +75,36 @@ def _check_imu(meta: dict, where: str) -> None:
     if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not dt > 0 \
             or dt != dt or dt == float("inf"):
         raise ArtefactError(f"{where}: metadata 'sample_interval_s' must be a positive number")
+    _check_time_base(meta, dt, where)
+
+
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and v == v \
+        and abs(v) != float("inf")
+
+
+def _check_time_base(meta: dict, dt: float, where: str) -> None:
+    """An imported record's time metadata (:mod:`sinscli.recordings.time_base`): ``t0_s``
+    a finite number; ``time_base`` with the record's own interval, a finite intercept, a
+    positive tolerance and a list of gaps."""
+    if "t0_s" in meta and not _finite(meta["t0_s"]):
+        raise ArtefactError(f"{where}: metadata 't0_s' must be a finite number of seconds "
+                            f"(got {meta['t0_s']!r})")
+    tb = meta.get("time_base")
+    if tb is None:
+        return
+    if not isinstance(tb, dict):
+        raise ArtefactError(f"{where}: metadata 'time_base' must be a mapping")
+    if tb.get("sample_interval_s") != dt:
+        raise ArtefactError(f"{where}: metadata 'time_base.sample_interval_s' is "
+                            f"{tb.get('sample_interval_s')!r} but 'sample_interval_s' {dt!r}")
+    for key in ("fit_intercept_s", "jitter_tolerance_s", "residual_max_s"):
+        if not _finite(tb.get(key)) or (key != "fit_intercept_s" and tb[key] < 0):
+            raise ArtefactError(f"{where}: metadata 'time_base.{key}' must be a finite "
+                                f"{'number' if key == 'fit_intercept_s' else 'number >= 0'} "
+                                f"(got {tb.get(key)!r})")
+    if not isinstance(tb.get("gaps"), list):
+        raise ArtefactError(f"{where}: metadata 'time_base.gaps' must be a list")
 
 
 IMU = Schema(
