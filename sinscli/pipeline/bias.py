@@ -4,8 +4,10 @@ static window of the record.
 On a static window the gyros read ``w = b + Cᵀ W_ie`` (bias plus the Earth's rate in body
 axes, ``C`` the attitude there). Integrating **relative to the geographic frame**
 (``--earth-rate``) the Earth's rate is a term of its own, so the bias is
-``b = mean(w) − Cᵀ W_ie`` with ``C`` the attitude integrated over the window (found by a
-first pass without the bias: its error changes ``Cᵀ W_ie`` by second-order amounts only).
+``b = mean(w) − Cᵀ W_ie`` with ``C`` the attitude integrated over the window: a first pass
+without the bias, a second with its estimate (a bias ``b`` tilts the first pass by about
+``b t``, which moves ``Cᵀ W_ie`` by ``Ω b t``; the second pass leaves ``Ω² b t²``), then the
+integration itself.
 Integrating **relative to inertial space** the Earth's rate is a true rate and cannot be
 told from the bias without the attitude and latitude, so ``b = mean(w)`` takes it in: the
 attitude will then not turn with the Earth (at most 15 °/h — far below a MEMS gyro's
@@ -49,7 +51,11 @@ def check_window_static(rate: np.ndarray, accel: np.ndarray | None, t: np.ndarra
         figures = window_figures(rate, f, t, fs, det, gravity)
     else:
         figures = window_figures(rate, accel, t, fs, det, gravity)
-    check_static(figures, det, f"{option} {t[0]:g}:{t[-1]:g} s")
+    try:
+        check_static(figures, det, f"{option} {t[0]:g}:{t[-1]:g} s")
+    except SinsError as exc:
+        raise SinsError(f"{exc}; the thresholds are the defaults of `sinscli align`'s static "
+                        "detector: choose a window at rest") from None
     return {k: v for k, v in figures.items() if accel is not None or k != "gravity"}
 
 

@@ -193,9 +193,13 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     reference = spec.initial == "reference"
     c_init = np.eye(3) if reference else c0
     if bias_info is not None and bias_info.pop("needs_attitude"):
-        hist, rows = integrate_span(np.zeros(3), c_init, frame_rate)
-        bias = _window_bias_geographic(spec, hist, rows, rate_all, t_all, frame_rate, where)
-        bias_info.update(bias_rad_s=bias.tolist())
+        # the attitude on the window, integrated without the bias and then with the first
+        # estimate (the second pass leaves an error of second order in the first's)
+        bias = np.zeros(3)
+        for _ in range(2):
+            hist, rows = integrate_span(bias, c_init, frame_rate)
+            bias = _window_bias_geographic(spec, hist, rows, rate_all, t_all, frame_rate, where)
+        bias_info.update(bias_rad_s=bias.tolist(), passes=3)
     hist, rows = integrate_span(bias, c_init, None if reference else frame_rate)
     if converted:
         from sinscli.pipeline.conversion import leading_error_estimate
