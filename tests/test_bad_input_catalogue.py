@@ -595,6 +595,10 @@ RECORDING_CASES = [
          archive(edit=_transposed)),
     Case("import-npz-unknown-unit", IMPORT_NPZ, 1, "key 'accel_unit' is 'ft/s^2'; choose one "
          "of", archive(accel_unit="ft/s^2")),
+    Case("memory-import-npz", ("import", "{repo}/configs/real/vqf_imu_data.npz", "--map",
+                               "{repo}/configs/real/vqf_mapping.yaml", "-o", OUT), 1,
+         "vqf_imu_data.npz: 0.4865 MB of arrays (uncompressed): the run needs about 3.89 MB",
+         env={"SINSCLI_MEMORY_LIMIT": "1M"}),
     Case("import-csv-rate-key", ("import", FERRARIS_CSV, "--map", "{case}/map.yaml", "-o", OUT),
          1, "sample_rate_key names an array of an .npz archive; "
          "{repo}/configs/real/example_ferraris_session.csv is read as CSV", archive()),

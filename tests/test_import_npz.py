@@ -130,3 +130,22 @@ def test_archive_refusals(tmp_path):
     with pytest.raises(ConfigError, match=r"m.yaml: sample_rate_key names an array of an .npz "
                        r"archive; .*example_ferraris_session.csv is read as CSV"):
         import_recording(REAL / "example_ferraris_session.csv", _map(tmp_path, **ok))
+
+
+def test_plausibility_checks_judge_the_archive(tmp_path):
+    """The VQF arrays with a wrong accelerometer unit or a rate stored in kHz: refused
+    naming the figure measured here with numpy and the unit that would fit."""
+    f = float(np.median(np.linalg.norm(RAW["acc"].astype(float), axis=1)))
+    doc = yaml.safe_load(MAPPING.read_text())
+    m = _map(tmp_path, "g.yaml", **{**doc, "accel_unit": "g"})
+    with pytest.raises(Exception, match=rf"median \|f\| over all samples \(no static hold "
+                       rf"labelled\) is {f * 9.80665:.4g} m/s\^2 with accel_unit 'g' "
+                       rf"\(mapping .*g.yaml\).*accel_unit 'm/s\^2' would give {f:.4g} m/s\^2"):
+        import_recording(NPZ, m)
+    khz = _archive(tmp_path, "khz.npz", gyr=RAW["gyr"], acc=RAW["acc"],
+                   sampling_rate=np.float64(RAW["sampling_rate"] / 1000))
+    m = _map(tmp_path, "k.yaml", **{**doc, "source": "khz.npz"})
+    with pytest.raises(Exception, match=r"khz.npz: the array 'sampling_rate' \(sample_rate_key, "
+                       r"mapping .*k.yaml\) gives a sample rate of 0.2857 Hz, outside the "
+                       r"plausible IMU band 1 Hz ... 100 kHz"):
+        import_recording(khz, m)

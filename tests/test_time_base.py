@@ -260,3 +260,22 @@ def test_damaged_time_metadata_is_refused_on_reading(tmp_path, edit, fragment):
                    tmp_path / "bad.parquet")
     with pytest.raises(ArtefactError, match=fragment.replace("(", r"\(").replace(")", r"\)")):
         read_table(tmp_path / "bad.parquet")
+
+
+def test_segments_of_an_earlier_import_are_replaced_whole(tmp_path):
+    """Three segments, then two: with --force the third goes too; without, refused."""
+    three = np.r_[0:3000, 3100:6000, 6100:N]
+    csv3, m3 = timed(tmp_path, [int(v) for v in MS[three]], rows=three, name="three.csv")
+    csv2, m2 = timed(tmp_path, [int(v) for v in MS[KEEP]], rows=KEEP, name="two.csv")
+    out = tmp_path / "out"
+    out.mkdir()
+    assert run("import", csv3, "--map", m3, "-o", out / "o.parquet", "--split-gaps",
+               "-q").exit_code == 0
+    assert sorted(p.name for p in out.iterdir()) == [f"o.seg{k}.parquet" for k in (1, 2, 3)]
+    res = run("import", csv2, "--map", m2, "-o", out / "o.parquet", "--split-gaps")
+    assert res.exit_code == 1 and "o.seg1.parquet: output exists" in res.output
+    res = run("import", csv2, "--map", m2, "-o", out / "o.parquet", "--split-gaps", "--force",
+              "-q")
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in out.iterdir()) == ["o.seg1.parquet", "o.seg2.parquet"]
+    assert len(read_table(out / "o.seg2.parquet").data) == N - 5100

@@ -19,8 +19,9 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
               type=click.Path(dir_okay=False, path_type=Path),
               help="YAML mapping: columns or arrays, units, sample rate or time column, CSV "
                    "dialect, reference attitude, sensor ranges, sections, schedule.")
-@output_option(help="IMU Parquet to write (with --split-gaps: the name the segments' "
-                    "NAME.seg1.parquet, NAME.seg2.parquet ... are made from).")
+@output_option(help="IMU Parquet to write (with --split-gaps: NAME.seg1.parquet, "
+                    "NAME.seg2.parquet ... instead, one per segment; with --force, segment "
+                    "files of an earlier import beyond the new count are removed).")
 @click.option("--sort", is_flag=True,
               help="Sort rows by time instead of refusing rows out of order (mapping key "
                    "sort: true).")
@@ -65,8 +66,11 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     paths = ([sibling(output, SEGMENT_SUFFIX.format(k=k + 1)) for k in range(len(tables))]
              if split else [output])
-    prepare_outputs(paths, [recording, mapping], force)
-    with atomic_set(force):
+    stale = _stale_segments(output, len(paths)) if split else []
+    prepare_outputs(paths + stale, [recording, mapping], force)
+    with atomic_set(force) as files:
+        for path in stale:                 # segments of an earlier import: gone with it
+            files.remove(path)
         for path, table in zip(paths, tables):
             write_table(path, table.data, "imu", table.units,
                         {**table.meta, "command": "import"}, force=force)
@@ -83,6 +87,20 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
         if s["samples"]:
             click.echo(f"  warning: {s['samples']} {key} sample(s) at the rail "
                        f"({', '.join(s['columns'])}), flagged in the metadata", err=True)
+
+
+def _stale_segments(output: Path, count: int) -> list[Path]:
+    """``NAME.segK.parquet`` beside ``output`` with K above ``count`` (an earlier import
+    that had more segments)."""
+    import re
+
+    from sinscli.cli.outputs import sibling
+
+    pattern = re.compile(re.escape(sibling(output, ".seg").name) + r"(\d+)\.parquet")
+    folder = output.parent
+    found = [(int(m.group(1)), p) for p in (folder.iterdir() if folder.is_dir() else ())
+             if (m := pattern.fullmatch(p.name))]
+    return [p for k, p in sorted(found) if k > count]
 
 
 def _line(table) -> str:

@@ -49,7 +49,7 @@ def check_sample_rate(where: str, dt: float, declared: Declared | None,
     Parameters
     ----------
     where : the file, for messages
-    dt : median sample interval, s
+    dt : sample interval, s (the import's fitted time base, :mod:`sinscli.recordings.time_base`)
     declared : the time column's declared unit (factors to s), or None when the rate was
         given directly
     key : what gave the rate, for messages (``"time column 't'"``, ``"sample_rate_hz"``)
@@ -63,7 +63,7 @@ def check_sample_rate(where: str, dt: float, declared: Declared | None,
     msg = (f"{where}: the {key} gives a sample rate of {_num(rate)} Hz, outside the "
            f"plausible IMU band {_hz(lo)} ... {_hz(hi)}")
     if declared is not None:
-        step = dt / declared.factors[declared.unit]      # median step in the column's unit
+        step = dt / declared.factors[declared.unit]      # the interval in the column's unit
         rates = {u: 1.0 / (step * f) for u, f in declared.factors.items()}
         alts = [u for u, r in rates.items() if u != declared.unit and lo <= r <= hi]
         msg += f" with {declared.says()}"

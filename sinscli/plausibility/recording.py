@@ -48,7 +48,7 @@ class Recording:
     Attributes
     ----------
     where : the file, for messages
-    dt : median sample interval, s
+    dt : sample interval, s (fitted to the stamps, or 1 / the given rate)
     rate_key : what gave the rate (``"time column 't'"``, ``"sample_rate_hz (mapping m)"``)
     time : the time column's declared unit (None when the rate was given)
     gyro : (N, 3) rad/s; ``gyro_unit`` its declared unit (None: raw)

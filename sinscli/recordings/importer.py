@@ -283,10 +283,15 @@ def import_csv(csv_path: Path | str, mapping_path: Path | str, no_check=()):
     return one.data, one.units, one.meta
 
 
+#: peak import memory per byte of an archive's uncompressed arrays (measured 5.5 on the VQF
+#: record's float32 arrays, which double to float64; 8 used)
+NPZ_BYTES_PER_ARRAY_BYTE = 8.0
+
+
 def memory_needed(path: Path) -> tuple[float, str]:
     """Peak memory of importing ``path`` (bytes) and what it was estimated from: the CSV's
-    size (:func:`sinscli.memory.import_bytes`), or an archive's uncompressed arrays with
-    the same factor (each number's 4 to 8 bytes take the place of a CSV field's ~10)."""
+    size (:func:`sinscli.memory.import_bytes`; measured 2.1 MB for the 1 MB Ferraris CSV),
+    or an archive's uncompressed arrays (:data:`NPZ_BYTES_PER_ARRAY_BYTE`)."""
     import zipfile
 
     from sinscli.memory import import_bytes
@@ -294,6 +299,6 @@ def memory_needed(path: Path) -> tuple[float, str]:
     if zipfile.is_zipfile(path):
         with zipfile.ZipFile(path) as z:
             size = sum(i.file_size for i in z.infolist())
-        return import_bytes(size), f"{size / 1e6:.4g} MB of arrays (uncompressed)"
+        return size * NPZ_BYTES_PER_ARRAY_BYTE, f"{size / 1e6:.4g} MB of arrays (uncompressed)"
     size = path.stat().st_size
     return import_bytes(size), f"{size / 1e6:.4g} MB of CSV text"
