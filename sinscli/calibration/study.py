@@ -35,6 +35,7 @@ from sinscli.calibration import tables  # noqa: F401  (registers the study-runs 
 from sinscli.calibration.estimators import Design, Observations, get_method
 from sinscli.calibration.names import TRIADS
 from sinscli.calibration.schedules import SiteSpec, load_schedule
+from sinscli.calibration.study_format import format_table  # noqa: F401  (its home before)
 from sinscli.calibration.stand import STAND_FACTORS, StandSpec, actual_states, \
     draw_stand_errors, mean_inputs
 from sinscli.config import load_config, spec, to_dict
@@ -225,8 +226,69 @@ def _geometric(values) -> float:
     return float(math.sqrt(sum(v * v for v in values)))
 
 
+#: the per-run arrays a batch task returns (:func:`study_batch`)
+BATCH_KEYS = ("err", "check", "check_rms", "err_mean", "err_std", "err_rms", "err_max",
+              "bias_err", "scale_err", "cross_err_rms")
+
+
+def _positions_outermost(e: np.ndarray) -> np.ndarray:
+    """The method error ``e`` (runs, P, 3) laid out in memory as :func:`run_case` makes it
+    for a whole case — ``err[:, used, :]``, an advanced index, puts the positions
+    outermost — so that its statistics add in the same order as the unsplit study's
+    (numpy sums in memory order: another layout is a few ulps off)."""
+    out = np.empty((e.shape[1], e.shape[0], e.shape[2])).transpose(1, 0, 2)
+    out[...] = e
+    return out
+
+
+def study_tasks(cfg: StudyConfig, methods: list[PreparedMethod], batch: int | None = None):
+    """The study's tasks: a batch of at most ``batch`` runs (None: all) of one method x
+    case, in the order the unsplit study runs them (method, case, first run)."""
+    from sinscli.distributed import Task
+    from sinscli.distributed.seeding import split_runs
+
+    return [Task(f"m{mi:03d}-c{ci:03d}-r{start:07d}",
+                 f"{pm.label} {case} runs {start}-{stop - 1}", (mi, ci, start, stop))
+            for mi, pm in enumerate(methods) for ci, case in enumerate(cases(cfg))
+            for start, stop in split_runs(cfg.runs, batch)]
+
+
+def study_batch(shared, mi: int, ci: int, start: int, stop: int) -> dict:
+    """One task: runs ``[start, stop)`` of method ``mi`` x case ``ci``, drawn from that
+    case's child seed as the unsplit study draws them (see
+    :mod:`sinscli.distributed.seeding`). ``shared = (cfg, methods, seeds)``."""
+    from sinscli.distributed.seeding import ReplayedStream, generator
+
+    cfg, methods, seeds = shared
+    pm, names = methods[mi], cases(cfg)
+    sensor, stand = _specs_for(cfg, names[ci])
+    mag = pm.schedule.gravity_m_s2 if cfg.triad == "accel" else cfg.check_rate
+    rng = ReplayedStream(generator(seeds[mi * len(names) + ci]), cfg.runs, start, stop)
+    res = run_case(pm, cfg.triad, sensor, stand, stop - start, rng, mag)
+    return {k: res[k] for k in BATCH_KEYS}
+
+
+def study_parts(cfg: StudyConfig, where: Path | str, output: Path | str, seed: int,
+                batch: int | None = None, resume: bool = False, force: bool = False):
+    """The partial-results store of a study written to ``output`` (checked): its identity
+    is the resolved config with every schedule it loads, the seed and the batch size."""
+    from sinscli import __version__
+    from sinscli.distributed import Parts
+    from sinscli.distributed.store import parts_path
+
+    schedules = [to_dict(pm.schedule.spec) for pm in prepare_methods(cfg, where)]
+    parts = Parts(parts_path(output), {
+        "command": "calibrate --study", "version": __version__, "seed": int(seed),
+        "config": {"study": to_dict(cfg), "schedules": schedules},
+        "split": f"--batch {batch}" if batch is not None and batch < cfg.runs else "none"},
+        resume=resume, force=force)
+    parts.check()
+    return parts
+
+
 def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator,
-              progress=None) -> StudyResult:
+              progress=None, scheduler=None, parts=None, batch: int | None = None
+              ) -> StudyResult:
     """Run the whole study.
 
     Parameters
@@ -235,30 +297,40 @@ def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator,
     where : the config's path (schedules are relative to it)
     rng : numpy.random.Generator
         One child stream per (method, case), spawned in a fixed order.
-    progress : callable(str) or None, called once per method.
+    progress : ``progress(done, total, label)`` as each task finishes, or None.
+    scheduler : None (this process) or a :class:`sinscli.distributed.Scheduler`.
+    parts : a :func:`study_parts` store the finished tasks are streamed to, or None.
+    batch : runs per task (None: all the runs of a method x case in one task).
 
     Returns
     -------
     StudyResult
         ``(runs, summary)``: the per-run table (schema ``calibration_study_runs``) and the
         body of the ``calibration_study`` YAML artefact; ``.units`` gives the table's
-        column units.
+        column units. Both are the same, bit for bit, whatever ``scheduler`` and ``batch``.
     """
     import pandas as pd
 
+    from sinscli.distributed import execute
+    from sinscli.distributed.codecs import Arrays
+    from sinscli.distributed.seeding import spawn_seeds
+
     methods = prepare_methods(cfg, where)
     names = cases(cfg)
-    children = rng.spawn(len(methods) * len(names))
+    seeds = spawn_seeds(rng, len(methods) * len(names))
+    tasks = study_tasks(cfg, methods, batch)
+    done = execute(tasks, study_batch, (cfg, methods, seeds), Arrays, scheduler=scheduler,
+                   parts=parts, progress=progress)
+    batches: dict[tuple[int, int], list[dict]] = {}
+    for task, res in zip(tasks, done):
+        batches.setdefault(task.args[:2], []).append(res)
     triad = cfg.triad
     frames, summary_methods = [], {}
     for mi, pm in enumerate(methods):
-        if progress is not None:
-            progress(pm.label)
         per_case = {}
         for ci, case in enumerate(names):
-            sensor, stand = _specs_for(cfg, case)
-            mag = pm.schedule.gravity_m_s2 if triad == "accel" else cfg.check_rate
-            res = run_case(pm, triad, sensor, stand, cfg.runs, children[mi * len(names) + ci], mag)
+            res = {k: np.concatenate([b[k] for b in batches[(mi, ci)]]) for k in BATCH_KEYS}
+            res["err"] = _positions_outermost(res["err"])
             e = res["err"]
             per_case[case] = {
                 "mean": float(e.mean()), "std": float(e.std()),
@@ -319,45 +391,3 @@ def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator,
         "reference": cfg.reference,
     }
     return StudyResult(runs, summary)
-
-
-def format_table(summary: dict, metric: str = "rms", scale: float | None = None,
-                 unit: str | None = None) -> str:
-    """A plain-text table per method and case, in ``unit`` (default m/s^2 for
-    accelerometers, deg/s for gyros).
-
-    ``metric="rms"``: the RMS method error, with the thesis's numbers under each row when
-    the config gives them (``reference.values``, in the same display units) and the
-    geometric totals; ``metric="check_rms"``: the RMS check error.
-    """
-    triad = summary["triad"]
-    if scale is None:
-        scale, unit = (1.0, "m/s^2") if triad == "accel" else (180.0 / math.pi, "deg/s")
-    title = "RMS method error" if metric == "rms" else "RMS check error"
-    lines = [f"{summary['study']}: {title} [{unit}], {summary['runs']} runs per case"]
-    lines.append(f"{'case':<26}" + "".join(f"{m:>16}" for m in summary["methods"]))
-    ref = (summary.get("reference") or {}).get("values") or {} if metric == "rms" else {}
-    totals_key = "totals_rms" if metric == "rms" else "check_totals_rms"
-    rows = list(summary["cases"]) + ["total (sensor factors)", "total (all factors)"]
-    if metric == "rms":
-        rows.insert(-2, "total (thesis factors)")
-    for c in rows:
-        line = f"{c:<26}"
-        for ms in summary["methods"].values():
-            if c.startswith("total"):
-                key = {"total (thesis factors)": "thesis_factors",
-                       "total (sensor factors)": "sensor",
-                       "total (all factors)": "all_factors"}[c]
-                v = ms[totals_key][key]
-            else:
-                v = ms["cases"][c][metric]
-            line += f"{v * scale:>16.4e}" if isinstance(v, (int, float)) else f"{v:>16}"
-        lines.append(line)
-        key = "total" if c == "total (thesis factors)" else c
-        refs = [(ref.get(m) or {}).get(key) for m in summary["methods"]]
-        if any(isinstance(r, (int, float)) for r in refs):
-            lines.append(f"{'  thesis':<26}" + "".join(
-                f"{r:>16.4e}" if isinstance(r, (int, float)) else f"{'':>16}" for r in refs))
-    lines.append(f"{'procedure time [s]':<26}" + "".join(
-        f"{ms['procedure_time_s']:>16.0f}" for ms in summary["methods"].values()))
-    return "\n".join(lines)

@@ -9,6 +9,7 @@ import click
 
 from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS, TRIADS
 from sinscli.cli.checks import no_check_option
+from sinscli.cli.distributed_options import resume_option, scheduler_option
 from sinscli.cli.options import OutputFile, config_option, force_option, output_option, \
     quiet_option, seed_option, set_option
 from sinscli.plausibility.base import CHECKS
@@ -34,10 +35,15 @@ from sinscli.plausibility.base import CHECKS
 @config_option
 @seed_option
 @set_option("runs=20")
+@scheduler_option
+@resume_option
+@click.option("--batch", type=click.IntRange(1), default=None, metavar="N",
+              help="With --study: Monte Carlo runs per task [default: all the runs of a "
+                   "method x case]. The output does not depend on it.")
 @force_option
 @quiet_option
 def calibrate(session, output, method, schedule, no_static_check, no_check, study, summary,
-              config, seed, overrides, force, quiet):
+              config, seed, overrides, scheduler, resume, batch, force, quiet):
     """Estimate calibration coefficients (biases, 3x3 matrices, standard errors,
     residuals per position) from a calibration session; the estimator follows the
     session's schedule unless --method says otherwise. The session must be plausible
@@ -46,7 +52,10 @@ def calibrate(session, output, method, schedule, no_static_check, no_check, stud
 
     With --study: the accuracy study of the methods (thesis Fig. 1): Monte Carlo runs per
     stand and sensor factor and method; writes a per-run Parquet and a summary YAML (both,
-    or neither).
+    or neither). The runs are split into tasks (a batch of runs of one method x case, each
+    with its own seed from --seed); finished tasks are kept in OUTPUT.parts/ until the
+    end, so an interrupted study continues with --resume (its seed too), and --scheduler
+    runs the tasks on Dask. The output is the same wherever and however split.
 
     \b
     Examples:
@@ -55,6 +64,8 @@ def calibrate(session, output, method, schedule, no_static_check, no_check, stud
           --seed 1 -o runs/gyro_runs.parquet
       sinscli calibrate --study -c configs/thesis/calibration_accel_aks05.yaml \\
           --set runs=20 --seed 1 -o runs/accel_runs.parquet
+      sinscli calibrate --study -c configs/thesis/calibration_accel_aks05.yaml \\
+          --seed 1 --scheduler processes --batch 50 -o runs/accel_pool_runs.parquet
     """
     if study:
         if session is not None:
@@ -65,13 +76,15 @@ def calibrate(session, output, method, schedule, no_static_check, no_check, stud
         if method or schedule or no_static_check or no_check:
             raise click.UsageError("--method, --schedule, --no-static-check and --no-check do "
                                    "not apply to --study.")
-        _study(config, output, summary, seed, overrides, force, quiet)
+        _study(config, output, summary, seed, overrides, force, quiet, scheduler, resume, batch)
         return
     if session is None:
         raise click.UsageError("Missing argument 'SESSION' (or use --study --config FILE).")
     # calibrating a recorded session draws no random numbers: a --seed would do nothing
     if config is not None or summary is not None or overrides or seed is not None:
         raise click.UsageError("--config, --summary, --set and --seed apply to --study only.")
+    if scheduler is not None or resume or batch is not None:
+        raise click.UsageError("--scheduler, --resume and --batch apply to --study only.")
     from sinscli.calibration.calibrate import calibrate_table
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs
@@ -107,39 +120,46 @@ def _fmt(values) -> str:
     return "[" + ", ".join(f"{v:.6g}" for v in values) + "]"
 
 
-def _study(config, output, summary, seed, overrides, force, quiet):
-    from sinscli.calibration.study import cases, format_table, load_study, run_study
-    from sinscli.cli.options import load_with_set, steps
+def _study(config, output, summary, seed, overrides, force, quiet, scheduler=None,
+           resume=False, batch=None):
+    from sinscli.calibration.study import cases, format_table, load_study, run_study, \
+        study_parts
+    from sinscli.cli.distributed_options import kept_hint, prepare, task_progress
+    from sinscli.cli.options import load_with_set
     from sinscli.cli.outputs import prepare_outputs, seeded, sibling
     from sinscli.config import to_dict
+    from sinscli.distributed.store import parts_path, recorded
     from sinscli.io import atomic_set, write_table, write_yaml_artefact
     from sinscli.memory import require_memory, study_bytes
 
     summary = summary or sibling(output, ".summary.yaml")
     prepare_outputs([output, summary], [config], force)
+    if resume and seed is None:               # continue with the interrupted run's seed
+        seed = recorded(parts_path(output), "seed")
     rng, seed_meta = seeded(seed)
     cfg = load_with_set(overrides, lambda ov: load_study(config, ov), config)
     rows = cfg.runs * len(cfg.methods) * len(cases(cfg))
     require_memory(study_bytes(rows), f"{config}: {rows:.3g} per-run rows (key 'runs' "
                    f"{cfg.runs} x {len(cfg.methods)} methods x {len(cases(cfg))} cases)",
                    "lower 'runs'")
-    with steps(quiet, "study", len(cfg.methods) + 1) as advance:
-        started: list[str] = []
-
-        def on_method(label: str) -> None:
-            if started:
-                advance(started[-1])
-            started.append(label)
-
-        result = run_study(cfg, config, rng, progress=on_method)
-        advance(started[-1] if started else None)
-        runs, body = result
-        common = {"command": "calibrate --study", "config_file": str(config), **seed_meta}
-        with atomic_set(force):               # both files or neither; the runs last
-            write_yaml_artefact(summary, "calibration_study", body, force=force,
-                                meta={**common, "runs_file": str(output)})
-            write_table(output, runs, "calibration_study_runs", result.units,
-                        {**common, "config": to_dict(cfg)}, force=force)
+    prepare(scheduler)
+    parts = study_parts(cfg, config, output, seed_meta["seed"], batch, resume, force)
+    try:
+        with task_progress(quiet, "study") as bar:
+            result = run_study(cfg, config, rng, progress=bar, scheduler=scheduler,
+                               parts=parts, batch=batch)
+    except BaseException as exc:
+        if not isinstance(exc, Exception):            # Ctrl-C, SIGTERM
+            kept_hint(quiet, parts, "calibrate --study")
+        raise
+    runs, body = result
+    common = {"command": "calibrate --study", "config_file": str(config), **seed_meta}
+    parts.discard()                           # every result is in memory
+    with atomic_set(force):                   # both files or neither; the runs last
+        write_yaml_artefact(summary, "calibration_study", body, force=force,
+                            meta={**common, "runs_file": str(output)})
+        write_table(output, runs, "calibration_study_runs", result.units,
+                    {**common, "config": to_dict(cfg)}, force=force)
     if not quiet:
         click.echo(format_table(body))
         click.echo("")

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import click
 
+from sinscli.cli.distributed_options import resume_option, scheduler_option
 from sinscli.cli.options import (OutputFile, config_option, force_option, output_option,
-                                 progress, quiet_option, set_option)
+                                 quiet_option, set_option)
 
 
 @click.command(name="sweep-coning")
@@ -16,24 +17,34 @@ from sinscli.cli.options import (OutputFile, config_option, force_option, output
                    "of .parquet].")
 @click.option("--method", "methods", multiple=True, help="Method(s), overriding 'methods'.")
 @set_option("mu.points=21")
+@scheduler_option
+@resume_option
 @force_option
 @quiet_option
-def sweep_coning(config, output, fits_path, methods, overrides, force, quiet):
+def sweep_coning(config, output, fits_path, methods, overrides, scheduler, resume, force,
+                 quiet):
     """Coning-drift sweep with fits of the thesis's drift models (11)–(13). The sweep and
     its fits are written together or not at all.
+
+    The work is one task per grid point (all methods at a point share its gyro record);
+    each finished point is kept in OUTPUT.parts/ until the end, so an interrupted sweep
+    continues with --resume. --scheduler runs the points on Dask; the output is the same.
 
     \b
     Example:
       sinscli sweep-coning -c configs/thesis/fig5.yaml -o runs/fig5.parquet
       sinscli sweep-coning -c configs/thesis/fig5.yaml --method SAKS3h4 \\
           --set mu.points=21 -o runs/saks.parquet
+      sinscli sweep-coning -c configs/thesis/fig5.yaml --scheduler processes \\
+          -o runs/fig5_local_pool.parquet
     """
     import math
 
+    from sinscli.cli.distributed_options import kept_hint, prepare, task_progress
     from sinscli.cli.options import load_with_set, summary
     from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.config import load_config, merge, to_dict
-    from sinscli.drift.sweep import SWEEP_UNITS, SweepConfig, fit_models, run_sweep
+    from sinscli.drift.sweep import SWEEP_UNITS, SweepConfig, fit_models, run_sweep, sweep_parts
     from sinscli.io import atomic_set, write_table, write_yaml_artefact
     from sinscli.memory import require_memory, sweep_bytes
 
@@ -53,13 +64,18 @@ def sweep_coning(config, output, fits_path, methods, overrides, force, quiet):
                    f"samples in the largest case (key 'periods' {cfg.periods}, smallest μ "
                    f"{mu_min:.3g} rad from {key})", "raise the smallest μ or lower 'periods'")
 
-    def bar(items):
-        with progress(items, quiet, "sweep") as it:
-            yield from it
-
-    df = run_sweep(cfg, progress=bar)
+    prepare(scheduler)
+    parts = sweep_parts(cfg, output, resume, force)
+    try:
+        with task_progress(quiet, "sweep") as bar:
+            df = run_sweep(cfg, progress=bar, scheduler=scheduler, parts=parts)
+    except BaseException as exc:
+        if not isinstance(exc, Exception):            # Ctrl-C, SIGTERM
+            kept_hint(quiet, parts, "sweep-coning")
+        raise
     meta = {"command": "sweep-coning", "config": to_dict(cfg), "frame": "enu-rfu"}
     fits = fit_models(df, cfg.fit)
+    parts.discard()                           # every result is in memory
     with atomic_set(force):                   # both files or neither; the sweep last
         write_yaml_artefact(fits_path, "coning_fits", {"fits": fits}, force=force,
                             meta={"config": to_dict(cfg), "source": str(output)})

@@ -105,32 +105,83 @@ class SweepConfig:
         return [(w, f.h) for w in np.linspace(f.min, f.max, f.points)]
 
 
-def run_sweep(cfg: SweepConfig, progress=None):
-    """Every (method, amplitude, ε, grid point): a row of drift results (pandas)."""
-    import pandas as pd
+def sweep_tasks(cfg: SweepConfig):
+    """The sweep's tasks: one per (amplitude, ε, grid point), for all its methods.
 
+    A point is the unit because every method at a point integrates the same gyro record
+    (:func:`sinscli.drift.measure.gyro_for` makes it once per kind and slices it): one
+    task per method would make the record once per method (a quarter of the Fig. 5 sweep's
+    time is making records) and multiply the tasks, hence Dask's per-task cost, by the
+    number of methods. The rows come out exactly as the unsplit loop made them.
+    """
+    from sinscli.distributed import Task
+
+    cases = [(a, e, w, h) for a in cfg.amplitude for e in cfg.epsilon for (w, h) in cfg.points()]
+    return [Task(f"p{i:05d}", f"mu={w * h:.3g} amplitude={a:g} epsilon={e:.3g}",
+                 (float(a), float(e), float(w), float(h)))
+            for i, (a, e, w, h) in enumerate(cases)]
+
+
+def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> list[dict]:
+    """One task of the sweep: a row of drift results per method at one point."""
     from sinscli.drift.laws import has_law, small_amplitude_delta
     from sinscli.drift.measure import coning_drift, gyro_for, updates_for
     from sinscli.motion import ThesisConing
 
-    methods = cfg.method_list()
+    motion = ThesisConing(a, a, w, eps)
+    cache: dict = {}
     rows = []
-    cases = [(a, e, w, h) for a in cfg.amplitude for e in cfg.epsilon for (w, h) in cfg.points()]
-    for a, eps, w, h in (cases if progress is None else progress(cases)):
-        motion = ThesisConing(a, a, w, eps)
-        cache = {}
-        for m in methods:
-            data = gyro_for(m, motion, h, updates_for(m, motion.period_s, h, cfg.periods), cache)
-            r = coning_drift(m, a, a, w, eps, h, cfg.periods, gyro=data)
-            law = (float(small_amplitude_delta(m, r.mu, eps, a, a))
-                   if has_law(m) else float("nan"))
-            rows.append({"method": m.name, "equation": m.equation, "amplitude": a,
-                         "epsilon": eps, "omega": w, "frequency_hz": w / (2 * np.pi), "h": h,
-                         "mu": r.mu, "drift": r.drift, "drift_deg_h": np.degrees(r.drift) * 3600,
-                         "drift_stderr": r.drift_stderr, "delta": r.delta,
-                         "delta_law": law, "orthonormality": r.orthonormality,
-                         "updates": r.updates})
-    return pd.DataFrame(rows)
+    for m in cfg.method_list():
+        data = gyro_for(m, motion, h, updates_for(m, motion.period_s, h, cfg.periods), cache)
+        r = coning_drift(m, a, a, w, eps, h, cfg.periods, gyro=data)
+        law = (float(small_amplitude_delta(m, r.mu, eps, a, a))
+               if has_law(m) else float("nan"))
+        rows.append({"method": m.name, "equation": m.equation, "amplitude": a,
+                     "epsilon": eps, "omega": w, "frequency_hz": w / (2 * np.pi), "h": h,
+                     "mu": r.mu, "drift": r.drift, "drift_deg_h": np.degrees(r.drift) * 3600,
+                     "drift_stderr": r.drift_stderr, "delta": r.delta,
+                     "delta_law": law, "orthonormality": r.orthonormality,
+                     "updates": r.updates})
+    return rows
+
+
+def sweep_parts(cfg: SweepConfig, output, resume: bool = False, force: bool = False):
+    """The partial-results store of a sweep written to ``output`` (checked: refused if it
+    may not be used, see :class:`sinscli.distributed.Parts`)."""
+    from sinscli import __version__
+    from sinscli.config import to_dict
+    from sinscli.distributed import Parts
+    from sinscli.distributed.store import parts_path
+
+    parts = Parts(parts_path(output), {"command": "sweep-coning", "version": __version__,
+                                       "config": to_dict(cfg), "seed": None,
+                                       "split": "one task per (amplitude, epsilon, point)"},
+                  resume=resume, force=force)
+    parts.check()
+    return parts
+
+
+def run_sweep(cfg: SweepConfig, progress=None, scheduler=None, parts=None):
+    """Every (method, amplitude, ε, grid point): a row of drift results (pandas).
+
+    Parameters
+    ----------
+    cfg : the sweep.
+    progress : ``progress(done, total, label)`` as each task (point) finishes.
+    scheduler : None (this process) or a :class:`sinscli.distributed.Scheduler`.
+    parts : a :func:`sweep_parts` store the finished points are streamed to (and read
+        from, with ``resume``), or None.
+
+    The table is the same, bit for bit, wherever and in whatever order the points ran.
+    """
+    import pandas as pd
+
+    from sinscli.distributed import execute
+    from sinscli.distributed.codecs import Rows
+
+    results = execute(sweep_tasks(cfg), sweep_point, cfg, Rows, scheduler=scheduler,
+                      parts=parts, progress=progress)
+    return pd.DataFrame([row for rows in results for row in rows])
 
 
 #: rows of a coning-drift sweep (`sinscli sweep-coning`), one per method and grid point

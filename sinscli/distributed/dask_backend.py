@@ -1,0 +1,93 @@
+"""Tasks on Dask (``dask.distributed``): the only module of sinscli that imports Dask,
+and only when a scheduler is asked for.
+
+``processes`` starts a ``LocalCluster`` on the loopback interface (one single-threaded
+worker process per core, at most one per task, no dashboard) and closes it at the end;
+``tcp://HOST:PORT`` connects a client to an existing scheduler and leaves it running.
+Tasks are submitted at once and collected as they finish (``as_completed``); a task whose
+worker dies is run again by Dask on another worker (its first result is the one kept).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import uuid
+from typing import Iterator
+
+from sinscli.distributed.scheduler import DistributedError, Scheduler, connect_timeout, \
+    require_dask
+
+#: loggers whose warnings (worker restarts, slow GC, closing) would clutter stderr
+_LOGGERS = ("distributed", "tornado")
+
+
+@contextlib.contextmanager
+def _quiet_logs():
+    saved = {name: logging.getLogger(name).level for name in _LOGGERS}
+    for name in _LOGGERS:
+        logging.getLogger(name).setLevel(logging.ERROR)
+    try:
+        yield
+    finally:
+        for name, level in saved.items():
+            logging.getLogger(name).setLevel(level)
+
+
+def _connect(scheduler: Scheduler, n_tasks: int):
+    """(client, cluster or None)."""
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler.kind == "processes":
+        workers = max(1, min(scheduler.workers or 1, n_tasks))
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        try:
+            return Client(cluster), cluster
+        except BaseException:
+            cluster.close()
+            raise
+    timeout = connect_timeout()
+    try:
+        return Client(scheduler.address, timeout=timeout), None
+    except (OSError, TimeoutError) as exc:
+        raise DistributedError(f"--scheduler {scheduler.address}: no Dask scheduler answered "
+                               f"within {timeout:g} s ({type(exc).__name__}: "
+                               f"{str(exc).splitlines()[0] if str(exc) else 'no reply'}); "
+                               "start one with `dask scheduler` and its workers with "
+                               f"`dask worker {scheduler.address}`") from None
+
+
+def run_on_dask(tasks, fn, shared, scheduler: Scheduler) -> Iterator[tuple[object, object]]:
+    """Yield ``(task, result)`` as the tasks finish on the cluster."""
+    require_dask(scheduler)
+    with _quiet_logs():
+        client, cluster = _connect(scheduler, len(tasks))
+        futures = {}
+        try:
+            from dask.distributed import as_completed
+            from distributed.scheduler import KilledWorker
+
+            run = uuid.uuid4().hex[:10]
+            for task in tasks:
+                fut = client.submit(fn, shared, *task.args, key=f"sinscli-{run}-{task.id}",
+                                    pure=False, retries=0)
+                futures[fut] = task
+            for fut in as_completed(list(futures)):
+                task = futures.pop(fut)
+                try:
+                    result = fut.result()
+                except KilledWorker as exc:
+                    raise DistributedError(
+                        f"--scheduler {scheduler.text}: task {task.id} ({task.label}) killed "
+                        f"its workers repeatedly ({exc}); the finished tasks are kept: rerun "
+                        "with --resume") from None
+                fut.release()
+                yield task, result
+        finally:
+            for fut in list(futures):
+                fut.cancel()
+            client.close()
+            if cluster is not None:
+                cluster.close()
