@@ -7,6 +7,7 @@ time columns are made here from the sample index with numpy (rounded to millisec
 jittered by a seeded 0.1 us noise, shifted to Unix time in ns), so every expected figure
 is computed from those numbers, not by the code under test."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -279,3 +280,40 @@ def test_segments_of_an_earlier_import_are_replaced_whole(tmp_path):
     assert res.exit_code == 0, res.output
     assert sorted(p.name for p in out.iterdir()) == ["o.seg1.parquet", "o.seg2.parquet"]
     assert len(read_table(out / "o.seg2.parquet").data) == N - 5100
+
+
+def test_iso_8601_date_times(tmp_path):
+    """A logger's wall-clock column: ISO 8601 text, microseconds, a zone; t0 kept as written,
+    t0_s in Unix seconds (numpy's datetime64 as the reference)."""
+    start = np.datetime64("2021-05-01T12:00:00", "us")
+    us = np.round(np.arange(N) * 1e6 / FS).astype(np.int64)
+    text = [f"{np.datetime_as_string(start + np.timedelta64(int(v), 'us'))}+00:00" for v in us]
+    csv, m = timed(tmp_path, text, unit="datetime")
+    (one,) = import_recording(csv, m)
+    assert one.meta["t0"] == {"column": "t", "unit": "datetime", "value": text[0]}
+    assert one.meta["t0_s"] == start.astype("datetime64[us]").astype(np.int64) / 1e6
+    assert np.array_equal(one.data["t"].to_numpy(), us / 1e6)
+    assert 1.0 / one.meta["sample_interval_s"] == pytest.approx(FS, rel=1e-9)
+    bad = list(text)
+    bad[9] = "yesterday"
+    with pytest.raises(ArtefactError, match=r"column 't' has 1 value\(s\) that are not ISO "
+                       r"8601 date-times \(mapping .* time_unit: datetime\), first at data row "
+                       r"9 \('yesterday', line 11\)"):
+        import_recording(*timed(tmp_path, bad, name="bad.csv", unit="datetime"))
+    back = list(text)
+    back[20], back[21] = text[21], text[20]
+    with pytest.raises(ArtefactError, match=r"goes back at data row 21 \(line 23\) "
+                       + re.escape(f"('{text[20]}' after '{text[21]}'")):
+        import_recording(*timed(tmp_path, back, name="back.csv", unit="datetime"))
+
+
+def test_datetime64_array_of_an_archive(tmp_path):
+    n = 500
+    t = np.datetime64("2024-01-01T00:00:00.000000000") + \
+        (np.arange(n) * 5_000_000).astype("timedelta64[ns]")           # 200 Hz
+    np.savez(tmp_path / "a.npz", gyr=np.zeros((n, 3)), t=t)
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump({
+        "columns": {"gyro": "gyr", "time": "t"}, "gyro_unit": "rad/s", "time_unit": "datetime"}))
+    (one,) = import_recording(tmp_path / "a.npz", tmp_path / "m.yaml")
+    assert one.meta["sample_interval_s"] == pytest.approx(0.005, rel=1e-12)
+    assert one.meta["t0_s"] == 1704067200.0 and one.data["t"].iloc[-1] == pytest.approx(2.495)

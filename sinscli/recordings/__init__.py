@@ -23,7 +23,8 @@ Keys
     (velocity increments) or ``raw``. Everything is stored in SI.
 time: exactly one of
     ``sample_rate_hz``; ``sample_rate_key`` (the archive's scalar array holding the rate
-    in Hz); ``columns.time`` with ``time_unit`` (``s``, ``ms``, ``us``, ``ns``). Stamps get
+    in Hz); ``columns.time`` with ``time_unit`` (``s``, ``ms``, ``us``, ``ns``, or
+    ``datetime``: ISO 8601 text, UTC without a zone; datetime64 in an archive). Stamps get
     the fitted time base of :mod:`.time_base` (``time_base.jitter_tolerance``, default a
     quarter interval; ``time_base.gaps: refuse | split``). ``t`` starts at 0; the first
     stamp is kept as ``t0_s``.

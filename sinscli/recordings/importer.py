@@ -14,8 +14,8 @@ from sinscli.io.atomic import require_file
 from sinscli.io.schemas import (ACCEL, ACCEL_KIND_UNITS, GYRO, GYRO_KIND_UNITS, REF_Q,
                                 SECTION, T)
 from sinscli.recordings import saturation, time_base
-from sinscli.recordings.mapping import (CSV_ACCEL_UNITS, CSV_GYRO_UNITS, TIME_UNITS, Mapping,
-                                        file_format, load_mapping)
+from sinscli.recordings.mapping import (CSV_ACCEL_UNITS, CSV_GYRO_UNITS, DATETIME, TIME_UNITS,
+                                        Mapping, file_format, load_mapping)
 
 
 @dataclass
@@ -35,16 +35,17 @@ def _same_rows(values: np.ndarray, n: int, source, key: str, names, mp: str) -> 
 
 
 def _time(source, mapping: Mapping, n: int, mp: str):
-    """Stamps relative to the first row (s, float), the first row's stamp as given, and
-    the same in s. Integer stamps are subtracted as integers (exact)."""
+    """The time column: its values (float), the same as int64 when they are integers
+    (date-times: ns since 1970 UTC) for exact subtraction, the factor to s, and the
+    date-times' text (None for numbers)."""
     name = mapping.columns.time
-    if source.noun == "column" and not source.has(name):
-        raise source.missing(name, "columns.time", mp)
+    if mapping.time_unit == DATETIME:
+        ns, text = source.datetimes(name, "columns.time", mp)
+        _same_rows(ns, n, source, "columns.time", (name,), mp)
+        return ns.astype(float), ns, 1e-9, text
     values, _ = source.floats((name,), "columns.time", mp, 1)
     values = _same_rows(values[:, 0], n, source, "columns.time", (name,), mp)
-    ints = source.integers(name)
-    factor = TIME_UNITS[mapping.time_unit]
-    return values, ints, factor
+    return values, source.integers(name), TIME_UNITS[mapping.time_unit], None
 
 
 def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
@@ -128,10 +129,10 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
     split = split or mapping.time_base.gaps == "split"
     t0_meta: dict = {}
     if cols.time:
-        values, ints, factor = _time(source, mapping, n, mp)
+        values, ints, factor, text = _time(source, mapping, n, mp)
         perm, order_info = time_base.order(values if ints is None else ints,
                                            sort or mapping.sort, source.row, str(path),
-                                           cols.time, mp)
+                                           cols.time, mp, text)
         if perm is not None:
             values = values[perm]
             ints = ints[perm] if ints is not None else None
@@ -141,7 +142,9 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
         per_s = round(1.0 / factor) if factor < 1.0 else None
         t = rel / per_s if per_s else rel * factor
         t0 = float(first) / per_s if per_s else float(first) * factor
-        t0_meta = {"column": cols.time, "value": first.item(), "unit": mapping.time_unit}
+        t0_meta = {"column": cols.time, "unit": mapping.time_unit,
+                   "value": first.item() if text is None
+                   else text[int(perm[0]) if perm is not None else 0]}
         what = f"time column {cols.time!r} ({mapping.time_unit})"
         tb = time_base.fit_time_base(t, tol, what)
     else:
@@ -254,7 +257,8 @@ def _plausibility(path, mapping: Mapping, mp: str, data, dt: float, g_kind: str,
     cols, source = mapping.columns, f"mapping {mp}"
     if cols.time:
         rate_key = f"time column {cols.time!r}"
-        time = Declared(mapping.time_unit, "time_unit", source, dict(TIME_UNITS))
+        time = (Declared(mapping.time_unit, "time_unit", source, dict(TIME_UNITS))
+                if mapping.time_unit != DATETIME else None)
     elif mapping.sample_rate_hz is not None:
         rate_key, time = f"sample_rate_hz ({source})", None
     else:

@@ -26,6 +26,8 @@ CSV_ACCEL_UNITS = {"m/s^2": ("specific_force", 1.0), "g": ("specific_force", G_N
                    "raw": ("raw", 1.0)}
 #: a time column's unit (mapping ``time_unit``) -> factor to s
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
+#: ``time_unit`` of a time column of ISO 8601 date-times (text; datetime64 in an archive)
+DATETIME = "datetime"
 #: a reference's Euler-angle unit (mapping ``reference.angle_unit``) -> factor to rad
 ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 #: CSV delimiters the sniffer tries, in order of preference (see :mod:`.csv_dialect`)
@@ -149,7 +151,9 @@ class Mapping:
     csv: CsvDialect = spec(factory=CsvDialect)
     sample_rate_hz: float | None = spec(None, gt=0.0)
     sample_rate_key: str | None = spec(None, doc="the archive array holding the rate, Hz")
-    time_unit: str = spec("s", choices=tuple(TIME_UNITS))
+    time_unit: str = spec("s", choices=(*TIME_UNITS, DATETIME),
+                          doc="unit of a numeric time column, or 'datetime': ISO 8601 text "
+                              "(an archive: datetime64); without a zone, UTC")
     time_base: TimeBaseSpec = spec(factory=TimeBaseSpec)
     sort: bool = spec(False, doc="sort rows by time instead of refusing rows out of order")
     frame: str = spec("enu-rfu", choices=tuple(CONVENTIONS))

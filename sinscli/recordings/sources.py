@@ -56,6 +56,10 @@ class Source:
         """The column as int64 when every value is an integer (exact time arithmetic)."""
         return None
 
+    def datetimes(self, name: str, key: str, mapping: str) -> tuple[np.ndarray, list[str]]:
+        """ISO 8601 date-times as int64 ns since 1970-01-01 UTC, and their text."""
+        raise NotImplementedError
+
 
 class CsvSource(Source):
     """A CSV read through :func:`sinscli.recordings.csv_dialect.read_csv_columns`."""
@@ -117,6 +121,21 @@ class CsvSource(Source):
     def labels(self, name, key, mapping):
         lab = self._column(name, key, mapping)
         return np.where(lab.isna(), "", lab.astype(str)).astype(object)
+
+    def datetimes(self, name, key, mapping):
+        import pandas as pd
+
+        raw = self._column(name, key, mapping)
+        stamps = pd.to_datetime(raw.astype(str), format="ISO8601", utc=True, errors="coerce")
+        bad = stamps.isna().to_numpy()
+        if bad.any():
+            r = int(np.argmax(bad))
+            raise ArtefactError(f"{self.where}: column {name!r} has {int(bad.sum())} value(s) "
+                                f"that are not ISO 8601 date-times (mapping {mapping} "
+                                f"time_unit: datetime), first at data row {r} "
+                                f"({raw.iloc[r]!r}{self._line(r)})")
+        ns = stamps.dt.as_unit("ns").astype("int64").to_numpy()
+        return ns, [str(v) for v in raw.tolist()]
 
     def integers(self, name):
         import pandas as pd
@@ -213,6 +232,19 @@ class NpzSource(Source):
             raise ArtefactError(f"{self.where}: array {name!r} (mapping {mapping} {key}) is "
                                 f"{v!r}, expected a positive sample rate in Hz")
         return v
+
+    def datetimes(self, name, key, mapping):
+        a = self._array(name, key, mapping)
+        if not np.issubdtype(a.dtype, np.datetime64) or a.ndim != 1:
+            raise ArtefactError(f"{self.where}: array {name!r} (mapping {mapping} {key}) holds "
+                                f"{a.dtype} values of shape {a.shape}; time_unit datetime "
+                                "needs a 1-D datetime64 array")
+        ns = a.astype("datetime64[ns]")
+        bad = np.isnat(ns)
+        if bad.any():
+            raise ArtefactError(f"{self.where}: array {name!r} has {int(bad.sum())} NaT "
+                                f"value(s), first at row {int(np.argmax(bad))}")
+        return ns.astype(np.int64), [str(v) for v in ns]
 
     def integers(self, name):
         a = self.arrays[name]

@@ -235,7 +235,7 @@ def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, w
 
 
 def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, column: str,
-          mapping: str) -> tuple[np.ndarray | None, dict]:
+          mapping: str, text: list[str] | None = None) -> tuple[np.ndarray | None, dict]:
     """Rows in time order: None if they already are, else the stable sorting permutation
     (when ``sort``); and what was done, for the metadata.
 
@@ -245,6 +245,9 @@ def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, colu
         A row earlier than the one before it (not ``sort``; naming the first), or two rows
         with the same stamp (always: sorting cannot order them).
     """
+    def shown(i: int):
+        return text[i] if text is not None else t[i].item()
+
     steps = np.diff(t)
     back = np.flatnonzero(steps < 0)
     perm = None
@@ -252,7 +255,7 @@ def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, colu
         i = int(back[0]) + 1
         if not sort:
             raise ArtefactError(f"{where}: rows out of time order: column {column!r} goes "
-                                f"back at {row(i)} ({t[i].item()!r} after {t[i - 1].item()!r}; "
+                                f"back at {row(i)} ({shown(i)!r} after {shown(i - 1)!r}; "
                                 f"{back.size} such step(s)); sort them with --sort (mapping "
                                 f"{mapping} sort: true)")
         perm = np.argsort(t, kind="stable")
@@ -261,7 +264,7 @@ def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, colu
     if same.size:
         j = int(same[0])
         a, b = (j, j + 1) if perm is None else (int(perm[j]), int(perm[j + 1]))
-        raise ArtefactError(f"{where}: column {column!r} repeats the stamp {ts[j].item()!r} at "
+        raise ArtefactError(f"{where}: column {column!r} repeats the stamp {shown(a)!r} at "
                             f"{row(a)} and {row(b)} ({same.size} repeated stamp(s)): two "
                             "samples cannot share one instant")
     info = {"sorted": perm is not None, "steps_back": int(back.size)}
