@@ -38,6 +38,18 @@ checks. The leading terms are estimated on the data themselves from the finite d
 of the samples (``w'' ≈ Δ²w / h²``, ``w'''' ≈ Δ⁴w / h⁴``); on noisy data the differences
 are dominated by the noise, so the estimate is then an upper bound, not the error.
 
+Effect on a coning drift. Both stencils are symmetric about the interval, so their response
+to a sinusoid of ``μ = ω h`` is the exact increment times a real gain ``g(μ)`` (``g − 1 ≈
+−(11/720) μ⁴``, cubic; ``−μ²/12``, trapezoid): the converted data of the thesis coning are
+the increments of the coning with amplitudes ``g θ_m, g φ_m``, except the mean body z rate
+(second order, ``−½ θ_m φ_m ω sin ε``), which is converted exactly instead of scaled by
+``g²``. An increment method with the closed-form law ``δ_law(μ)`` then drifts by
+
+    δ = g² δ_law(μ) − ½ (1 − g²) sin ε
+
+— for SAKS3h4 on cubic-converted rates ``≈ (1/80 − 11/720) μ⁴ = −μ⁴/360`` at ε = 90°
+(checked by simulation in ``tests/test_integrate_pipeline.py``).
+
 References: Davis & Rabinowitz, *Methods of Numerical Integration*, 2nd ed., §2.1–2.2
 (Newton–Cotes remainders); Savage, "Strapdown inertial navigation integration algorithm
 design, part 1", J. Guidance 21 (1998) on increments versus rate samples.

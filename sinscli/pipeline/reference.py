@@ -54,10 +54,32 @@ def estimate_mounting(spec, hist, c_imu, t_upd, ref, frame_rate, reference: bool
         delta = np.swapaxes(d[a], -1, -2)[None] @ d[sel]
         g = (ref[a].T @ e[a])[None] @ np.swapaxes(e[sel], -1, -2) @ ref[sel]
         est = estimate_relative(delta, g, f"{opt} in {where}")
+        est["initial_dcm"], est["joint"], est["dcm"] = joint_fit(e[sel], d[sel], ref[sel],
+                                                                est["dcm"])
+        est["method"] += "; then C0 and M jointly by alternating Procrustes"
     else:
         est = estimate_absolute(c_imu[sel], ref[sel])
     m = est.pop("dcm")
-    return m, finish_mounting_info({"window_s": [float(t0), float(t1)], **est}, m, conv)
+    c0 = est.pop("initial_dcm", None)
+    return m, c0, finish_mounting_info({"window_s": [float(t0), float(t1)], **est}, m, conv)
+
+
+def joint_fit(e: np.ndarray, d: np.ndarray, ref: np.ndarray, m: np.ndarray, iterations: int = 8):
+    """Least squares of ``Σ_k ‖E_k C₀ Δ_k M − R_k‖²`` over C₀ and M, alternating the two
+    Procrustes solutions from the relative estimate of M:
+    ``C₀ = ⌊Σ E_kᵀ R_k Mᵀ Δ_kᵀ⌋`` and ``M = ⌊Σ (E_k C₀ Δ_k)ᵀ R_k⌋`` (⌊·⌋ the nearest
+    rotation). Each step lowers the sum, so it converges; the relative estimate starts it
+    near the minimum. Returns (C₀, {iterations, residual_rms_rad, mounting_change_rad})."""
+    from sinscli.pipeline.mounting import angle_between, nearest_rotation
+
+    first = m
+    for _ in range(iterations):
+        c0, _ = nearest_rotation(np.einsum("kji,kjl,ml,knm->in", e, ref, m, d))
+        c = e @ c0 @ d
+        m, _ = nearest_rotation(np.einsum("kji,kjl->il", c, ref))
+    res = angle_between(e @ c0 @ d @ m, ref)
+    return c0, {"iterations": iterations, "residual_rms_rad": float(np.sqrt(np.mean(res ** 2))),
+                "mounting_change_from_relative_rad": float(angle_between(first, m))}, m
 
 
 def finish_mounting_info(info: dict, m: np.ndarray, conv: str) -> dict:
@@ -71,21 +93,24 @@ def finish_mounting_info(info: dict, m: np.ndarray, conv: str) -> dict:
                        f"({info['samples']} instants, {info['method'].split(' ')[0]}): yaw "
                        f"{e[0]:.4f}, pitch {e[1]:.4f}, roll {e[2]:.4f} deg (rotation "
                        f"{d['angle_deg']:.4f}°), residual RMS "
-                       f"{np.degrees(info['residual_rms_rad']):.3g}°")
+                       f"{np.degrees(info.get('joint', info)['residual_rms_rad']):.3g}°")
     return info
 
 
-def carry_reference(hist, t_upd, ref, mount, frame_rate, where: str):
-    """The IMU's attitudes ``E_k C₀ Δ_k`` from the reference at its first fix ``a``:
-    ``C₀ = E_aᵀ R_a Mᵀ Δ_aᵀ``. Returns (c_imu (K, 3, 3), C₀, t_a)."""
+def carry_reference(hist, t_upd, ref, mount, frame_rate, where: str, c0=None):
+    """The IMU's attitudes ``E_k C₀ Δ_k``: with ``c0`` None from the reference at its first
+    fix ``a``, ``C₀ = E_aᵀ R_a Mᵀ Δ_aᵀ`` (else the fitted ``c0``). Returns
+    (c_imu (K, 3, 3), C₀, t_a or None)."""
     from sinscli.attitude import orthonormalize
 
+    e = _frame_turn(hist, frame_rate)
+    if c0 is not None:
+        return e @ c0 @ hist.dcm, c0, None
     fix = np.flatnonzero(np.all(np.isfinite(ref), axis=(1, 2)))
     if not len(fix):
         raise SinsError(f"--initial reference: {where} has no reference fix in the span "
                         "integrated (ref_q columns all NaN there)")
     a = int(fix[0])
-    e = _frame_turn(hist, frame_rate)
     c0 = orthonormalize(e[a].T @ ref[a] @ mount.T @ orthonormalize(hist.dcm[a]).T)
     return e @ c0 @ hist.dcm, c0, float(t_upd[a])
 

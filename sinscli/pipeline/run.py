@@ -221,9 +221,10 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
                         f"{', '.join(REF_Q)})")
     from sinscli.pipeline.reference import carry_reference, estimate_mounting
 
+    c0_fit = None
     if spec.estimate_mounting is not None:
-        mount, est = estimate_mounting(spec, hist, c_imu, t_upd, ref, frame_rate, reference,
-                                       conv, where)
+        mount, c0_fit, est = estimate_mounting(spec, hist, c_imu, t_upd, ref, frame_rate,
+                                               reference, conv, where)
         out_meta["mounting"] = est
         lines.append(est["summary"])
     elif spec.mounting_euler_deg is not None:
@@ -231,8 +232,12 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
 
         out_meta["mounting"] = {"given": True, **describe(mount, conv)}
     if reference:
-        c_imu, c0, anchor = carry_reference(hist, t_upd, ref, mount, frame_rate, where)
-        source = f"reference (ref_q at its first fix, t = {anchor:g} s, through the gyros)"
+        c_imu, c0, anchor = carry_reference(hist, t_upd, ref, mount, frame_rate, where, c0_fit)
+        w = spec.estimate_mounting
+        source = (f"reference (ref_q at its first fix, t = {anchor:g} s, through the gyros)"
+                  if anchor is not None else
+                  f"reference (fitted with the mounting over {w[0]:g}–{w[1]:g} s, through the "
+                  "gyros)")
     body = c_imu @ mount
     cols = attitude_columns(t_upd, body, conv, hist.quat if (hist.quat is not None and not reference
                                                              and spec.mounting_euler_deg is None
