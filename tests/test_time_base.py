@@ -317,3 +317,43 @@ def test_datetime64_array_of_an_archive(tmp_path):
     (one,) = import_recording(tmp_path / "a.npz", tmp_path / "m.yaml")
     assert one.meta["sample_interval_s"] == pytest.approx(0.005, rel=1e-12)
     assert one.meta["t0_s"] == 1704067200.0 and one.data["t"].iloc[-1] == pytest.approx(2.495)
+
+
+def test_coarse_stamps_of_a_fast_sensor_are_jitter_not_gaps(tmp_path):
+    """1 ms stamps of 700 Hz: steps of 1 and 2 ms (median 1 ms, so every 2 ms step would
+    look like a gap); the stamps sit up to 0.35 intervals off the grid: refused as jitter
+    at the default quarter interval, accepted at 0.4."""
+    fs, n = 700.0, 3000
+    ms = np.round(np.arange(n) * 1000.0 / fs).astype(np.int64)
+    assert np.median(np.diff(ms)) == 1
+    rows = np.arange(n) % N
+    csv, m = timed(tmp_path, [int(v) for v in ms], rows=rows)
+    with pytest.raises(ArtefactError, match="jitters beyond the tolerance"):
+        import_recording(csv, m)
+    csv, m = timed(tmp_path, [int(v) for v in ms], rows=rows, name="wide.csv",
+                   time_base={"jitter_tolerance": 0.4})
+    (one,) = import_recording(csv, m, no_check=("all",))
+    assert 1.0 / one.meta["sample_interval_s"] == pytest.approx(fs, rel=1e-6)
+    assert one.meta["time_base"]["gaps"] == []
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_random_dropouts_are_found_exactly(seed):
+    """Blocks of 1 to 50 samples dropped at random from a jittered 1 kHz record: every
+    block is one gap, at its place, with its missing count, and h is the clock's."""
+    from sinscli.recordings.time_base import gaps
+
+    rng = np.random.default_rng(seed)
+    n, h = 20000, 1e-3
+    starts = np.sort(rng.choice(np.arange(100, n - 100, 100), 20, replace=False))
+    lengths = rng.integers(1, 51, 20)
+    keep = np.ones(n, dtype=bool)
+    for a, k in zip(starts, lengths):
+        keep[a:a + k] = False
+    t = (np.arange(n) * h + rng.normal(0, 20e-6, n))[keep]
+    tb = fit_time_base(t - t[0], 0.25, "t")
+    assert tb.h == pytest.approx(h, rel=1e-6)
+    found = gaps(tb, t - t[0], str, 0.0)
+    assert [g["missing_samples"] for g in found] == list(lengths)
+    kept_index = np.flatnonzero(keep)
+    assert [kept_index[int(g["after_row"])] + 1 for g in found] == list(starts)

@@ -23,8 +23,8 @@ Jitter
 Gaps
     A step longer than ``(1 + 2 jitter_tolerance) h`` is a gap: two stamps each within the
     tolerance of a uniform grid cannot be further apart, so at least one sample is missing
-    or the clock paused. Gaps are found with the fitted ``h`` (iterated from the median
-    step until the set of gaps no longer changes). A recording with gaps is refused
+    or the clock paused. Gaps are found with the fitted ``h`` (iterated from the mean step
+    until the set of gaps no longer changes). A recording with gaps is refused
     (naming the first gap's time and length, and how many there are) unless splitting was
     asked for (``time_base.gaps: split`` or ``sinscli import --split-gaps``): then each
     segment becomes an IMU table of its own, all sharing ``h``.
@@ -124,7 +124,10 @@ def fit_time_base(t: np.ndarray, tolerance: float, source: str) -> TimeBase:
     """
     steps = np.diff(t)
     median = float(np.median(steps))
-    h, breaks, residual = median, None, None
+    # start from the mean step: gaps only lengthen it (they are found as the fit shrinks
+    # it), while the median of coarse stamps can sit a whole rounding step off (1 ms
+    # stamps of a 700 Hz sensor: steps of 1 and 2 ms, median 1 ms)
+    h, breaks, residual = float((t[-1] - t[0]) / (len(t) - 1)), None, None
     for _ in range(_MAX_ITERATIONS):
         new = np.flatnonzero(steps > h * (1.0 + 2.0 * tolerance))
         if breaks is not None and np.array_equal(new, breaks):
@@ -134,7 +137,7 @@ def fit_time_base(t: np.ndarray, tolerance: float, source: str) -> TimeBase:
             break
         breaks, h, residual = new, fit_h, fit_r
     if residual is None:
-        breaks = np.flatnonzero(steps > median * (1.0 + 2.0 * tolerance))
+        breaks = np.flatnonzero(steps > h * (1.0 + 2.0 * tolerance))
         residual = np.zeros(len(t))
     starts = np.concatenate([[0], breaks + 1])
     stops = np.concatenate([breaks + 1, [len(t)]])
