@@ -122,8 +122,12 @@ def run_dir(tmp_path_factory):
     _write_sweep(run / "fig7", rows, FitConfig(mu_min=0, mu_max=0.1), {"methods": ["SAKS3h4"]})
     _write_calibration(run)
     from test_alignment_study import write_study_artefact
+    from test_chapter5 import write_ch5_artefacts
+    from test_real_recordings import write_real_artefacts
 
     write_study_artefact(run)
+    write_ch5_artefacts(run, sample_rate_hz=100.0)          # the chapter-5 attitude items
+    write_real_artefacts(run)                                # the real-recording items
     return run
 
 
