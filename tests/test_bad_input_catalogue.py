@@ -604,10 +604,74 @@ RECORDING_CASES = [
          "{repo}/configs/real/example_ferraris_session.csv is read as CSV", archive()),
 ]
 
+# ------------------------------------------------------------------ split runs (Dask, resume)
+def hide_dask(mp):
+    """Dask is not installed (its imports fail)."""
+    import sys
+
+    for name in ("dask", "distributed"):
+        mp.setitem(sys.modules, name, None)
+
+
+def kept_parts(config: str = "0" * 64, manifest: str | None = None):
+    """A partial-results folder out/o.parquet.parts of an interrupted sweep-coning run
+    (its config digest ``config``; or a ``manifest`` text as given) with one finished part."""
+    def make(case, out, inp):
+        import json
+
+        from sinscli import __version__
+
+        parts = out / "o.parquet.parts"
+        parts.mkdir()
+        doc = {"kind": "sinscli_parts", "key": "k", "command": "sweep-coning",
+               "version": __version__, "config": config, "seed": None,
+               "split": "one task per (amplitude, epsilon, point)"}
+        (parts / "manifest.json").write_text(manifest if manifest is not None
+                                             else json.dumps(doc))
+        (parts / "p00000.parquet").write_bytes(b"PAR1")
+    return make
+
+
+SWEEP3 = ("sweep-coning", "-c", FIG5, "--method", "SAKS3h4", "--set", "mu.points=3")
+DISTRIBUTED_CASES = [
+    Case("scheduler-dask-missing", (*SWEEP3, "--scheduler", "processes", "-o", OUT), 1,
+         "--scheduler processes: Dask is not installed (dask missing); install it with pip "
+         "install 'sinscli[dask]'", patch=hide_dask),
+    Case("study-scheduler-dask-missing", ("calibrate", "--study", "-c", AKS, "--scheduler",
+                                          "tcp://127.0.0.1:8786", "-o", OUT), 1,
+         "--scheduler tcp://127.0.0.1:8786: Dask is not installed", patch=hide_dask),
+    Case("scheduler-bad-value", (*SWEEP3, "--scheduler", "localhost:8786", "-o", OUT), 2,
+         "Invalid value for '--scheduler': 'localhost:8786' is neither 'processes' (a local "
+         "pool) nor tcp://HOST:PORT"),
+    Case("scheduler-bad-port", (*SWEEP3, "--scheduler", "tcp://127.0.0.1:99999", "-o", OUT), 2,
+         "Invalid value for '--scheduler': 'tcp://127.0.0.1:99999' is neither"),
+    Case("scheduler-nothing-listening", ("calibrate", "--study", "-c", AKS, "--set", "runs=2",
+                                         "--scheduler", "tcp://127.0.0.1:9", "-o", OUT), 1,
+         "--scheduler tcp://127.0.0.1:9: no Dask scheduler answered within 1 s",
+         env={"SINSCLI_SCHEDULER_TIMEOUT": "1"}),
+    Case("scheduler-timeout-not-a-number", (*SWEEP3, "--scheduler", "tcp://127.0.0.1:9", "-o",
+                                            OUT), 1,
+         "SINSCLI_SCHEDULER_TIMEOUT='soon': give a number of seconds > 0",
+         env={"SINSCLI_SCHEDULER_TIMEOUT": "soon"}),
+    Case("scheduler-without-study", ("calibrate", "{in}/session.parquet", "--scheduler",
+                                     "processes", "-o", "{out}/c.yaml"), 2,
+         "--scheduler, --resume and --batch apply to --study only"),
+    Case("study-batch-zero", ("calibrate", "--study", "-c", AKS, "--batch", "0", "-o", OUT), 2,
+         "Invalid value for '--batch': 0 is not in the range x>=1"),
+    Case("resume-config-changed", (*SWEEP3, "--resume", "-o", OUT), 1,
+         "--resume: {out}/o.parquet.parts was written for config digest 000000000000, not for "
+         "config digest", kept_parts()),
+    Case("resume-manifest-damaged", (*SWEEP3, "--resume", "-o", OUT), 1,
+         "o.parquet.parts/manifest.json: damaged", kept_parts(manifest="{not json")),
+    Case("parts-kept-without-resume", (*SWEEP3, "-o", OUT), 1,
+         "{out}/o.parquet.parts: holds 1 finished task(s) of an interrupted run: add --resume "
+         "to continue it, or --force to start over", kept_parts()),
+]
+
 #: the whole catalogue
 CASES: list[Case] = (ARTEFACT_CASES + CONFIG_CASES + SET_CASES + OUTPUT_CASES + MEMORY_CASES
                      + COMMAND_CASES + FAULT_CASES + PLAUSIBILITY_CASES
-                     + RECORDING_CASES)
+                     + RECORDING_CASES + DISTRIBUTED_CASES)
 
 
 def _snapshot(folder: Path) -> dict:

@@ -18,20 +18,21 @@ from typing import Iterator
 from sinscli.distributed.scheduler import DistributedError, Scheduler, connect_timeout, \
     require_dask
 
-#: loggers whose warnings (worker restarts, slow GC, closing) would clutter stderr
-_LOGGERS = ("distributed", "tornado")
-
-
 @contextlib.contextmanager
 def _quiet_logs():
-    saved = {name: logging.getLogger(name).level for name in _LOGGERS}
-    for name in _LOGGERS:
-        logging.getLogger(name).setLevel(logging.ERROR)
+    """Dask's own log records and warnings (worker restarts, slow scratch folders, closing
+    comms) stay off stderr while it runs: what matters reaches the user as our errors
+    (a worker that keeps dying, a scheduler that does not answer); ``-q`` stays silent."""
+    import warnings
+
+    previous = logging.root.manager.disable
+    logging.disable(logging.ERROR)
     try:
-        yield
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            yield
     finally:
-        for name, level in saved.items():
-            logging.getLogger(name).setLevel(level)
+        logging.disable(previous)
 
 
 def _connect(scheduler: Scheduler, n_tasks: int):
