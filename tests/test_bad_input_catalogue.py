@@ -668,10 +668,135 @@ DISTRIBUTED_CASES = [
          "to continue it, or --force to start over", kept_parts()),
 ]
 
+# ------------------------------------------------------------------ integrate pipeline
+def stand(name="st.parquet", rate_hz=50.0, segments=None, **extra):
+    """A make() writing a small simulated stand session (noiseless unless ``extra`` says)."""
+    def make(case, out, inp):
+        import yaml as _yaml
+
+        cfg = {"name": "st", "sample_rate_hz": rate_hz, "gyro_kind": "increment",
+               "accel_kind": "specific_force", "segments": segments or [
+                   {"kind": "static", "duration_s": 4.0},
+                   {"kind": "rotation", "duration_s": 1.0, "rate_deg_s": [0, 0, 90]},
+                   {"kind": "static", "duration_s": 2.0}], **extra}
+        (case / "st.yaml").write_text(_yaml.safe_dump(cfg))
+        res = CliRunner().invoke(cli, ["simulate", "stand", "-c", str(case / "st.yaml"), "--seed",
+                                       "1", "-o", str(case / name), "-q"], catch_exceptions=False)
+        assert res.exit_code == 0, res.output
+    return make
+
+
+def with_reference(src="st.parquet", name="ref.parquet"):
+    """A make() adding ref_q columns (the truth) to a record of {case}."""
+    def make(case, out, inp):
+        from sinscli.io import read_table, write_table
+
+        t = read_table(case / src)
+        df = t.data.assign(**{f"ref_q{i}": t.data[f"truth_q{i}"] for i in range(4)})
+        units = {**t.units, **{f"ref_q{i}": "-" for i in range(4)}}
+        meta = {k: v for k, v in t.meta.items()
+                if k not in ("schema", "schema_version", "units", "package_version")}
+        write_table(case / name, df, "imu", units, meta)
+    return make
+
+
+def calibration_yaml(units=None, session_columns=None):
+    """A make() writing {case}/cal.yaml for {case}/st.parquet; ``units`` replaces its units,
+    ``session_columns`` makes its session a copy of the record imported with other gyro
+    columns (another sensor layout)."""
+    def make(case, out, inp):
+        from sinscli.io import read_table, write_table
+
+        session = case / "st.parquet"
+        if session_columns is not None:
+            t = read_table(session)
+            meta = {k: v for k, v in t.meta.items()
+                    if k not in ("schema", "schema_version", "units", "package_version")}
+            meta["mapping_config"] = {"columns": {"gyro": session_columns}}
+            session = case / "other_session.parquet"
+            write_table(session, t.data, "imu", t.units, meta)
+        eye = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+        doc = {"kind": "calibration", "version": 1, "session": str(session), "method": "x",
+               "schedule": "x", "model": "U = bias + matrix @ x",
+               "units": units or {"gyro": "rad/s", "accel": "m/s^2"}, "positions_used": [],
+               "positions": {}, "gyro": {"bias": [0.0, 0.0, 0.0], "matrix": eye}, "end": True}
+        (case / "cal.yaml").write_text(yaml.safe_dump(doc, sort_keys=False))
+    return make
+
+
+def aligned(window="0:3", heading="auto"):
+    """A make() aligning {case}/st.parquet on ``window`` into {case}/al.yaml."""
+    def make(case, out, inp):
+        res = CliRunner().invoke(cli, ["align", str(case / "st.parquet"), "--window", window,
+                                       "--latitude-deg", "50", "--heading", heading, "-o",
+                                       str(case / "al.yaml"), "-q"], catch_exceptions=False)
+        assert res.exit_code == 0, res.output
+    return make
+
+
+ST = "{case}/st.parquet"
+INTEGRATE_CASES = [
+    Case("calibration-other-layout", ("integrate", ST, "--calibration", "{case}/cal.yaml", "-o",
+                                      OUT), 1,
+         "cal.yaml: the calibration was made for another sensor layout: gyro_columns "
+         "['gy', 'gx', 'gz'] (its session, {case}/other_session.parquet) but native in "
+         "{case}/st.parquet", both(stand(), calibration_yaml(session_columns=["gy", "gx", "gz"]))),
+    Case("calibration-other-units", ("integrate", ST, "--calibration", "{case}/cal.yaml", "-o",
+                                     OUT), 1,
+         "cal.yaml: the calibration was made for gyro outputs in 'raw', but {case}/st.parquet "
+         "has gyro outputs in 'rad' (gyro_kind 'increment'): other units",
+         both(stand(), calibration_yaml(units={"gyro": "raw"}))),
+    Case("align-window-moves", ("align", ST, "--window", "3:6", "--latitude-deg", "50", "-o",
+                                "{out}/a.yaml"), 1,
+         "window 3:6 s is not static: gyro rate 88.2 °/s in the sub-window at 4 s", stand()),
+    Case("integrate-nan-in-accel", ("integrate", "{case}/bad.parquet", "-o", OUT), 1,
+         "bad.parquet: column 'accel_y' has 1 NaN or infinite value(s), first at row 5",
+         parquet(df_edit=lambda d: d.assign(accel_y=np.where(np.arange(len(d)) == 5, np.nan, 9.8)),
+                 meta_edit=lambda m: {**m, "units": {**m["units"], "accel_y": "m/s^2"}})),
+    Case("mounting-window-outside", ("integrate", "{case}/ref.parquet", "--initial", "reference",
+                                     "--estimate-mounting", "5:60", "-o", OUT), 1,
+         "--estimate-mounting 5:60 s lies outside the record's span integrated",
+         both(stand(), with_reference())),
+    Case("mounting-without-reference", ("integrate", ST, "--estimate-mounting", "1:2", "-o", OUT),
+         1, "--estimate-mounting: {case}/st.parquet has no reference attitude (columns ref_q0",
+         stand()),
+    Case("mounting-single-axis", ("integrate", "{case}/ref.parquet", "--initial", "reference",
+                                  "--estimate-mounting", "3:6", "-o", OUT), 1,
+         "the IMU turns about one axis only there", both(stand(), with_reference())),
+    Case("rate-to-increment-nothing-to-convert", ("integrate", "{in}/imu.parquet",
+                                                  "--rate-to-increment", "cubic", "-o", OUT), 1,
+         "--rate-to-increment: the data are increments and method 'poisson-picard-s3n4' takes "
+         "increments: nothing to convert"),
+    Case("alignment-window-not-the-start", ("integrate", ST, "--alignment", "{case}/al.yaml",
+                                            "--window", "5:7", "-o", OUT), 1,
+         "al.yaml: the alignment holds on its static window 0.02–3 s, but the integration starts "
+         "at 4.98 s", both(stand(), aligned())),
+    Case("earth-rate-heading-unknown", ("integrate", ST, "--alignment", "{case}/al.yaml",
+                                        "--earth-rate", "-o", OUT), 1,
+         "the alignment's heading is unknown, so the direction of the Earth's horizontal rate "
+         "is too", both(stand(), aligned(heading="unknown"))),
+    Case("bias-window-moves", ("integrate", ST, "--bias-window", "3:6", "-o", OUT), 1,
+         "--bias-window 3:6 s is not static: gyro rate", stand()),
+    Case("bias-window-outside", ("integrate", ST, "--bias-window", "10:20", "-o", OUT), 1,
+         "--bias-window 10:20 s lies outside the record", stand()),
+    Case("initial-quaternion-not-unit", ("integrate", "{in}/imu.parquet", "--initial-quaternion",
+                                         "1", "1", "0", "0", "-o", OUT), 1,
+         "--initial-quaternion: |q| = 1.41421, not a unit quaternion"),
+    Case("initial-twice-alignment", ("integrate", "{in}/imu.parquet", "--initial", "truth",
+                                     "--alignment", "{case}/al.yaml", "-o", OUT), 2,
+         "give --initial or --alignment, not both"),
+    Case("section-unknown", ("integrate", "{in}/session.parquet", "--section", "nope", "-o", OUT),
+         1, "--section nope: no such section in {in}/session.parquet (it has"),
+    Case("raw-gyro-without-calibration", ("integrate", "{case}/bad.parquet", "-o", OUT), 1,
+         "gyro outputs are raw (uncalibrated): calibrate the record first (--calibration FILE)",
+         parquet(meta_edit=lambda m: {**m, "gyro_kind": "raw",
+                                      "units": {**m["units"], **{f"gyro_{a}": "raw" for a in "xyz"}}})),
+]
+
 #: the whole catalogue
 CASES: list[Case] = (ARTEFACT_CASES + CONFIG_CASES + SET_CASES + OUTPUT_CASES + MEMORY_CASES
                      + COMMAND_CASES + FAULT_CASES + PLAUSIBILITY_CASES
-                     + RECORDING_CASES + DISTRIBUTED_CASES)
+                     + RECORDING_CASES + DISTRIBUTED_CASES + INTEGRATE_CASES)
 
 
 def _snapshot(folder: Path) -> dict:

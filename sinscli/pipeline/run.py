@@ -117,7 +117,9 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     conv = meta.get("frame") or "enu-rfu"
     h = float(meta["sample_interval_s"])
     t_all = data[T].to_numpy(dtype=float)
-    out_meta = {"time_base": check_time_base(t_all, h, meta)}
+    sp = _span(data, spec, where)
+    # the span's stamps only: a gap outside it (between a session's positions) is no concern
+    out_meta = {"time_base": check_time_base(t_all[sp.a:sp.b], h, meta, first_row=sp.a)}
     lines: list[str] = []
     kind, akind = meta["gyro_kind"], meta.get("accel_kind")
     step = np.concatenate([[h], np.diff(t_all)])               # each row's interval
@@ -140,7 +142,6 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     rate_all = gyro / step[:, None] if increments else gyro
     if accel is not None and akind == "increment":
         accel = accel / step[:, None]
-    sp = _span(data, spec, where)
     if sp.b - sp.a < 2:
         raise SinsError(f"the record has {sp.b - sp.a} sample(s): nothing to integrate")
     t_start = (t_all[sp.a - 1] if sp.a > 0 else t_all[0] - h) if increments else t_all[sp.a]

@@ -32,8 +32,9 @@ from sinscli.errors import SinsError
 UNIFORM = (1e-6, 1e-9)
 
 
-def check_time_base(t: np.ndarray, h: float, meta: dict) -> dict:
-    """Check the stamps ``t`` (s) of a record with interval ``h`` (s).
+def check_time_base(t: np.ndarray, h: float, meta: dict, first_row: int = 0) -> dict:
+    """Check the stamps ``t`` (s) of a record with interval ``h`` (s) — or of the rows from
+    ``first_row`` on that will be integrated.
 
     Returns
     -------
@@ -59,14 +60,15 @@ def check_time_base(t: np.ndarray, h: float, meta: dict) -> dict:
                                                                    "jitter_tolerance_s"))
     if grid:
         tol = float(tb["jitter_tolerance_s"])
-        r = t - (float(tb["fit_intercept_s"]) + h * np.arange(len(t)))
-        row = int(np.argmax(np.abs(r)))
+        r = t - (float(tb["fit_intercept_s"]) + h * (first_row + np.arange(len(t))))
+        k = int(np.argmax(np.abs(r)))
+        row = first_row + k
         out.update(criterion="stamps within time_base.jitter_tolerance_s of the import's "
                              "fitted grid fit_intercept_s + k h", tolerance_s=tol,
-                   max_offset_s=float(abs(r[row])))
-        if abs(r[row]) > tol:
+                   max_offset_s=float(abs(r[k])))
+        if abs(r[k]) > tol:
             raise SinsError(f"column 't' is off the import's fitted time grid at row {row} "
-                            f"(t = {t[row]:.9g} s, {r[row]:.3g} s from fit_intercept_s + k h "
+                            f"(t = {t[k]:.9g} s, {r[k]:.3g} s from fit_intercept_s + k h "
                             f"with sample_interval_s = {h:.9g} s; tolerance "
                             f"time_base.jitter_tolerance_s {tol:.3g} s): re-import the record")
     else:
@@ -74,10 +76,10 @@ def check_time_base(t: np.ndarray, h: float, meta: dict) -> dict:
         out.update(criterion="uniform steps (no import time base in the metadata)",
                    tolerance_s=tol, max_offset_s=out["max_abs_step_error_s"])
         if len(err) and out["max_abs_step_error_s"] > tol:
-            row = int(np.argmax(np.abs(err))) + 1
+            row = first_row + int(np.argmax(np.abs(err))) + 1
             raise SinsError(f"column 't' is not uniformly sampled at sample_interval_s = "
-                            f"{h:.9g} s (row {row}: step {dt[row - 1]:.9g} s, off by "
-                            f"{err[row - 1]:.3g} s; tolerance {tol:.3g} s, and no import "
+                            f"{h:.9g} s (row {row}: step {dt[row - first_row - 1]:.9g} s, off "
+                            f"by {err[row - first_row - 1]:.3g} s; tolerance {tol:.3g} s, and no import "
                             "time base in the metadata): import the recording with `sinscli "
                             "import`, which fits its time base")
     if isinstance(tb, dict):
