@@ -227,3 +227,24 @@ def test_a_calibration_for_other_units_or_another_layout_is_refused(run, miscali
     assert "the calibration was made for another sensor layout: gyro_columns ['gy', 'gx', 'gz']" \
         in r.output and "but native in" in r.output
     assert not (tmp_path / "a.parquet").exists()
+
+
+def test_a_given_mounting_with_the_reference_start_and_no_dcm(run, recording, tmp_path):
+    """The mounting known beforehand (--mounting-euler-deg) instead of estimated: from the
+    reference's first fix the error stays at the reference's noise; --no-dcm leaves the DCM
+    columns out."""
+    from sinscli.attitude import euler_from_dcm
+
+    angles = np.degrees(euler_from_dcm(MOUNT))
+    out = tmp_path / "a.parquet"
+    r = run("integrate", recording / "ref.parquet", "--initial", "reference",
+            "--mounting-euler-deg", *map(str, angles), "--earth-rate", "--latitude-deg", "50.45",
+            "--no-dcm", "-o", out)
+    assert r.exit_code == 0, r.output
+    t = read_table(out)
+    assert "c00" not in t.data.columns and "q0" in t.data.columns
+    assert t.meta["mounting"]["given"] is True
+    assert t.meta["initial_attitude"]["source"].startswith("reference (ref_q at its first fix")
+    # one noisy fix fixes the start (≤ 0.05°), the rest is the reference's own noise
+    assert np.degrees(np.nanmax(t.data["ref_err_angle"])) < 0.12
+    assert np.degrees(t.data["err_angle"].max()) < 0.06

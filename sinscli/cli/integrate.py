@@ -63,7 +63,8 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
                    "increment method (error: cubic h^5 w''''·11/720, trapezoid h^3 w''/12).")
 @click.option("--section", default=None, help="Integrate only this section of the record.")
 @click.option("--window", callback=_span, metavar="T0:T1", default=None,
-              help="Integrate only the samples stamped in this window (s).")
+              help="Integrate only the samples stamped in this window (s; an increment "
+                   "covers the interval before its stamp).")
 @click.option("--dcm/--no-dcm", default=True, show_default=True,
               help="Also write the raw DCM elements c00..c22.")
 @force_option
