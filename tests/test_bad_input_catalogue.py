@@ -775,6 +775,9 @@ INTEGRATE_CASES = [
                                         "--earth-rate", "-o", OUT), 1,
          "the alignment's heading is unknown, so the direction of the Earth's horizontal rate "
          "is too", both(stand(), aligned(heading="unknown"))),
+    Case("latitude-not-the-alignments", ("integrate", ST, "--alignment", "{case}/al.yaml",
+                                         "--earth-rate", "--latitude-deg", "40", "-o", OUT), 1,
+         "--latitude-deg 40 but {case}/al.yaml was made at latitude 50°", both(stand(), aligned())),
     Case("bias-window-moves", ("integrate", ST, "--bias-window", "3:6", "-o", OUT), 1,
          "--bias-window 3:6 s is not static: gyro rate", stand()),
     Case("bias-window-outside", ("integrate", ST, "--bias-window", "10:20", "-o", OUT), 1,

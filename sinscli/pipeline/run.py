@@ -150,8 +150,13 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
         mount = dcm_from_euler(np.radians(np.asarray(spec.mounting_euler_deg, float)), conv)
     c0, source, alignment = _initial(table, spec, conv, mount, t_start, h, increments, sp.a, where)
     lat = spec.latitude_deg
-    if spec.earth_rate and lat is None and alignment is not None:
-        lat = float(np.degrees(alignment.latitude))
+    if alignment is not None:
+        al_lat = float(np.degrees(alignment.latitude))
+        if lat is not None and abs(lat - al_lat) > 1e-6:
+            raise SinsError(f"--latitude-deg {lat:g} but {spec.alignment} was made at latitude "
+                            f"{al_lat:.9g}°: give one latitude (or none: the alignment's)")
+        if spec.earth_rate and lat is None:
+            lat = al_lat
     frame_rate = None
     if spec.earth_rate:
         from sinscli.earth import earth_rate_reference
