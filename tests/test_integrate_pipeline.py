@@ -343,3 +343,35 @@ def test_section_and_window_integrate_part_of_the_record(run, stand, tmp_path):
     assert r.exit_code == 1 and "--section x_rot" in r.output and "no 'section' column" in r.output
     r = run("integrate", imu, "--window", "50:60", "-o", tmp_path / "s.parquet")
     assert r.exit_code == 1 and "--window 50:60 s lies outside the record" in r.output
+
+
+def test_millisecond_stamps_of_a_102_4_hz_recording_are_integrated(run, tmp_path):
+    """The import path: a CSV whose stamps are the true instants k/102.4 s rounded to 1 ms
+    (steps of 9 and 10 ms). `sinscli import` fits 102.4 Hz and accepts the jitter; integrate
+    accepts the record within that tolerance and integrates over the stamped intervals: the
+    angle about z then errs by at most |w| times the rounding (0.5 ms) at the two ends,
+    since the stamped intervals telescope."""
+    fs, n = 102.4, 2048
+    t_true = np.arange(n) / fs
+    w = 0.8 + 0.4 * np.sin(1.5 * t_true)
+    stamps_ms = np.round(t_true * 1000.0).astype(int)
+    csv = pd.DataFrame({"t_ms": stamps_ms, "gx": 0.0, "gy": 0.0, "gz": w})
+    csv.to_csv(tmp_path / "rec.csv", index=False, float_format="%.17g")
+    (tmp_path / "map.yaml").write_text(yaml.safe_dump({
+        "columns": {"gyro": ["gx", "gy", "gz"], "time": "t_ms"}, "time_unit": "ms",
+        "gyro_unit": "rad/s", "source": "rec.csv"}))
+    r = run("import", tmp_path / "rec.csv", "--map", tmp_path / "map.yaml", "-o",
+            tmp_path / "rec.parquet")
+    assert r.exit_code == 0, r.output
+    meta = read_table(tmp_path / "rec.parquet").meta
+    assert 1.0 / meta["sample_interval_s"] == pytest.approx(fs, rel=1e-5)
+    r = run("integrate", tmp_path / "rec.parquet", "-m", "SAKS3h4", "--rate-to-increment",
+            "cubic", "-o", tmp_path / "a.parquet")
+    assert r.exit_code == 0, r.output
+    out = read_table(tmp_path / "a.parquet")
+    assert 0.0 < out.meta["time_base"]["max_offset_s"] <= out.meta["time_base"]["tolerance_s"]
+    t = out.data["t"].to_numpy()
+    k = np.searchsorted(stamps_ms / 1000.0, t - 1e-9)
+    exact = 0.8 * t_true[k] + 0.4 / 1.5 * (1 - np.cos(1.5 * t_true[k]))
+    yaw = np.unwrap(out.data["yaw"].to_numpy())
+    assert np.abs(yaw - exact).max() < 1.2 * 1e-3 + 1e-6
