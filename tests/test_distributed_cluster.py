@@ -153,3 +153,34 @@ def test_a_worker_killed_during_a_study_loses_nothing(cluster, tmp_path):
     assert got.runs.equals(expected.runs) and got.summary == expected.summary
     client.wait_for_workers(2, timeout=STEP_S)                # the nanny restarted it
     assert victim not in client.run(os.getpid).values()
+
+
+def test_ctrl_c_in_a_terminal_stops_the_pool_quietly_and_keeps_the_tasks(tmp_path):
+    """Ctrl-C reaches the whole process group, the pool's workers too: they ignore it,
+    the command closes the cluster, keeps the finished tasks and says so in two lines."""
+    argv = ["sweep-coning", "-c", REPO / "configs" / "thesis" / "all_methods.yaml", "--set",
+            "mu.points=21", "-o", "all.parquet"]
+    proc = subprocess.Popen([sys.executable, "-m", "sinscli", *map(str, argv), "--scheduler",
+                             "processes"], cwd=tmp_path, start_new_session=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    parts = tmp_path / "all.parquet.parts"
+    try:
+        deadline = time.monotonic() + STEP_S
+        while not list(parts.glob("p*.parquet")) and time.monotonic() < deadline:
+            assert proc.poll() is None, proc.communicate()
+            time.sleep(0.02)
+        os.killpg(proc.pid, signal.SIGINT)
+        out, err = proc.communicate(timeout=STEP_S)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130, err
+    lines = err.strip().splitlines()
+    kept = len(list(parts.glob("p*.parquet")))
+    assert 1 <= kept < 21
+    assert lines == [f"sweep-coning: {kept} finished task(s) kept in all.parquet.parts (add "
+                     "--resume to continue)",
+                     "Error: interrupted (Ctrl-C); no output was left half-written"], err
+    sinscli(tmp_path, *argv, "--resume", "-q")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["all.fits.yaml", "all.parquet"]

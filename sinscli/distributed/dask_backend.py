@@ -43,7 +43,8 @@ def _connect(scheduler: Scheduler, n_tasks: int):
         workers = max(1, min(scheduler.workers or 1, n_tasks))
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                host="127.0.0.1", dashboard_address=None,
-                               silence_logs=logging.ERROR)
+                               silence_logs=logging.ERROR,
+                               preload=["sinscli.distributed.worker_setup"])
         try:
             return Client(cluster), cluster
         except BaseException:
