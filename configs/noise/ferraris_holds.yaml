@@ -7,4 +7,7 @@
 #       -o runs/ferraris_noise.yaml
 sections: [x_p, x_a, y_p, y_a, z_p, z_a]
 per_octave: 4
+# the first point (τ = one sample) sits below the white-noise line: the sensor's digital
+# low-pass filter; the terms are fitted from two samples up
+fit_min_tau_s: 0.015
 confidence: 0.683

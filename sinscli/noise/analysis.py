@@ -37,6 +37,7 @@ class NoiseConfig:
     confidence: float = spec(0.683, gt=0.0, lt=1.0, doc="coverage of the intervals")
     fit_max_fraction: float = spec(0.25, gt=0.0, le=0.5,
                                    doc="fit τ up to this fraction of the longest stretch")
+    fit_min_tau_s: float | None = spec(None, gt=0.0, doc="fit τ from this value (s) up")
     tau_max_s: float | None = spec(None, gt=0.0, doc="largest τ computed")
     window: tuple[float, ...] | None = spec(None, doc="[start, end] s of the record's time")
     sections: tuple[str, ...] = spec((), doc="section labels to pool")
@@ -189,7 +190,8 @@ def analyse(path, cfg: NoiseConfig) -> NoiseResult:
         sensor, axis = col.split("_")
         try:
             ident = identify(tau, avar[i], edfs, ms, h, n_terms=full_terms, terms=cfg.terms,
-                             confidence=cfg.confidence, fit_max_tau=fit_max)
+                             confidence=cfg.confidence, fit_min_tau=cfg.fit_min_tau_s,
+                             fit_max_tau=fit_max)
         except ValueError as exc:
             raise SinsError(f"{path}: {col}: {exc}") from None
         names = list(ident.coef)
@@ -209,13 +211,18 @@ def analyse(path, cfg: NoiseConfig) -> NoiseResult:
             units[C.column(stem, col)] = unit
         ax = axis_body(sensor, ident, tau, np.sqrt(avar[i]), np.sqrt(lo), np.sqrt(hi), model)
         body_axes.setdefault(sensor, {})[axis] = ax["terms"]
+        if ident.p_value < 1e-3:
+            notes.append(f"{col}: the fitted terms do not describe the curve (chi2 "
+                         f"{ident.chi2:.3g} on {ident.dof} degrees of freedom, p = "
+                         f"{ident.p_value:.2g}): read them with care, or narrow the fitted "
+                         "τ range (fit_min_tau_s, fit_max_fraction)")
         identified.setdefault(sensor, {})[axis] = ax["si"]
         notes += [f"{col}: {n}" for n in ident.notes]
     curve = pd.DataFrame(data)
     win = window_body(how, stretches, h)
     grid = {"per_octave": cfg.per_octave, "resolution": cfg.resolution, "points": int(keep.sum()),
             "tau_min_s": _round(float(tau[keep][0]), 6), "tau_max_s": _round(float(tau[keep][-1]), 6),
-            "fit_max_tau_s": _round(fit_max, 6)}
+            "fit_min_tau_s": cfg.fit_min_tau_s, "fit_max_tau_s": _round(fit_max, 6)}
     meta = {"source": str(path), "sample_interval_s": h, "confidence": cfg.confidence,
             "per_octave": cfg.per_octave, "resolution": cfg.resolution,
             "stretches_s": win["stretches_s"], "config": to_dict(cfg),

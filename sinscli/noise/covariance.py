@@ -27,6 +27,8 @@ faster oscillation is replaced by its mean (``sin⁴ → 3/8``) above ``ν = 64/
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 #: pairs whose larger factor is at most this are integrated exactly over (0, 1/2]
@@ -35,19 +37,16 @@ _PER_PERIOD = 8
 _CUT = 64.0
 
 
-def _spectrum(nu: np.ndarray, h: float, coef: dict[str, float]) -> np.ndarray:
-    """P(ν) of the increments for the model ``coef`` (term name -> amplitude², SI)."""
+#: the random terms, in the order of the moment tables
+SPECTRAL_TERMS = ("quantization", "white", "bias_instability", "rate_random_walk")
+_PAIRS = tuple((i, j) for i in range(4) for j in range(i, 4))
+
+
+def _components(nu: np.ndarray, h: float) -> np.ndarray:
+    """P(ν) of the increments of each term at unit coefficient, shape (4, len(ν))."""
     s = np.sin(np.pi * nu)
-    p = np.zeros_like(nu)
-    if coef.get("quantization", 0.0) > 0:
-        p += 4.0 * coef["quantization"] * s ** 2
-    if coef.get("white", 0.0) > 0:
-        p += coef["white"] * h
-    if coef.get("bias_instability", 0.0) > 0:
-        p += h ** 2 * coef["bias_instability"] / (2.0 * s)
-    if coef.get("rate_random_walk", 0.0) > 0:
-        p += h ** 3 * coef["rate_random_walk"] / (4.0 * s ** 2)
-    return p
+    return np.stack([4.0 * s ** 2, np.full_like(nu, h), h ** 2 / (2.0 * s),
+                     h ** 3 / (4.0 * s ** 2)])
 
 
 def _kernel(nu: np.ndarray, m: int) -> np.ndarray:
@@ -61,42 +60,65 @@ def _midpoints(lo: float, hi: float, step: float) -> tuple[np.ndarray, float]:
     return lo + (np.arange(n) + 0.5) * width, width
 
 
-def _row(ms: np.ndarray, j: int, h: float, coef: dict[str, float], lo: int) -> np.ndarray:
-    """2 ∫_0^½ P² |C_a|² |C_b|² dν for b = ms[j] and every a = ms[lo..j] (a ≤ b)."""
+def _products(nu: np.ndarray, h: float) -> np.ndarray:
+    """p_t p_t' for the term pairs of :data:`_PAIRS` (off-diagonal ones doubled),
+    shape (10, len(ν))."""
+    p = _components(nu, h)
+    return np.stack([p[i] * p[j] * (1.0 if i == j else 2.0) for i, j in _PAIRS])
+
+
+def _row(ms: np.ndarray, j: int, h: float, lo: int) -> np.ndarray:
+    """2 ∫_0^½ p_t p_t' |C_a|² |C_b|² dν for b = ms[j], every a = ms[lo..j] (a ≤ b) and
+    every term pair: shape (10, j − lo + 1)."""
     b = int(ms[j])
     a_all = ms[lo:j + 1].astype(np.int64)
-    out = np.zeros(len(a_all))
+    out = np.zeros((len(_PAIRS), len(a_all)))
     exact = (a_all * 16 > b) if b > EXACT_UP_TO else np.ones(len(a_all), bool)
     if exact.any():
         # one grid for all of them: up to 1/2, or to 64/a_min beyond which the integrand
         # has fallen by 64^-3
         top = 0.5 if b <= EXACT_UP_TO else min(0.5, _CUT / int(a_all[exact].min()))
         nu, w = _midpoints(0.0, top, 1.0 / (_PER_PERIOD * b))
-        base = _spectrum(nu, h, coef) ** 2 * _kernel(nu, b) * (2.0 * w)
+        base = _products(nu, h) * (_kernel(nu, b) * (2.0 * w))
         for k in np.flatnonzero(exact):
-            out[k] = float(base @ _kernel(nu, int(a_all[k])))
+            out[:, k] = base @ _kernel(nu, int(a_all[k]))
     if not exact.all():
         split = _CUT / b
         nu, w = _midpoints(0.0, split, 1.0 / (_PER_PERIOD * b))
-        head = _spectrum(nu, h, coef) ** 2 * _kernel(nu, b) * (2.0 * w)
+        head = _products(nu, h) * (_kernel(nu, b) * (2.0 * w))
         for k in np.flatnonzero(~exact):
             a = int(a_all[k])
-            total = float(head @ _kernel(nu, a))
+            out[:, k] = head @ _kernel(nu, a)
             top = min(0.5, _CUT / a)
             if top > split:
                 # the faster oscillation averaged: sin⁴(πνb) -> 3/8
                 nu2, w2 = _midpoints(split, top, 1.0 / (_PER_PERIOD * a))
                 mean_b = 1.5 / np.sin(np.pi * nu2) ** 2
-                total += 2.0 * w2 * float((_spectrum(nu2, h, coef) ** 2 * _kernel(nu2, a)
-                                           * mean_b).sum())
-            out[k] = total
+                out[:, k] += _products(nu2, h) @ (_kernel(nu2, a) * mean_b * (2.0 * w2))
     return out
 
 
-def _pair(a: int, b: int, h: float, coef: dict[str, float]) -> float:
-    """2 ∫_0^½ P² |C_a|² |C_b|² dν for a ≤ b."""
-    return float(_row(np.array([a, b]), 1, h, coef, 0)[0]) if a != b else \
-        float(_row(np.array([a]), 0, h, coef, 0)[0])
+@lru_cache(maxsize=8)
+def _moments(ms: tuple, h: float, max_ratio: float) -> np.ndarray:
+    """The integrals of :func:`_row` for every pair of factors, shape (10, P, P); pairs
+    further apart than ``max_ratio`` are 0. Independent of the coefficients, so computed
+    once per grid (and shared by the axes of one record)."""
+    arr = np.asarray(ms, dtype=np.int64)
+    p = len(arr)
+    out = np.zeros((len(_PAIRS), p, p))
+    for j in range(p):
+        lo = int(np.searchsorted(arr, arr[j] / max_ratio))
+        row = _row(arr, j, h, lo)
+        out[:, lo:j + 1, j] = row
+        out[:, j, lo:j + 1] = row
+    return out
+
+
+def _integrals(ms, h: float, coef: dict[str, float], max_ratio: float) -> np.ndarray:
+    """2 ∫_0^½ P² |C_a|² |C_b|² dν for the model ``coef``, shape (P, P)."""
+    c = np.array([max(coef.get(t, 0.0), 0.0) for t in SPECTRAL_TERMS])
+    weights = np.array([c[i] * c[j] for i, j in _PAIRS])
+    return np.tensordot(weights, _moments(tuple(int(m) for m in ms), float(h), max_ratio), 1)
 
 
 #: the term whose pure spectrum stands for noise type α in the finite-record correction
@@ -137,22 +159,18 @@ def avar_covariance(ms: np.ndarray, h: float, coef: dict[str, float], n_terms: n
     """
     ms = np.asarray(ms, dtype=np.int64)
     n_terms = np.asarray(n_terms, float)
-    p = len(ms)
     scale = 4.0 * (ms.astype(float) * h) ** 2
-    factor = np.ones(p)
+    full = _integrals(ms, h, coef, max_ratio)
+    moments = _moments(tuple(int(m) for m in ms), float(h), max_ratio)
+    factor = np.ones(len(ms))
     for i, m in enumerate(ms):
         name = _PURE.get(int(alpha[i]), "rate_random_walk")
-        pure = 2.0 * _pair(int(m), int(m), h, {name: 1.0}) / (n_terms[i] * scale[i] ** 2)
+        t = SPECTRAL_TERMS.index(name)
+        pure = 2.0 * moments[_PAIRS.index((t, t)), i, i] / (n_terms[i] * scale[i] ** 2)
         target = 2.0 * pure_avar(name, m * h) ** 2 / edf[i]
         factor[i] = target / pure if pure > 0 else 1.0
-    cov = np.zeros((p, p))
-    for j in range(p):
-        lo = int(np.searchsorted(ms, ms[j] / max_ratio))
-        row = _row(ms, j, h, coef, lo)
-        i = np.arange(lo, j + 1)
-        c = 2.0 * row / (np.maximum(n_terms[i], n_terms[j]) * scale[i] * scale[j])
-        cov[i, j] = cov[j, i] = c * np.sqrt(factor[i] * factor[j])
-    return cov
+    cov = 2.0 * full / (np.maximum.outer(n_terms, n_terms) * np.outer(scale, scale))
+    return cov * np.sqrt(np.outer(factor, factor))
 
 
 def avar_correlation(ms: np.ndarray, h: float, coef: dict[str, float],
@@ -177,13 +195,8 @@ def avar_correlation(ms: np.ndarray, h: float, coef: dict[str, float],
     ndarray, shape (P, P)
         Symmetric, unit diagonal (identity if the model has no random term).
     """
-    ms = np.asarray(ms, dtype=np.int64)
-    p = len(ms)
-    full = np.zeros((p, p))
-    for j in range(p):
-        lo = int(np.searchsorted(ms, ms[j] / max_ratio))
-        full[lo:j + 1, j] = full[j, lo:j + 1] = _row(ms, j, h, coef, lo)
+    full = _integrals(np.asarray(ms, dtype=np.int64), h, coef, max_ratio)
     diag = np.diag(full).copy()
     if not np.all(diag > 0):
-        return np.eye(p)
+        return np.eye(len(ms))
     return full / np.sqrt(np.outer(diag, diag))

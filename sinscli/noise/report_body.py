@@ -62,6 +62,8 @@ def axis_body(sensor: str, ident, tau, adev, lo, hi, model) -> dict:
         terms["curve_minimum"] = {"allan_deviation": _r(adev[k] * factor), "unit": unit,
                                   "interval": [_r(lo[k] * factor), _r(hi[k] * factor)],
                                   "tau_s": _r(float(tau[k]))}
+    terms["fit"] = {"chi2": _r(ident.chi2), "dof": ident.dof, "p_value": _r(ident.p_value, 3),
+                    "terms": list(ident.active)}
     return {"terms": terms, "si": si}
 
 

@@ -81,7 +81,16 @@ class Identification:
     used: np.ndarray                  # (P,) bool, points in the fit
     confidence: float
     iterations: int
+    chi2: float = float("nan")        # goodness of fit: rᵀ Σ⁻¹ r over the fitted points
+    dof: int = 0                      # fitted points − terms in the fit
     notes: list[str] = field(default_factory=list)
+
+    @property
+    def p_value(self) -> float:
+        """P(χ²_dof ≥ chi2): small when the model does not describe the curve."""
+        from scipy.stats import chi2
+
+        return float(chi2.sf(self.chi2, self.dof)) if self.dof > 0 else float("nan")
 
 
 def _basis(tau: np.ndarray, names) -> np.ndarray:
@@ -140,10 +149,13 @@ def _belt_cdf(obs: float, value: float, spread, floor: float) -> float:
 def _belt(obs: float, spread, alpha: float) -> tuple[float, float]:
     """Neyman interval (lo, hi) of a squared coefficient from its estimate ``obs``: the
     values for which ``obs`` is not in the upper (lower) ``alpha/2`` tail of
-    :func:`_belt_cdf`. ``lo`` is 0 when even a zero term makes ``obs`` likely enough."""
+    :func:`_belt_cdf`. ``lo`` is 0 when even a zero term makes ``obs`` likely enough; an
+    estimate below zero is taken as zero for ``hi`` (the limit is then the sensitivity of
+    the record to the term, never an empty interval)."""
     from scipy.optimize import brentq
 
     tail = alpha / 2.0
+    obs = max(obs, 0.0)
     floor = spread(0.0)
     scale = max(abs(obs), floor, 1e-300)
 
@@ -171,7 +183,8 @@ def pure_avar(name: str, tau):
 
 def identify(tau, avar, edf_by_alpha: dict[int, np.ndarray], ms, h: float, n_terms=None,
              terms=TERM_NAMES, confidence: float = 0.683, correlated: bool = True,
-             fit_max_tau: float | None = None, max_iter: int = 50) -> Identification:
+             fit_min_tau: float | None = None, fit_max_tau: float | None = None,
+             max_iter: int = 50) -> Identification:
     """Fit the noise terms to an Allan variance curve.
 
     Parameters
@@ -195,6 +208,8 @@ def identify(tau, avar, edf_by_alpha: dict[int, np.ndarray], ms, h: float, n_ter
     confidence : coverage of the intervals (0.683: "1 σ").
     correlated : use the correlation between points (False: treat them as independent,
         which understates the uncertainty; kept to show by how much).
+    fit_min_tau : points below this τ (s) are left out of the fit (a sensor's internal
+        low-pass filter bends the first octaves of a real curve below white noise).
     fit_max_tau : points above this τ (s) are left out of the fit (they stay in the
         curve): the last octaves rest on a handful of differences, where the EDF and the
         correlation are least accurate.
@@ -212,6 +227,8 @@ def identify(tau, avar, edf_by_alpha: dict[int, np.ndarray], ms, h: float, n_ter
     used = np.isfinite(avar) & (avar > 0) & (edf_by_alpha[0] >= 1)
     if fit_max_tau is not None:
         used &= tau <= fit_max_tau
+    if fit_min_tau is not None:
+        used &= tau >= fit_min_tau
     p_all = len(tau)
     notes: list[str] = []
     if used.sum() < 2:
@@ -306,5 +323,7 @@ def identify(tau, avar, edf_by_alpha: dict[int, np.ndarray], ms, h: float, n_ter
     alpha_full[used] = alpha
     edf_full = np.zeros(p_all)
     edf_full[used] = edf
+    resid = white @ (y - phi @ c)
     return Identification(out, coef, cov, tuple(names[k] for k in active), model_full,
-                          alpha_full, edf_full, used, confidence, it, notes)
+                          alpha_full, edf_full, used, confidence, it, float(resid @ resid),
+                          int(len(t) - len(active)), notes)
