@@ -375,3 +375,29 @@ def test_millisecond_stamps_of_a_102_4_hz_recording_are_integrated(run, tmp_path
     exact = 0.8 * t_true[k] + 0.4 / 1.5 * (1 - np.cos(1.5 * t_true[k]))
     yaw = np.unwrap(out.data["yaw"].to_numpy())
     assert np.abs(yaw - exact).max() < 1.2 * 1e-3 + 1e-6
+
+
+def test_a_method_holding_its_last_sample_ends_one_step_past_the_record(run, tmp_path):
+    """poisson-rk4-hold on N rate samples makes N updates, the last ending one interval
+    after the last stamp: it has no truth row (dropped when the record has truth) and,
+    without truth, is stamped nominally."""
+    imu = tmp_path / "imu.parquet"
+    r = run("simulate", "motion", "-c", "configs/thesis/fig4_hold.yaml", "--set", "duration=5",
+            "-o", imu, "-q")
+    assert r.exit_code == 0, r.output
+    n = len(read_table(imu).data)
+    h = read_table(imu).meta["sample_interval_s"]
+    r = run("integrate", imu, "-m", "poisson-rk4-hold", "--initial", "truth", "-o",
+            tmp_path / "a.parquet")
+    assert r.exit_code == 0, r.output
+    assert len(read_table(tmp_path / "a.parquet").data) == n
+    t = read_table(imu)
+    bare = t.data.drop(columns=[c for c in t.data.columns if c.startswith("truth_")])
+    meta = {k: v for k, v in t.meta.items() if k not in ("schema", "schema_version", "units",
+                                                         "package_version", "truth_initial_q")}
+    write_table(tmp_path / "bare.parquet", bare, "imu", {c: t.units[c] for c in bare.columns}, meta)
+    r = run("integrate", tmp_path / "bare.parquet", "-m", "poisson-rk4-hold", "-o",
+            tmp_path / "b.parquet")
+    assert r.exit_code == 0, r.output
+    b = read_table(tmp_path / "b.parquet").data["t"].to_numpy()
+    assert len(b) == n + 1 and b[-1] == pytest.approx(t.data["t"].iloc[-1] + h)

@@ -119,7 +119,8 @@ def truth_errors(cols: dict, table, rows: np.ndarray, mount: np.ndarray, conv: s
                  increments: bool):
     """Errors against a simulated record's truth (``truth_q`` columns) at the update rows
     (the body's truth is the IMU's turned by ``M``); the instant before the first row takes
-    metadata ``truth_initial_q``, and is dropped without it. Returns (cols, kept rows)."""
+    metadata ``truth_initial_q``, and is dropped without it, as is an instant past the last
+    row (a rate method holding its last sample). Returns (cols, kept rows)."""
     from sinscli.attitude import dcm_from_quat
     from sinscli.integrators.record import error_columns, initial_from_truth
     from sinscli.io.schemas import TRUTH_Q
@@ -130,13 +131,13 @@ def truth_errors(cols: dict, table, rows: np.ndarray, mount: np.ndarray, conv: s
         return cols, keep
     tq = data[list(TRUTH_Q)].to_numpy(dtype=float)
     true_c = np.full((len(rows), 3, 3), np.nan)
-    ok = rows >= 0
+    ok = (rows >= 0) & (rows < len(tq))
     true_c[ok] = dcm_from_quat(tq[rows[ok]])
-    if (~ok).any():
-        if table.meta.get("truth_initial_q") is not None:
-            true_c[~ok] = initial_from_truth(table)
-        else:
-            keep &= ok
+    before = rows < 0
+    if before.any() and table.meta.get("truth_initial_q") is not None:
+        true_c[before] = initial_from_truth(table)
+        ok |= before
+    keep &= ok                       # an instant past the last row has no truth: dropped
     cols = {k: v[keep] for k, v in cols.items()}
     cols.update(error_columns(cols, true_c[keep] @ mount, conv))
     return cols, keep

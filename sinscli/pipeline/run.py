@@ -212,12 +212,17 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
 
         out_meta["rate_to_increment"] = leading_error_estimate(
             rate_all[sp.a:sp.b] - bias, t_all[sp.a:sp.b], spec.rate_to_increment)
-    t_upd = np.where(rows >= 0, t_all[np.maximum(rows, 0)], t_all[0] - h)
+    # a rate method that holds its last sample through a step ends one step past the last
+    # stamp: that instant is the nominal one, and it has no truth or reference row
+    n_all = len(t_all)
+    inside = np.clip(rows, 0, n_all - 1)
+    t_upd = np.where(rows < 0, t_all[0] - h,
+                     np.where(rows < n_all, t_all[inside], t_all[-1] + (rows - n_all + 1) * h))
     c_imu = hist.dcm
     ref = None
     if all(c in data.columns for c in REF_Q):
-        q = data[list(REF_Q)].to_numpy(dtype=float)[np.maximum(rows, 0)]
-        q[rows < 0] = np.nan
+        q = data[list(REF_Q)].to_numpy(dtype=float)[inside]
+        q[(rows < 0) | (rows >= n_all)] = np.nan
         fix = np.all(np.isfinite(q), axis=1)
         ref = np.full((len(rows), 3, 3), np.nan)
         ref[fix] = dcm_from_quat(q[fix] / np.linalg.norm(q[fix], axis=1)[:, None])
