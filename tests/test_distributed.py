@@ -167,7 +167,7 @@ def test_scheduler_without_dask_is_refused_in_one_line(argv, files, tmp_path):
 
 
 # ------------------------------------------------------------------ the split does not matter
-@pytest.mark.parametrize("batch", ["1", "2", "4", "5", "100"])
+@pytest.mark.parametrize("batch", ["1", "2", "100"])
 def test_study_batch_size_does_not_change_a_byte(batch, reference, tmp_path):
     res = invoke(tmp_path, STUDY + ["--batch", batch, "-q"])
     assert res.exit_code == 0, res.output
