@@ -1,0 +1,168 @@
+"""Coning-drift compensation (thesis §4, "Compensation method"): estimate the coning from
+the gyros (:mod:`sinscli.drift.coning_estimate`), predict the method's algorithmic drift at
+the estimated parameters, and subtract it at every step from the angle about the cone axis.
+
+Prediction. The drift is dΔψ/dt = δ θ_m φ_m ω (rad/s) with μ = ω h, h the gyro sample
+interval. δ comes from
+
+* the closed-form law of the method (:func:`sinscli.drift.laws.small_amplitude_delta`),
+  exact in μ and carrying the ε dependence (sin ε, and cos ε terms where the method has
+  them) — the default; or
+* model (13) of a ``sweep-coning`` fits file, δ₁₃ = k μ^N + g μ^(N+2), fitted at one phase
+  ε₀ (and one amplitude). It is carried to the estimated ε by the law's ratio
+  δ_law(μ, ε)/δ_law(μ, ε₀) where the method has a law, otherwise by sin ε / sin ε₀ — a
+  limitation: model (13) itself says nothing about other phases.
+
+Subtraction. The accumulated correction Φ(t) = ∫ D dt (D the drift predicted by the window
+in force; piecewise constant) is removed by the rotation of the reference frame about the
+cone axis n_ref (the mean of C n over the record): C' = R(n_ref, −Φ) C. Rotations about one
+fixed axis compose by adding their angles, so applying this once per update after the
+integration is the same as subtracting the increment D·T at every update of the loop.
+A window with no coning to speak of predicts D = 0: the attitude is left alone.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sinscli.errors import ConfigError, SinsError
+
+
+def load_model13(path, method_name: str) -> dict:
+    """Model (13) of ``method_name`` from a ``sweep-coning`` fits YAML: {N, k, g, epsilon,
+    amplitude}. ConfigError naming the file if it has none."""
+    from sinscli.io.yaml_io import read_yaml_artefact
+
+    doc = read_yaml_artefact(path, "coning_fits")
+    entries = (doc.get("fits") or {}).get(method_name)
+    if not entries:
+        raise ConfigError(f"{path}: no fits for method {method_name!r} "
+                          f"(it has {', '.join(sorted(doc.get('fits') or {})) or 'none'})")
+    for e in entries:
+        m13 = e.get("model13")
+        if m13:
+            return {"N": int(m13["N"]), "k": float(m13["k"]), "g": float(m13["g"]),
+                    "epsilon": float(e["epsilon"]), "amplitude": float(e["amplitude"]),
+                    "source": str(path)}
+    raise ConfigError(f"{path}: method {method_name!r} has no model13 fit "
+                      "(too few resolved points in its sweep)")
+
+
+def predict_delta(method, mu, epsilon, theta_m, phi_m, model: dict | None = None):
+    """δ at μ = ω h and phase ε (rad) by the law (``model`` None) or model (13)."""
+    from sinscli.drift.laws import has_law, small_amplitude_delta
+    from sinscli.drift.models import model13
+
+    if model is None:
+        if not has_law(method):
+            raise SinsError(f"method {method.name!r} has no closed-form drift law: give a "
+                            "model (13) fits file (`sinscli sweep-coning`) to compensate")
+        return float(small_amplitude_delta(method, mu, epsilon, theta_m, phi_m))
+    d13 = float(model13(mu, model["k"], model["N"], model["g"]))
+    e0 = model["epsilon"]
+    if has_law(method):
+        ref = float(small_amplitude_delta(method, mu, e0, theta_m, phi_m))
+        now = float(small_amplitude_delta(method, mu, epsilon, theta_m, phi_m))
+        return d13 * now / ref if ref != 0 else 0.0
+    return d13 * np.sin(epsilon) / np.sin(e0) if np.sin(e0) != 0 else 0.0
+
+
+def predict_drift(method, est, h: float, model: dict | None = None) -> float:
+    """Drift rate (rad/s, positive = yaw error growing) of ``method`` for the estimate
+    ``est`` (:class:`~sinscli.drift.coning_estimate.ConingEstimate`); 0 without coning."""
+    if not est.coning:
+        return 0.0
+    mu = est.omega * h
+    d = predict_delta(method, mu, est.epsilon, est.theta_m, est.phi_m, model)
+    return float(d * est.theta_m * est.phi_m * est.omega)
+
+
+def _rotation(axis, angle):
+    """(n, 3, 3) rotations by ``angle`` (rad, (n,)) about the unit ``axis`` (Rodrigues)."""
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    return np.eye(3) + s * k + (1 - c) * (k @ k)
+
+
+def compensate(t_upd, dcm, t_gyro, rate, kind: str, h: float, method,
+               model: dict | None = None, window_s: float | None = 1.0,
+               hop_s: float | None = None, **decision):
+    """Compensated DCM history and what was estimated and subtracted.
+
+    Parameters
+    ----------
+    t_upd : (m,) s, the attitude stamps; dcm : (m, 3, 3) body -> reference.
+    t_gyro : (n,) s; rate : (n, 3) rad/s (increments / interval for ``kind`` increment).
+    h : s, gyro sample interval (μ = ω h).
+    method : the registered method integrated.
+    model : model (13) from :func:`load_model13`, or None for the closed-form law.
+    window_s, hop_s : sliding window and hop (s); window None: one window, the record.
+        An estimate holds from the end of its window (the first one also before it).
+
+    Returns
+    -------
+    dcm_c : (m, 3, 3); info : dict for the attitude metadata (estimates, drifts rad/s,
+    axis, total angle subtracted rad); correction : (m,) rad, Φ at each stamp.
+    """
+    from sinscli.drift.coning_estimate import estimate_sliding
+
+    t_upd = np.asarray(t_upd, float)
+    dcm = np.asarray(dcm, float)
+    ests = estimate_sliding(t_gyro, rate, window_s, hop_s, kind, h, **decision)
+    drifts = np.array([predict_drift(method, e, h, model) for e in ests])
+    ends = np.array([e.t_end for e in ests])
+    # D(t): estimate j holds on [end_j, end_{j+1}); the first also before its end
+    idx = np.clip(np.searchsorted(ends, t_upd, side="right") - 1, 0, len(ests) - 1)
+    d_at = drifts[idx]
+    dt = np.diff(t_upd, prepend=t_upd[0])
+    phi = np.cumsum(np.concatenate([[0.0], d_at[:-1]]) * dt)  # left-point: D of the step
+    used = [e for e in ests if e.coning]
+    if used:
+        n_body = np.mean([np.asarray(e.axis) for e in used], axis=0)
+    else:
+        n_body = np.asarray(ests[0].axis)
+    n_ref = np.mean(dcm @ n_body, axis=0)
+    n_ref = n_ref / np.linalg.norm(n_ref)
+    # the drift is the yaw error's slope, yaw right-handed about n (ψ = atan2(−C01, C11)
+    # grows under a left rotation about +up): subtract by rotating back
+    dcm_c = _rotation(n_ref, -phi) @ dcm
+    info = {
+        "source": model["source"] if model else f"closed-form law of {method.name}",
+        "model13": ({k: model[k] for k in ("N", "k", "g", "epsilon", "amplitude")}
+                    if model else None),
+        "window_s": window_s, "hop_s": hop_s if hop_s is not None
+        else (None if window_s is None else window_s / 2),
+        "windows": len(ests), "windows_with_coning": len(used),
+        "cone_axis_reference": [float(v) for v in n_ref],
+        "cone_axis_body": [float(v) for v in n_body],
+        "drift_rad_s": {"mean": float(np.mean(drifts)), "min": float(np.min(drifts)),
+                        "max": float(np.max(drifts))},
+        "subtracted_rad": float(phi[-1]),
+        "estimates": [dict(e.as_dict(), drift_rad_s=float(d)) for e, d in zip(ests, drifts)],
+    }
+    return dcm_c, info, phi
+
+
+def summary_line(info: dict) -> str:
+    """One stderr line about a compensation."""
+    if not info["windows_with_coning"]:
+        return (f"coning compensation: no coning found in {info['windows']} window(s); "
+                "nothing subtracted")
+    e = [x for x in info["estimates"] if x["coning"]]
+    f = np.median([x["omega"] for x in e]) / (2 * np.pi)
+    eps = np.degrees(np.median([x["epsilon"] for x in e]))
+    return (f"coning compensation ({info['source']}): coning in {len(e)}/{info['windows']} "
+            f"window(s), {f:.4g} Hz, eps {eps:.4g} deg; drift {info['drift_rad_s']['mean']:.4g}"
+            f" rad/s, {info['subtracted_rad']:.4g} rad subtracted")
+
+
+def resolve_model(value, method_name: str, where: str = "--coning-compensation"):
+    """``value`` "law" (or None/True) -> None; a path -> model (13) of ``method_name``."""
+    if value in (None, True, "law"):
+        return None
+    p = Path(value)
+    if not p.is_file():
+        raise ConfigError(f"{where}: {value}: no such file")
+    return load_model13(p, method_name)
