@@ -794,6 +794,20 @@ INTEGRATE_CASES = [
          "gyro outputs are raw (uncalibrated): calibrate the record first (--calibration FILE)",
          parquet(meta_edit=lambda m: {**m, "gyro_kind": "raw",
                                       "units": {**m["units"], **{f"gyro_{a}": "raw" for a in "xyz"}}})),
+    # coning compensation (issue 12)
+    Case("coning-window-not-positive", ("integrate", "{in}/imu.parquet", "--coning-compensation",
+                                        "--coning-window", "0", "-o", OUT), 2,
+         "--coning-window"),
+    Case("coning-model-missing", ("integrate", "{in}/imu.parquet", "--coning-compensation",
+                                  "{case}/nope.fits.yaml", "-o", OUT), 2,
+         "nope.fits.yaml: no such file"),
+    Case("coning-model-other-method", ("integrate", "{in}/imu.parquet", "-m",
+                                       "poisson-picard-s2n2", "--coning-compensation",
+                                       "{in}/sweep.fits.yaml", "-o", OUT), 1,
+         "{in}/sweep.fits.yaml: no fits for method 'poisson-picard-s2n2'"),
+    Case("sweep-coning-model-missing", ("sweep-coning", "-c", "{in}/fig5.yaml",
+                                        "--coning-compensation", "{case}/nope.fits.yaml",
+                                        "-o", OUT), 2, "nope.fits.yaml: no such file"),
 ]
 
 #: the whole catalogue

@@ -67,12 +67,20 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
                    "covers the interval before its stamp).")
 @click.option("--dcm/--no-dcm", default=True, show_default=True,
               help="Also write the raw DCM elements c00..c22.")
+@click.option("--coning-compensation", "coning_compensation", is_flag=False,
+              flag_value="law", default=None, metavar="[MODEL.yaml]",
+              help="Estimate coning from the gyros (sliding windows) and subtract the "
+                   "method's predicted coning drift about the estimated cone axis; by the "
+                   "closed-form law, or by model (13) of a `sweep-coning` fits YAML.")
+@click.option("--coning-window", type=float, default=1.0, show_default=True, metavar="S",
+              help="Sliding window of the coning estimate (s; hop half of it).")
 @force_option
 @quiet_option
 def integrate(record, output, method, initial, initial_euler_deg, initial_quaternion,
               initial_dcm, alignment, alignment_bias, bias_window, calibration,
               mounting_euler_deg, estimate_mounting, earth_rate, latitude_deg,
-              rate_to_increment, section, window, dcm, force, quiet):
+              rate_to_increment, section, window, dcm, coning_compensation, coning_window,
+              force, quiet):
     """Attitude from a record's gyro outputs by a chosen kinematic equation and method:
     calibration applied, gyro bias removed, rates turned into increments for an increment
     method, from an initial attitude (truth, level, given, an alignment or a reference),
@@ -131,6 +139,12 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
     if initial == "reference" and earth_rate and bias_window is not None:
         raise click.UsageError("--bias-window with --earth-rate needs the attitude on the "
                                "window before integrating: not with --initial reference")
+    if not (np.isfinite(coning_window) and coning_window > 0):
+        raise click.BadParameter("must be a positive number of seconds",
+                                 param_hint="'--coning-window'")
+    if coning_compensation not in (None, "law") and not Path(coning_compensation).is_file():
+        raise click.BadParameter(f"{coning_compensation}: no such file",
+                                 param_hint="'--coning-compensation'")
     spec = PipelineSpec(method=method, initial=initial, initial_euler_deg=initial_euler_deg,
                         initial_quaternion=initial_quaternion, initial_dcm=initial_dcm,
                         alignment=alignment, alignment_bias=alignment_bias,
@@ -138,7 +152,9 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
                         mounting_euler_deg=mounting_euler_deg,
                         estimate_mounting=estimate_mounting, earth_rate=earth_rate,
                         latitude_deg=latitude_deg, rate_to_increment=rate_to_increment,
-                        section=section, window=window, dcm=dcm)
+                        section=section, window=window, dcm=dcm,
+                        coning_compensation=coning_compensation,
+                        coning_window_s=coning_window)
     prepare_outputs([output], [record, alignment, calibration], force)
     with steps(quiet, "integrate", 3) as advance:
         table = read_table(record, "imu")

@@ -16,13 +16,19 @@ from sinscli.cli.options import (OutputFile, config_option, force_option, output
               help="YAML of model fits (11)-(13) [default: OUTPUT with .fits.yaml in place "
                    "of .parquet].")
 @click.option("--method", "methods", multiple=True, help="Method(s), overriding 'methods'.")
+@click.option("--coning-compensation", "coning_compensation", is_flag=False,
+              flag_value="law", default=None, metavar="[MODEL.yaml]",
+              help="Also estimate the coning from each case's gyros and measure the drift "
+                   "left after compensation (columns drift_compensated, delta_compensated), "
+                   "by the closed-form law or model (13) of a fits YAML; sets key "
+                   "'compensation.model'.")
 @set_option("mu.points=21")
 @scheduler_option
 @resume_option
 @force_option
 @quiet_option
-def sweep_coning(config, output, fits_path, methods, overrides, scheduler, resume, force,
-                 quiet):
+def sweep_coning(config, output, fits_path, methods, coning_compensation, overrides,
+                 scheduler, resume, force, quiet):
     """Coning-drift sweep with fits of the thesis's drift models (11)–(13). The sweep and
     its fits are written together or not at all.
 
@@ -53,6 +59,17 @@ def sweep_coning(config, output, fits_path, methods, overrides, scheduler, resum
                            if methods else ov)
 
     cfg = load_with_set(overrides, load, config)
+    if coning_compensation is not None:
+        import dataclasses
+        from pathlib import Path
+
+        from sinscli.drift.sweep import CompensationConfig
+
+        if coning_compensation != "law" and not Path(coning_compensation).is_file():
+            raise click.BadParameter(f"{coning_compensation}: no such file",
+                                     param_hint="'--coning-compensation'")
+        cfg = dataclasses.replace(cfg, compensation=dataclasses.replace(
+            cfg.compensation or CompensationConfig(), model=str(coning_compensation)))
     fits_path = fits_path or sibling(output, ".fits.yaml")
     prepare_outputs([output, fits_path], [config], force)
     if cfg.mu is not None:

@@ -166,3 +166,36 @@ def resolve_model(value, method_name: str, where: str = "--coning-compensation")
     if not p.is_file():
         raise ConfigError(f"{where}: {value}: no such file")
     return load_model13(p, method_name)
+
+
+def compensated_drift(method, motion, h: float, data, comp) -> dict:
+    """Sweep columns for one method at one coning point: the yaw drift (rad/s) after
+    compensation, its standard error, δ, the estimated ε and the predicted drift.
+
+    ``data`` are the gyro data the method integrated (as
+    :func:`sinscli.drift.measure.gyro_for` makes them); ``comp`` a
+    :class:`sinscli.drift.sweep.CompensationConfig`. NaN for an analytic-rate method.
+    """
+    from sinscli.attitude import yaw_from_elements
+    from sinscli.drift.measure import drift_slope
+    from sinscli.integrators import integrate
+
+    nan = float("nan")
+    if method.input not in ("increment", "rate"):
+        return {"drift_compensated": nan, "drift_compensated_stderr": nan,
+                "delta_compensated": nan, "epsilon_estimated": nan, "drift_predicted": nan}
+    model = resolve_model(comp.model, method.name, "key 'compensation.model'")
+    n = len(data)
+    if method.input == "increment":
+        t, rate = np.arange(1, n + 1) * h, data / h
+    else:
+        t, rate = np.arange(n) * h, data
+    hist = integrate(data, h, method, method.input, initial_dcm=motion.dcm(0.0))
+    dc, info, _ = compensate(hist.t, hist.dcm, t, rate, method.input, h, method, model,
+                             window_s=comp.window_s)
+    slope, se = drift_slope(hist.t, yaw_from_elements(dc), motion.period_s)
+    e = info["estimates"][0]
+    return {"drift_compensated": slope, "drift_compensated_stderr": se,
+            "delta_compensated": slope / (motion.theta_m * motion.phi_m * motion.omega),
+            "epsilon_estimated": float(e["epsilon"]) if e["coning"] else nan,
+            "drift_predicted": info["drift_rad_s"]["mean"]}

@@ -37,6 +37,16 @@ class FitConfig:
     floor: float = spec(1e-12, ge=0.0, doc="ignore |δ| below this (rounding floor)")
 
 
+@dataclass(frozen=True)
+class CompensationConfig:
+    """Coning compensation beside the plain drift (:mod:`sinscli.drift.compensation`)."""
+
+    model: str = spec("law", doc="'law' (the method's closed-form law) or a sweep-coning "
+                                 "fits YAML (model 13)")
+    window_s: float | None = spec(None, gt=0.0, doc="sliding window of the coning estimate "
+                                                    "(s); none: the whole record")
+
+
 #: one case (method, amplitude, ε, grid point) simulates at most this many gyro samples
 MAX_SAMPLES_PER_CASE = 2e7
 
@@ -56,6 +66,7 @@ class SweepConfig:
     frequency: FrequencyGrid | None = spec(None)
     periods: int = spec(10, ge=1, le=100000, doc="whole oscillation periods simulated")
     fit: FitConfig = spec(factory=FitConfig)
+    compensation: CompensationConfig | None = spec(None)
 
     def __post_init__(self):
         from sinscli.integrators import REGISTRY, get_method
@@ -142,6 +153,10 @@ def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> l
                      "drift_stderr": r.drift_stderr, "delta": r.delta,
                      "delta_law": law, "orthonormality": r.orthonormality,
                      "updates": r.updates})
+        if cfg.compensation is not None:
+            from sinscli.drift.compensation import compensated_drift
+
+            rows[-1].update(compensated_drift(m, motion, h, data, cfg.compensation))
     return rows
 
 
@@ -194,8 +209,15 @@ SWEEP = register_schema(Schema(
              Column("mu", ("rad",)), Column("drift", ("rad/s",)),
              Column("drift_deg_h", ("deg/h",)), Column("drift_stderr", ("rad/s",)),
              Column("delta", ("-",)), Column("delta_law", ("-",)),
-             Column("orthonormality", ("-",)), Column("updates", ("-",), kind="int")),
-    nan_ok=("delta_law",),
+             Column("orthonormality", ("-",)), Column("updates", ("-",), kind="int"),
+             # with key 'compensation' (sweep-coning --coning-compensation)
+             Column("drift_compensated", ("rad/s",), required=False),
+             Column("drift_compensated_stderr", ("rad/s",), required=False),
+             Column("delta_compensated", ("-",), required=False),
+             Column("epsilon_estimated", ("rad",), required=False),
+             Column("drift_predicted", ("rad/s",), required=False)),
+    nan_ok=("delta_law", "drift_compensated", "drift_compensated_stderr", "delta_compensated",
+            "epsilon_estimated", "drift_predicted"),
 ))
 SWEEP_UNITS = SWEEP.units()
 

@@ -53,6 +53,8 @@ class PipelineSpec:
     section: str | None = None
     window: tuple | None = None
     dcm: bool = True
+    coning_compensation: str | None = None  # "law" or a sweep-coning fits YAML (model 13)
+    coning_window_s: float | None = 1.0     # sliding window of the coning estimate (s)
 
 
 @dataclass
@@ -219,6 +221,10 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     t_upd = np.where(rows < 0, t_all[0] - h,
                      np.where(rows < n_all, t_all[inside], t_all[-1] + (rows - n_all + 1) * h))
     c_imu = hist.dcm
+    if spec.coning_compensation is not None:
+        c_imu = _coning_compensation(spec, m, t_upd, c_imu, t_all[sp.a:sp.b],
+                                     rate_all[sp.a:sp.b] - bias, increments, h, out_meta,
+                                     lines)
     ref = None
     if all(c in data.columns for c in REF_Q):
         q = data[list(REF_Q)].to_numpy(dtype=float)[inside]
@@ -251,6 +257,7 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
                   "gyros)")
     body = c_imu @ mount
     cols = attitude_columns(t_upd, body, conv, hist.quat if (hist.quat is not None and not reference
+                                                             and spec.coning_compensation is None
                                                              and spec.mounting_euler_deg is None
                                                              and spec.estimate_mounting is None)
                             else None, dcm=spec.dcm)
@@ -341,3 +348,20 @@ def _window_bias_geographic(spec, hist, rows, rate_all, t_all, frame_rate, where
     c_w = orthonormalize(hist.dcm[inside].mean(axis=0))
     b, _ = window_bias(rate_all[s], c_w, frame_rate)
     return b
+
+
+def _coning_compensation(spec, m, t_upd, c_imu, t_gyro, rate, increments, h, out_meta, lines):
+    """The attitude with the coning drift subtracted (:mod:`sinscli.drift.compensation`);
+    what was estimated and subtracted goes to ``out_meta['coning_compensation']``."""
+    from sinscli.drift.compensation import compensate, resolve_model, summary_line
+
+    if spec.initial == "reference" or spec.estimate_mounting is not None:
+        what = "--initial reference" if spec.initial == "reference" else "--estimate-mounting"
+        raise SinsError(f"--coning-compensation: not with {what} (the attitude is refitted "
+                        "to the reference after the integration)")
+    model = resolve_model(spec.coning_compensation, m.name)
+    c, info, _ = compensate(t_upd, c_imu, t_gyro, rate, "increment" if increments else "rate",
+                            h, m, model, window_s=spec.coning_window_s)
+    out_meta["coning_compensation"] = info
+    lines.append(summary_line(info))
+    return c
