@@ -53,13 +53,20 @@ def _trivial(address: str, n: int) -> float:
 def _pool_start_close() -> tuple[float, float, str]:
     import logging
 
+    import dask
     from dask.distributed import Client, LocalCluster
 
     from sinscli.distributed.scheduler import local_cores
 
+    from sinscli.distributed.dask_backend import NANNY_ENV
+
     t0 = time.perf_counter()
-    cluster = LocalCluster(n_workers=local_cores(), threads_per_worker=1, processes=True,
-                           host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+    with dask.config.set(NANNY_ENV):                     # as the command starts its pool
+        cluster = LocalCluster(n_workers=local_cores(), threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None,
+                               silence_logs=logging.ERROR,
+                               scheduler_kwargs={"dashboard": False,
+                                                 "dashboard_address": "127.0.0.1:0"})
     client = Client(cluster)
     client.wait_for_workers(local_cores())
     start = time.perf_counter() - t0

@@ -77,7 +77,7 @@ def cluster(tmp_path_factory):
 
     try:
         start("scheduler", "scheduler", "--host", "127.0.0.1", "--port", str(port),
-              "--no-dashboard")
+              "--no-dashboard", "--dashboard-address", "127.0.0.1:0")
         start("worker", "worker", address, "--nworkers", "2", "--nthreads", "1", "--host",
               "127.0.0.1", "--no-dashboard", "--death-timeout", str(STEP_S))
         client = Client(address, timeout=STEP_S)

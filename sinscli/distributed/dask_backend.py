@@ -2,7 +2,8 @@
 and only when a scheduler is asked for.
 
 ``processes`` starts a ``LocalCluster`` on the loopback interface (one single-threaded
-worker process per core, at most one per task, no dashboard) and closes it at the end;
+worker process per core, at most one per task, no dashboard, workers ignoring SIGINT and
+without Dask's malloc setting, see :data:`NANNY_ENV`) and closes it at the end;
 ``tcp://HOST:PORT`` connects a client to an existing scheduler and leaves it running.
 Tasks are submitted at once and collected as they finish (``as_completed``); a task whose
 worker dies is run again by Dask on another worker (its first result is the one kept).
@@ -70,7 +71,11 @@ def _connect(scheduler: Scheduler, n_tasks: int):
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    host="127.0.0.1", dashboard_address=None,
                                    silence_logs=logging.ERROR,
-                                   preload=["sinscli.distributed.worker_setup"])
+                                   preload=["sinscli.distributed.worker_setup"],
+                                   # its HTTP server (health, metrics) on a free loopback
+                                   # port, not the dashboard's 8787 another cluster may hold
+                                   scheduler_kwargs={"dashboard": False,
+                                                     "dashboard_address": "127.0.0.1:0"})
         try:
             return Client(cluster), cluster
         except BaseException:
