@@ -20,6 +20,12 @@ Per run: mean, standard deviation, RMS and max |.| of ``e`` over positions and a
 the coefficient errors (bias, scale factors, cross-couplings against the sensor's true
 ``B, K``). Per method and case: the same statistics pooled over runs; totals as geometric
 sums of the single-factor RMS values; the procedure time of each method.
+
+The work is split into tasks (:func:`study_tasks`: a batch of runs of one method x case,
+:func:`study_batch` runs one) that :func:`sinscli.distributed.execute` runs in this process
+or on Dask, streaming each to the partial-results store (:func:`study_parts`); each batch
+replays its case's random stream, so the tables are the same, bit for bit, whatever the
+batch size and wherever the batches ran.
 """
 
 from __future__ import annotations
@@ -35,9 +41,9 @@ from sinscli.calibration import tables  # noqa: F401  (registers the study-runs 
 from sinscli.calibration.estimators import Design, Observations, get_method
 from sinscli.calibration.names import TRIADS
 from sinscli.calibration.schedules import SiteSpec, load_schedule
-from sinscli.calibration.study_format import format_table  # noqa: F401  (its home before)
 from sinscli.calibration.stand import STAND_FACTORS, StandSpec, actual_states, \
     draw_stand_errors, mean_inputs
+from sinscli.calibration.study_format import format_table  # noqa: F401  (its home before)
 from sinscli.config import load_config, spec, to_dict
 from sinscli.errors import ConfigError
 from sinscli.sensors.models import SENSOR_FACTORS, AccelSpec, GyroSpec, averaged_output
