@@ -22,6 +22,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "methods": ("sinscli.cli.methods", "methods", "List the integration methods."),
     "info": ("sinscli.cli.info", "info", "Show an artefact's schema, metadata and columns."),
     "align": ("sinscli.cli.align", "align", "Initial attitude by leveling and gyrocompassing."),
+    "noise": ("sinscli.cli.noise", "noise", "Allan deviation and noise terms of a static record."),
 }
 
 

@@ -136,7 +136,8 @@ def register_schema(schema: Schema) -> Schema:
 
 
 #: modules that register further schemas when imported (read lazily: they pull numpy)
-SCHEMA_MODULES = ("sinscli.calibration.tables", "sinscli.drift.sweep", "sinscli.integrators.record")
+SCHEMA_MODULES = ("sinscli.calibration.tables", "sinscli.drift.sweep", "sinscli.integrators.record",
+                  "sinscli.noise.curve")
 
 
 def get_schema(name: str) -> Schema:

@@ -19,7 +19,8 @@ import numpy as np
 from sinscli.errors import ArtefactError
 from sinscli.io.schemas import ACCEL, GYRO, SECTION, T
 
-#: rows read per batch (about 8 MB per float64 column)
+#: rows handed out per batch (about 8 MB per float64 column); memory is also bounded by the
+#: file's row groups, read one at a time
 CHUNK_ROWS = 1 << 20
 #: a time step may differ from the sample interval by this fraction before it is a gap
 STEP_TOLERANCE = 0.5
@@ -108,30 +109,34 @@ class ChunkedImu:
             raise ArtefactError(f"{self.path}: no column {missing[0]!r}")
         if start >= stop:
             return
-        groups, first_row, row = [], None, 0
-        for i in range(self._file.metadata.num_row_groups):
-            n = self._file.metadata.row_group(i).num_rows
-            if row + n > start and row < stop:
-                groups.append(i)
-                first_row = row if first_row is None else first_row
-            row += n
-        pos = first_row
+        pos = 0
         last_t = None
-        for batch in self._file.iter_batches(batch_size=rows, row_groups=groups, columns=wanted):
-            n = batch.num_rows
-            lo, hi = max(start - pos, 0), min(stop - pos, n)
-            if hi > lo:
-                frame = batch.slice(lo, hi - lo).to_pandas()
-                frame.index = np.arange(pos + lo, pos + hi)
-                self._check(frame)
-                t = frame[T].to_numpy(float)
-                self._check_steps(t, last_t, pos + lo)
-                last_t = t[-1]
-                yield pos + lo, {c: frame[c].to_numpy(object if c == SECTION else float)
-                                 for c in wanted}
-            pos += n
+        for i in range(self._file.metadata.num_row_groups):
+            n_group = self._file.metadata.row_group(i).num_rows
+            if pos + n_group <= start:
+                pos += n_group
+                continue
             if pos >= stop:
                 break
+            # one row group at a time: its column chunks are read whole (a batch iterator
+            # over the file keeps every group it has read, ~ the file's size); sinscli's
+            # writer makes groups of at most 2^20 rows
+            group = self._file.read_row_group(i, columns=wanted)
+            for off in range(0, n_group, rows):
+                lo, hi = max(start - pos - off, 0), min(stop - pos - off, rows, n_group - off)
+                if hi <= lo:
+                    continue
+                first = pos + off + lo
+                frame = group.slice(off + lo, hi - lo).to_pandas()
+                frame.index = np.arange(first, first + len(frame))
+                self._check(frame)
+                t = frame[T].to_numpy(float)
+                self._check_steps(t, last_t, first)
+                last_t = t[-1]
+                yield first, {c: frame[c].to_numpy(object if c == SECTION else float)
+                              for c in wanted}
+            del group
+            pos += n_group
 
     def _check_steps(self, t: np.ndarray, last_t: float | None, first: int) -> None:
         steps = np.diff(t) if last_t is None else np.diff(np.concatenate([[last_t], t]))

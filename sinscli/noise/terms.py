@@ -15,21 +15,25 @@ rate ramp           R² τ² / 2            +1       R, u/s
 ==================  ===================  =======  ==========================
 
 Fit. The squared coefficients ``c`` enter linearly, so they are found by non-negative
-weighted least squares on σ̂², iterated: the weight of a point is the inverse of its
-variance ``2 σ²_model / ν`` with ``ν`` the EDF of the noise type the current model says
-dominates there (:mod:`sinscli.noise.edf`); weights from the model, not the data, so that
-the fit is not pulled towards low points.
+least squares on σ̂², in two stages. First weighted, iterated: the weight of a point is the
+inverse of its variance ``2 σ⁴_model / ν`` with ``ν`` the EDF of the noise type the current
+model says dominates there (:mod:`sinscli.noise.edf`) — weights from the model, not the
+data, so that the fit is not pulled towards low points. Then generalised: the estimates at
+neighbouring τ share most of their data, and their full covariance Σ, computed from the
+fitted spectrum (:func:`sinscli.noise.covariance.avar_covariance`), whitens the residuals
+(``L⁻¹``, ``L Lᵀ = Σ``), re-evaluated with the model until it settles. The points may be
+limited to a τ range (``fit_min_tau``, ``fit_max_tau``); ``chi2`` / ``dof`` is the fit's
+goodness on the whitened residuals.
 
-Uncertainty. The estimates at neighbouring τ are strongly correlated; their covariance is
-``D ρ D`` with ``D`` the EDF-based standard deviations and ``ρ`` the correlation the
-fitted spectrum implies (:mod:`sinscli.noise.covariance`). The covariance of ``ĉ`` is the
-sandwich ``G D ρ D Gᵀ`` of the weighted least-squares map ``G``. Each ``ĉ_j`` is a
-weighted sum of near-χ² estimates, so it is given ``ν_j = 2 ĉ_j² / var ĉ_j`` degrees of
-freedom (Satterthwaite) and the χ² interval ``[ĉ ν/χ²_{hi}, ĉ ν/χ²_{lo}]``; the
-coefficient's interval is its square root. A term whose interval would reach zero, or that
-the non-negative fit leaves out, is *not resolved*: only an upper limit is given, from the
-fit with that term let free. The coverage of these intervals is measured on simulated
-records in ``tests/test_noise_coverage.py``.
+Uncertainty. ``ĉ_j = g_j·σ̂²`` with ``g_j`` the row of the least-squares map (the term let
+free when the non-negative fit leaves it out). Its spread under a hypothesised true value
+``c`` is ``√(g_j Σ(c) g_jᵀ)``, Σ scaled with the model the hypothesis implies. The interval
+is a Neyman belt on that: ``ĉ_j`` is modelled as ``c χ²_ν/ν`` (the term's own scatter,
+``ν = 2c²/var``: Satterthwaite) plus Gaussian scatter from the other terms, and the
+interval holds the ``c`` for which ``ĉ_j`` lies in neither tail. A term whose lower limit is
+0 is *not resolved*: only its upper limit is claimed (computed with ``ĉ_j ≥ 0``). The
+coverage of these intervals is measured on simulated records in
+``tests/test_noise_coverage.py``.
 """
 
 from __future__ import annotations
