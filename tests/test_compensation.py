@@ -101,7 +101,7 @@ def test_fig9_case_reduced_more_than_tenfold():
     law = small_amplitude_delta(m, motion.omega * H, np.pi / 2, A, A) * A * A * motion.omega
     assert before == pytest.approx(law, rel=1e-2)
     assert abs(before / after) > 10
-    assert info["windows_with_coning"] == info["windows"]
+    assert info["windows_compensated"] == info["windows"]
 
 
 def test_correction_is_a_yaw_rotation():

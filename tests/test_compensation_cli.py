@@ -42,7 +42,7 @@ def test_integrate_compensation_law(fig9):
     before, after = _slope(fig9 / "a.parquet"), _slope(fig9 / "c.parquet")
     assert abs(before / after) > 10
     meta = read_table(fig9 / "c.parquet", "attitude").meta["coning_compensation"]
-    assert meta["windows_with_coning"] == meta["windows"] > 0
+    assert meta["windows_compensated"] == meta["windows"] > 0
     e = meta["estimates"][0]
     assert e["omega"] / (2 * np.pi) == pytest.approx(20.0, rel=1e-6)
     assert np.degrees(e["epsilon"]) == pytest.approx(90.0, abs=1e-3)

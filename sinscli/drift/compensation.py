@@ -18,7 +18,9 @@ in force; piecewise constant) is removed by the rotation of the reference frame 
 cone axis n_ref (the mean of C n over the record): C' = R(n_ref, −Φ) C. Rotations about one
 fixed axis compose by adding their angles, so applying this once per update after the
 integration is the same as subtracting the increment D·T at every update of the loop.
-A window with no coning to speak of predicts D = 0: the attitude is left alone.
+A window with no coning to speak of predicts D = 0: the attitude is left alone; so does
+one whose predicted drift is not resolved against the uncertainty of ε (see
+:func:`predict_drift`).
 """
 
 from __future__ import annotations
@@ -69,14 +71,28 @@ def predict_delta(method, mu, epsilon, theta_m, phi_m, model: dict | None = None
     return d13 * np.sin(epsilon) / np.sin(e0) if np.sin(e0) != 0 else 0.0
 
 
-def predict_drift(method, est, h: float, model: dict | None = None) -> float:
+def predict_drift(method, est, h: float, model: dict | None = None,
+                  min_sigmas: float = 3.0) -> tuple[float, bool]:
     """Drift rate (rad/s, positive = yaw error growing) of ``method`` for the estimate
-    ``est`` (:class:`~sinscli.drift.coning_estimate.ConingEstimate`); 0 without coning."""
+    ``est`` (:class:`~sinscli.drift.coning_estimate.ConingEstimate`), and whether it is
+    resolved. 0 without coning, and 0 (unresolved) where the drift is under ``min_sigmas``
+    times its spread over ε ± σ_ε: near ε = 0 or π the phase error alone would set the
+    sign and size of the prediction, and subtracting it would add drift."""
     if not est.coning:
-        return 0.0
+        return 0.0, False
     mu = est.omega * h
-    d = predict_delta(method, mu, est.epsilon, est.theta_m, est.phi_m, model)
-    return float(d * est.theta_m * est.phi_m * est.omega)
+    scale = est.theta_m * est.phi_m * est.omega
+
+    def at(eps):
+        return predict_delta(method, mu, eps, est.theta_m, est.phi_m, model) * scale
+
+    d = float(at(est.epsilon))
+    se = est.epsilon_stderr
+    if np.isfinite(se) and se > 0:
+        spread = abs(at(est.epsilon + se) - at(est.epsilon - se)) / 2
+        if abs(d) < min_sigmas * spread:
+            return 0.0, False
+    return d, True
 
 
 def _rotation(axis, angle):
@@ -111,14 +127,15 @@ def compensate(t_upd, dcm, t_gyro, rate, kind: str, h: float, method,
     t_upd = np.asarray(t_upd, float)
     dcm = np.asarray(dcm, float)
     ests = estimate_sliding(t_gyro, rate, window_s, hop_s, kind, h, **decision)
-    drifts = np.array([predict_drift(method, e, h, model) for e in ests])
+    pred = [predict_drift(method, e, h, model) for e in ests]
+    drifts = np.array([p[0] for p in pred])
     ends = np.array([e.t_end for e in ests])
     # D(t): estimate j holds on [end_j, end_{j+1}); the first also before its end
     idx = np.clip(np.searchsorted(ends, t_upd, side="right") - 1, 0, len(ests) - 1)
     d_at = drifts[idx]
     dt = np.diff(t_upd, prepend=t_upd[0])
     phi = np.cumsum(np.concatenate([[0.0], d_at[:-1]]) * dt)  # left-point: D of the step
-    used = [e for e in ests if e.coning]
+    used = [e for e, p in zip(ests, pred) if p[1]]
     if used:
         n_body = np.mean([np.asarray(e.axis) for e in used], axis=0)
     else:
@@ -134,27 +151,29 @@ def compensate(t_upd, dcm, t_gyro, rate, kind: str, h: float, method,
                     if model else None),
         "window_s": window_s, "hop_s": hop_s if hop_s is not None
         else (None if window_s is None else window_s / 2),
-        "windows": len(ests), "windows_with_coning": len(used),
+        "windows": len(ests), "windows_with_coning": sum(e.coning for e in ests),
+        "windows_compensated": len(used),
         "cone_axis_reference": [float(v) for v in n_ref],
         "cone_axis_body": [float(v) for v in n_body],
         "drift_rad_s": {"mean": float(np.mean(drifts)), "min": float(np.min(drifts)),
                         "max": float(np.max(drifts))},
         "subtracted_rad": float(phi[-1]),
-        "estimates": [dict(e.as_dict(), drift_rad_s=float(d)) for e, d in zip(ests, drifts)],
+        "estimates": [dict(e.as_dict(), drift_rad_s=float(p[0]), drift_resolved=p[1])
+                      for e, p in zip(ests, pred)],
     }
     return dcm_c, info, phi
 
 
 def summary_line(info: dict) -> str:
     """One stderr line about a compensation."""
-    if not info["windows_with_coning"]:
-        return (f"coning compensation: no coning found in {info['windows']} window(s); "
-                "nothing subtracted")
-    e = [x for x in info["estimates"] if x["coning"]]
+    if not info["windows_compensated"]:
+        return (f"coning compensation: coning in {info['windows_with_coning']} of "
+                f"{info['windows']} window(s), no drift resolved; nothing subtracted")
+    e = [x for x in info["estimates"] if x["drift_resolved"]]
     f = np.median([x["omega"] for x in e]) / (2 * np.pi)
     eps = np.degrees(np.median([x["epsilon"] for x in e]))
-    return (f"coning compensation ({info['source']}): coning in {len(e)}/{info['windows']} "
-            f"window(s), {f:.4g} Hz, eps {eps:.4g} deg; drift {info['drift_rad_s']['mean']:.4g}"
+    return (f"coning compensation ({info['source']}): {len(e)}/{info['windows']} window(s) "
+            f"compensated, {f:.4g} Hz, eps {eps:.4g} deg; drift {info['drift_rad_s']['mean']:.4g}"
             f" rad/s, {info['subtracted_rad']:.4g} rad subtracted")
 
 
@@ -175,6 +194,10 @@ def compensated_drift(method, motion, h: float, data, comp) -> dict:
     ``data`` are the gyro data the method integrated (as
     :func:`sinscli.drift.measure.gyro_for` makes them); ``comp`` a
     :class:`sinscli.drift.sweep.CompensationConfig`. NaN for an analytic-rate method.
+    With noise in ``comp`` the *estimator* sees the noisy gyro while the attitude is the
+    exact data's: the drift left is then the algorithmic drift minus the prediction made
+    from noisy estimates (the noise's own random walk of the attitude, which no coning
+    compensation can remove, is kept out of the reduction factor).
     """
     from sinscli.attitude import yaw_from_elements
     from sinscli.drift.measure import drift_slope
@@ -186,10 +209,17 @@ def compensated_drift(method, motion, h: float, data, comp) -> dict:
                 "delta_compensated": nan, "epsilon_estimated": nan, "drift_predicted": nan}
     model = resolve_model(comp.model, method.name, "key 'compensation.model'")
     n = len(data)
+    seen = data
+    if comp.arw_deg_rth > 0 or comp.quantization_arcsec > 0:
+        key = np.frombuffer(np.array([motion.theta_m, motion.phi_m, motion.omega,
+                                      motion.epsilon, h]).tobytes(), dtype=np.uint32)
+        rng = np.random.default_rng([int(comp.seed), *key.tolist()])
+        seen = gyro_noise(data, h, method.input, comp.arw_deg_rth, comp.quantization_arcsec,
+                          rng)
     if method.input == "increment":
-        t, rate = np.arange(1, n + 1) * h, data / h
+        t, rate = np.arange(1, n + 1) * h, seen / h
     else:
-        t, rate = np.arange(n) * h, data
+        t, rate = np.arange(n) * h, seen
     hist = integrate(data, h, method, method.input, initial_dcm=motion.dcm(0.0))
     dc, info, _ = compensate(hist.t, hist.dcm, t, rate, method.input, h, method, model,
                              window_s=comp.window_s)
@@ -199,3 +229,20 @@ def compensated_drift(method, motion, h: float, data, comp) -> dict:
             "delta_compensated": slope / (motion.theta_m * motion.phi_m * motion.omega),
             "epsilon_estimated": float(e["epsilon"]) if e["coning"] else nan,
             "drift_predicted": info["drift_rad_s"]["mean"]}
+
+
+def gyro_noise(data, h: float, kind: str, arw_deg_rth: float, quantization_arcsec: float,
+               rng) -> np.ndarray:
+    """``data`` (increments rad, or rates rad/s, sampled every ``h`` s) with white noise of
+    angle random walk ``arw_deg_rth`` (deg/√h: σ = ARW·√h per increment) and pulse
+    quantisation of ``quantization_arcsec`` (the accumulated angle read in whole pulses,
+    the remainder carried)."""
+    inc = np.asarray(data, float) * (1.0 if kind == "increment" else h)
+    sigma = np.radians(arw_deg_rth) / 60.0 * np.sqrt(h)
+    if sigma > 0:
+        inc = inc + rng.normal(0.0, sigma, inc.shape)
+    if quantization_arcsec > 0:
+        q = np.radians(quantization_arcsec / 3600.0)
+        pulses = np.floor(np.cumsum(inc, axis=0) / q)
+        inc = np.diff(pulses, axis=0, prepend=0.0) * q
+    return inc if kind == "increment" else inc / h

@@ -45,6 +45,11 @@ class CompensationConfig:
                                  "fits YAML (model 13)")
     window_s: float | None = spec(None, gt=0.0, doc="sliding window of the coning estimate "
                                                     "(s); none: the whole record")
+    arw_deg_rth: float = spec(0.0, ge=0.0, doc="white gyro noise the estimator sees, as "
+                                               "angle random walk (deg/sqrt(h))")
+    quantization_arcsec: float = spec(0.0, ge=0.0, doc="gyro output pulse the estimator sees "
+                                                       "(arcsec); 0: none")
+    seed: int = spec(0, ge=0, doc="seed of that noise (mixed with the case's parameters)")
 
 
 #: one case (method, amplitude, ε, grid point) simulates at most this many gyro samples
