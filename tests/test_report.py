@@ -128,6 +128,9 @@ def run_dir(tmp_path_factory):
     write_study_artefact(run)
     write_ch5_artefacts(run, sample_rate_hz=100.0)          # the chapter-5 attitude items
     write_real_artefacts(run)                                # the real-recording items
+    from test_compensation_report import write_compensation_artefacts
+
+    write_compensation_artefacts(run)                        # Fig. 9, reduction factor
     return run
 
 

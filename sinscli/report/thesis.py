@@ -90,6 +90,21 @@ LAW_CLAIM = ("(Not a thesis claim: our closed-form drift laws.) The laws are of 
              "in the amplitudes and exact in μ; they describe a method only where the "
              "fourth-order amplitude terms are small.")
 
+# --- coning-drift compensation (Fig. 9, issue 12) ----------------------------------------------
+
+#: "the coning drift reduced by more than an order of magnitude"
+FIG9_REDUCTION = 10.0
+FIG9_CLAIM = ("SAKS3h4, h = 0.005 s (200 Hz), θ_m = φ_m = 1°, 20 Hz, ε = 90°: estimating the "
+              "coning's amplitudes, frequency and phase shift from the system's output and "
+              "subtracting the drift of model (13) at every step from the angle about which "
+              "the base does not turn reduces the coning drift by more than an order of "
+              f"magnitude (> {FIG9_REDUCTION:g}×).")
+REDUCTION_CLAIM = ("(Not a thesis figure: the thesis shows one case.) The compensation's "
+                   "reduction factor over frequency, amplitude and phase shift, with exact "
+                   f"gyros and with RL-28-class gyro errors; the thesis's bar is {FIG9_REDUCTION:g}×.")
+#: thesis chapter 5: the algorithmic drift of the stand's coning case (1°, 2 Hz, ε = 90°), rad
+CH5_CONING_DRIFT_RAD = 4.2618e-9
+
 # --- Tables 1 and 2 (calibration) --------------------------------------------------------------
 
 #: the thesis's columns: study factor name -> thesis's name
