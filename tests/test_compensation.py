@@ -188,3 +188,15 @@ def test_sliding_windows_cover_record():
     _, _, t, rate = _record(motion, 3.0)
     ests = estimate_sliding(t, rate, 1.0, 0.5, "increment", H)
     assert len(ests) == 5 and all(e.coning for e in ests)
+
+
+def test_phase_study_error_grows_with_noise_and_shrinks_with_window():
+    from sinscli.drift.phase_study import phase_study
+
+    df = phase_study(windows_s=(0.25, 1.0), frequencies_hz=(20.0,),
+                     noise=((0.0, 0.0), (0.3, 20.0)), seeds=4)
+    exact = df[df["arw_deg_rth"] == 0]
+    noisy = df[df["arw_deg_rth"] > 0].set_index("window_s")["eps_rms_err_deg"]
+    assert (exact["eps_rms_err_deg"] < 1e-3).all() and (df["detected"] == 1).all()
+    assert (noisy > 10 * exact.set_index("window_s")["eps_rms_err_deg"]).all()
+    assert noisy[1.0] < noisy[0.25]
