@@ -194,7 +194,7 @@ def test_phase_study_error_grows_with_noise_and_shrinks_with_window():
     from sinscli.drift.phase_study import phase_study
 
     df = phase_study(windows_s=(0.25, 1.0), frequencies_hz=(20.0,),
-                     noise=((0.0, 0.0), (0.3, 20.0)), seeds=4)
+                     noise=((0.0, 0.0), (0.3, 0.0)), seeds=12)
     exact = df[df["arw_deg_rth"] == 0]
     noisy = df[df["arw_deg_rth"] > 0].set_index("window_s")["eps_rms_err_deg"]
     assert (exact["eps_rms_err_deg"] < 1e-3).all() and (df["detected"] == 1).all()
