@@ -12,8 +12,9 @@ Three measurements, in one run:
    the whole record in memory, ``np.cumsum`` and one vectorised second difference per τ
    with full overlap (the textbook implementation; memory ~ 5 arrays of the record);
    ``SINSCLI_BENCH_NOISE_FULL=1`` runs the baseline at 10⁸ too (about 3 GB, minutes);
-3. ``sinscli noise`` end to end on a 6-axis IMU Parquet of 10⁷ rows (560 MB on disk) in a
-   child process: wall time and its peak resident memory (``ru_maxrss``).
+3. ``sinscli noise`` end to end on a 6-axis IMU Parquet of 10⁷ rows (about 0.5 GB on disk)
+   in a child process: wall time and its peak resident memory (``VmHWM``), which does not
+   grow with the rows (the reader holds one row group at a time).
 
 Printed figures only; nothing is asserted.
 """
@@ -121,11 +122,19 @@ def _end_to_end(rows: int) -> tuple[float, float, float]:
         start += m
     writer.close()
     size = path.stat().st_size
+    # the child's own peak: VmHWM (reset at exec), not ru_maxrss (which a forked child
+    # inherits from this process, large after the baseline)
     code = ("import resource, sys, time\n"
             "from sinscli.noise.analysis import analyse, load_noise_config\n"
             "t0 = time.perf_counter()\n"
             "analyse(sys.argv[1], load_noise_config())\n"
-            "print(time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
+            "seconds = time.perf_counter() - t0\n"
+            "try:\n"
+            "    kb = next(int(l.split()[1]) for l in open('/proc/self/status')\n"
+            "              if l.startswith('VmHWM'))\n"
+            "except OSError:\n"
+            "    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+            "print(seconds, kb)\n")
     out = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True,
                          cwd=REPO, check=True)
     seconds, rss_kb = out.stdout.split()
