@@ -20,7 +20,8 @@ def _ok(*args):
 def write_compensation_artefacts(run):
     """Small Fig. 9 attitudes and reduction grids in the run folder's layout."""
     (run / "fig9").mkdir(parents=True, exist_ok=True)
-    (run / "compensation").mkdir(parents=True, exist_ok=True)
+    for name in ("grid", "grid_noise"):
+        (run / "compensation" / name).mkdir(parents=True, exist_ok=True)
     _ok("simulate", "motion", "-c", REPO / "configs/thesis/fig9.yaml", "--set", "duration=4",
         "-o", run / "fig9/imu.parquet", "-q")
     _ok("integrate", run / "fig9/imu.parquet", "--initial", "truth", "-o",
@@ -30,7 +31,7 @@ def write_compensation_artefacts(run):
     for name in ("grid", "grid_noise"):
         _ok("sweep-coning", "-c", REPO / f"configs/thesis/compensation_{name}.yaml",
             "--set", "frequency.points=4", "--set", "amplitude_deg=[1.0]",
-            "-o", run / f"compensation/{name}.parquet", "-q")
+            "-o", run / f"compensation/{name}/sweep.parquet", "-q")
 
 
 def test_fig9_and_reduction_items(tmp_path):

@@ -3,7 +3,7 @@
 # over the whole record (20 periods), prediction by the closed-form law. Exact gyros:
 #
 #   sinscli sweep-coning -c configs/thesis/compensation_grid.yaml \
-#       -o runs/thesis/compensation/grid.parquet
+#       -o runs/thesis/compensation/grid/sweep.parquet
 #
 # (key compensation sets what --coning-compensation would), and the same with the estimator
 # seeing RL-28-class gyro errors in compensation_grid_noise.yaml.

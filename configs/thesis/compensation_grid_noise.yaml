@@ -4,7 +4,7 @@
 # algorithmic drift minus a prediction made from noisy estimates:
 #
 #   sinscli sweep-coning -c configs/thesis/compensation_grid_noise.yaml \
-#       -o runs/thesis/compensation/grid_noise.parquet
+#       -o runs/thesis/compensation/grid_noise/sweep.parquet
 methods: [SAKS3h4]
 amplitude_deg: [0.1, 0.5, 1.0, 2.0]
 epsilon_deg: [0, 45, 90, 135, 180]

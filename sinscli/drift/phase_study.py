@@ -90,9 +90,12 @@ def main(argv=None) -> int:
 
         Path(args.output).parent.mkdir(parents=True, exist_ok=True)
         df.to_csv(args.output, index=False)
-    from sinscli.report.format import markdown_table
-
-    print(markdown_table(df))
+    cols = list(df.columns)
+    print("| " + " | ".join(cols) + " |")
+    print("|" + "---|" * len(cols))
+    for row in df.itertuples(index=False):
+        print("| " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row)
+              + " |")
     return 0
 
 

@@ -73,8 +73,8 @@ def _panel(ax, rows, cols, val, lb, nothing, title):
         title="Coning compensation — reduction factor over frequency, amplitude and phase "
               "shift (SAKS3h4, 200 Hz)",
         claim=thesis.REDUCTION_CLAIM,
-        exact=parquet("compensation/grid.parquet", "coning_sweep"),
-        noisy=parquet("compensation/grid_noise.parquet", "coning_sweep", required=False))
+        exact=parquet("compensation/grid/sweep.parquet", "coning_sweep"),
+        noisy=parquet("compensation/grid_noise/sweep.parquet", "coning_sweep", required=False))
 def compensation_reduction(src: Sources) -> Output:
     sets = [("exact", "exact gyros")]
     if src.has("noisy"):
