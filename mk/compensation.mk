@@ -12,6 +12,12 @@ $(RUNS)/fig9/attitude.parquet: $(RUNS)/fig9/imu.parquet $(SRC_integrate) | $(STA
 $(RUNS)/fig9/attitude_compensated.parquet: $(RUNS)/fig9/imu.parquet $(SRC_integrate) | $(STAMP)
 	$(SINS) integrate $< -m SAKS3h4 --initial truth --coning-compensation -o $@ --force --quiet
 
+# the same with model (13) of the Fig. 7 sweep, the thesis's predictor (coning.mk's rule)
+$(RUNS)/fig9/attitude_compensated_model13.parquet: $(RUNS)/fig9/imu.parquet \
+		$(RUNS)/fig7/sweep.fits.yaml $(SRC_integrate) | $(STAMP)
+	$(SINS) integrate $< -m SAKS3h4 --initial truth \
+		--coning-compensation $(RUNS)/fig7/sweep.fits.yaml -o $@ --force --quiet
+
 # the reduction-factor grids: sweep-coning with key 'compensation' (exact / noisy estimator);
 # written out here, not with coning.mk's sweep_rule (this file is included before it)
 $(RUNS)/compensation/grid/sweep.parquet $(RUNS)/compensation/grid/sweep.fits.yaml &: \
@@ -33,5 +39,6 @@ $(RUNS)/compensation/phase_study.csv: sinscli/drift/phase_study.py \
 	$(BIN)/python -m sinscli.drift.phase_study -o $@ > /dev/null
 
 THESIS_ARTEFACTS += $(RUNS)/fig9/attitude.parquet $(RUNS)/fig9/attitude_compensated.parquet \
+	$(RUNS)/fig9/attitude_compensated_model13.parquet \
 	$(RUNS)/compensation/grid/sweep.parquet $(RUNS)/compensation/grid_noise/sweep.parquet \
 	$(RUNS)/compensation/phase_study.csv

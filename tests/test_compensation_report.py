@@ -28,6 +28,11 @@ def write_compensation_artefacts(run):
         run / "fig9/attitude.parquet", "-q")
     _ok("integrate", run / "fig9/imu.parquet", "--initial", "truth", "--coning-compensation",
         "-o", run / "fig9/attitude_compensated.parquet", "-q")
+    _ok("sweep-coning", "-c", REPO / "configs/thesis/fig7.yaml", "--set", "frequency.points=40",
+        "-o", run / "fig9/fig7_sweep.parquet", "-q")
+    _ok("integrate", run / "fig9/imu.parquet", "--initial", "truth", "--coning-compensation",
+        run / "fig9/fig7_sweep.fits.yaml", "-o", run / "fig9/attitude_compensated_model13.parquet",
+        "-q")
     for name in ("grid", "grid_noise"):
         _ok("sweep-coning", "-c", REPO / f"configs/thesis/compensation_{name}.yaml",
             "--set", "frequency.points=4", "--set", "amplitude_deg=[1.0]",
@@ -41,5 +46,6 @@ def test_fig9_and_reduction_items(tmp_path):
         "--item", "compensation_reduction", "-q")
     page = (tmp_path / "rep" / "index.html").read_text()
     assert "reduction" in page and "reproduced" in page and "not reproduced" not in page
+    assert "with model (13)" in page
     assert (tmp_path / "rep" / "compensation_reduction.png").exists()
     assert (tmp_path / "rep" / "fig9_compensation.png").exists()
