@@ -131,6 +131,9 @@ def run_dir(tmp_path_factory):
     from test_compensation_report import write_compensation_artefacts
 
     write_compensation_artefacts(run)                        # Fig. 9, reduction factor
+    from test_noise_report import write_noise_artefacts
+
+    write_noise_artefacts(run)                               # Allan deviation figures
     return run
 
 

@@ -72,6 +72,10 @@ register_yaml_kind(YamlKind("alignment", required=(
 register_yaml_kind(YamlKind("alignment_study", required=(
     "study", "units", "rows", "rows.*.class", "rows.*.window_s", "rows.*.predicted_rms_deg",
     "rows.*.observed_rms_deg")))
+# `sinscli noise`: identified noise terms of a static record (noise.report_body)
+register_yaml_kind(YamlKind("noise_terms", required=(
+    "record", "sample_interval_s", "confidence", "window", "window.stretches_s", "tau_grid",
+    "sensor_config", "curve_file"), one_of=("gyro", "accel")))
 
 
 def missing_keys(doc, pattern: str) -> list[str]:

@@ -13,7 +13,7 @@ the stretches analysed (``stretches_s``), ``confidence``, ``per_octave``, ``reso
 from __future__ import annotations
 
 from sinscli.io.schemas import ACCEL, GYRO, Column, Schema, register_schema
-from sinscli.io.yaml_io import YamlKind, register_yaml_kind
+from sinscli.io.yaml_io import YAML_KINDS
 
 AXES = GYRO + ACCEL
 #: column stem -> unit kind ("rate" follows the sensor)
@@ -41,10 +41,9 @@ ALLAN_CURVE = register_schema(Schema(
 ))
 
 
-#: the terms YAML (``sinscli noise -o``), see :mod:`sinscli.noise.report_body`
-NOISE_TERMS = register_yaml_kind(YamlKind("noise_terms", required=(
-    "record", "sample_interval_s", "confidence", "window", "window.stretches_s", "tau_grid",
-    "sensor_config", "curve_file"), one_of=("gyro", "accel")))
+#: the terms YAML (``sinscli noise -o``, see :mod:`sinscli.noise.report_body`), declared
+#: with the other YAML kinds in :mod:`sinscli.io.yaml_io`
+NOISE_TERMS = YAML_KINDS["noise_terms"]
 
 
 def axes_in(table) -> list[str]:
