@@ -24,7 +24,10 @@ def made(tmp_path_factory):
                  ["simulate", "calibration", "-c", C / "calibration/six_position.yaml", "--set",
                   "sample_rate_hz=5", "--seed", 1, "-o", d / "session.parquet"],
                  ["sweep-coning", "-c", C / "thesis/fig5.yaml", "--method", "SAKS3h4", "--set",
-                  "mu.points=3", "-o", d / "run" / "fig5" / "sweep.parquet"]):
+                  "mu.points=3", "-o", d / "run" / "fig5" / "sweep.parquet"],
+                 ["simulate", "calibration", "-c", C / "noise/static_mems.yaml", "--set",
+                  "positions=[{name: hold, up: '+z', north: '+y', duration_s: 60}]", "--seed", 1,
+                  "-o", d / "static.parquet"]):
         Path(argv[-1]).parent.mkdir(parents=True, exist_ok=True)
         res = CliRunner().invoke(cli, [str(a) for a in argv] + ["-q"], catch_exceptions=False)
         assert res.exit_code == 0, res.output
@@ -52,6 +55,7 @@ COMMANDS = {
     "import": (["import", C / "real/example_ferraris_session.csv", "--map",
                 C / "real/ferraris_mapping.yaml", "-o", "{out}/f.parquet"], None),
     "align": (["align", "{made}/session.parquet", "-o", "{out}/al.yaml"], "align"),
+    "noise": (["noise", "{made}/static.parquet", "-o", "{out}/n.yaml"], "noise"),
     "align --study": (["align", "--study", "-c", C / "alignment/study.yaml", "--set", "runs=2",
                        "--set", "windows_s=[5]", "-o", "{out}/as.yaml"], "align --study"),
 }
