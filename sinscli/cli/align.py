@@ -7,20 +7,8 @@ import click
 
 from pathlib import Path
 
-from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
-    seed_option, set_option
-
-
-def _window(ctx, param, value):
-    if value is None:
-        return None
-    try:
-        t0, t1 = (float(v) for v in value.split(":"))
-    except ValueError:
-        raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
-    if not t1 > t0:
-        raise click.BadParameter(f"{value!r}: T1 must be after T0")
-    return [t0, t1]
+from sinscli.cli.options import (config_option, force_option, output_option, quiet_option,
+                                 seed_option, set_option, time_span)
 
 
 @click.command(name="align")
@@ -31,7 +19,7 @@ def _window(ctx, param, value):
 @click.option("--latitude-deg", type=float, default=None,
               help="Site latitude (deg) [default: key 'latitude_deg', else the record's "
                    "metadata].")
-@click.option("--window", callback=_window, metavar="T0:T1", default=None,
+@click.option("--window", callback=time_span, metavar="T0:T1", default=None,
               help="Static window (s of the record's time stamps) [default: detected].")
 @click.option("--heading-deg", type=float, default=None,
               help="Give the compass heading (deg, clockwise from north) instead of "

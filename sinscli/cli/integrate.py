@@ -6,20 +6,8 @@ from pathlib import Path
 
 import click
 
-from sinscli.cli.options import force_option, input_argument, output_option, quiet_option
-
-
-def _span(ctx, param, value):
-    if value is None:
-        return None
-    try:
-        t0, t1 = (float(v) for v in value.split(":"))
-    except ValueError:
-        raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
-    if not t1 > t0:
-        raise click.BadParameter(f"{value!r}: T1 must be after T0")
-    return (t0, t1)
-
+from sinscli.cli.options import (force_option, input_argument, output_option, quiet_option,
+                                 time_span)
 
 _FILE = click.Path(dir_okay=False, path_type=Path)
 
@@ -43,14 +31,14 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
                    "start on its window).")
 @click.option("--alignment-bias", is_flag=True,
               help="Remove the alignment's gyro_bias_rad_s from the gyros.")
-@click.option("--bias-window", callback=_span, metavar="T0:T1", default=None,
+@click.option("--bias-window", callback=time_span, metavar="T0:T1", default=None,
               help="Remove the mean gyro rate of this static window (s) as a bias.")
 @click.option("--calibration", type=_FILE, default=None,
               help="Apply a `sinscli calibrate` YAML (biases, scale factors, cross-couplings).")
 @click.option("--mounting-euler-deg", nargs=3, type=float, default=None,
               metavar="YAW PITCH ROLL",
               help="Fixed mounting: the body's attitude relative to the IMU (deg).")
-@click.option("--estimate-mounting", callback=_span, metavar="T0:T1", default=None,
+@click.option("--estimate-mounting", callback=time_span, metavar="T0:T1", default=None,
               help="Estimate the mounting against the reference attitude over this window "
                    "(s) by least squares.")
 @click.option("--earth-rate/--no-earth-rate", default=False,
@@ -62,7 +50,7 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
               help="Turn rate samples into increments over the actual intervals for an "
                    "increment method (error: cubic h^5 w''''·11/720, trapezoid h^3 w''/12).")
 @click.option("--section", default=None, help="Integrate only this section of the record.")
-@click.option("--window", callback=_span, metavar="T0:T1", default=None,
+@click.option("--window", callback=time_span, metavar="T0:T1", default=None,
               help="Integrate only the samples stamped in this window (s; an increment "
                    "covers the interval before its stamp).")
 @click.option("--dcm/--no-dcm", default=True, show_default=True,

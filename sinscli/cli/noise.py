@@ -6,20 +6,8 @@ from pathlib import Path
 
 import click
 
-from sinscli.cli.options import OutputFile, config_option, force_option, input_argument, \
-    output_option, quiet_option, set_option
-
-
-def _window(ctx, param, value):
-    if value is None:
-        return None
-    try:
-        t0, t1 = (float(v) for v in value.split(":"))
-    except ValueError:
-        raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
-    if not t1 > t0:
-        raise click.BadParameter(f"{value!r}: T1 must be after T0")
-    return [t0, t1]
+from sinscli.cli.options import (OutputFile, config_option, force_option, input_argument,
+                                 output_option, quiet_option, set_option, time_span)
 
 
 def curve_path(output: Path) -> Path:
@@ -35,7 +23,7 @@ def curve_path(output: Path) -> Path:
 @click.option("--curve", "curve", type=OutputFile(), default=None,
               help="Allan deviation table [default: OUTPUT with .curve.parquet in place of "
                    ".yaml].")
-@click.option("--window", callback=_window, metavar="T0:T1", default=None,
+@click.option("--window", callback=time_span, metavar="T0:T1", default=None,
               help="Analyse the samples with T0 <= t <= T1 (s of the record's time stamps).")
 @click.option("--section", "sections", multiple=True, metavar="NAME[,NAME...]",
               help="Analyse these labelled sections, pooled (repeatable).")

@@ -201,3 +201,16 @@ def set_option(example: str):
     (its help shows it, and tests/test_help_examples.py runs it)."""
     return click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE",
                         help=f"Override a config key (dotted path), e.g. --set {example}.")
+
+
+def time_span(ctx, param, value):
+    """click callback for a ``T0:T1`` option (seconds): ``[t0, t1]`` with t1 > t0, or None."""
+    if value is None:
+        return None
+    try:
+        t0, t1 = (float(v) for v in value.split(":"))
+    except ValueError:
+        raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
+    if not t1 > t0:
+        raise click.BadParameter(f"{value!r}: T1 must be after T0")
+    return [t0, t1]
