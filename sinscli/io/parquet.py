@@ -143,6 +143,22 @@ def write_table(path: Path | str, data: pd.DataFrame, schema: Schema | str, unit
     return Path(path)
 
 
+def sinscli_metadata(arrow_schema, path) -> dict:
+    """The sinscli metadata (a dict) of a Parquet file's Arrow schema; ArtefactError naming
+    ``path`` when it is absent or not a JSON object."""
+    raw = (arrow_schema.metadata or {}).get(META_KEY)
+    if raw is None:
+        raise ArtefactError(f"{path}: Parquet file has no sinscli metadata (not written by sinscli "
+                            "— use `sinscli import` for foreign recordings)")
+    try:
+        meta = json.loads(raw)
+    except (json.JSONDecodeError, UnicodeDecodeError):
+        raise ArtefactError(f"{path}: sinscli metadata is not valid JSON") from None
+    if not isinstance(meta, dict):
+        raise ArtefactError(f"{path}: sinscli metadata is not a JSON object")
+    return meta
+
+
 def read_table(path: Path | str, schema: Schema | str | None = None) -> Table:
     """Read and validate a sinscli Parquet table (``schema`` None: take it from the file)."""
     import pyarrow as pa
@@ -153,16 +169,7 @@ def read_table(path: Path | str, schema: Schema | str | None = None) -> Table:
         table = pq.read_table(path)
     except (pa.ArrowInvalid, pa.ArrowException, OSError) as exc:
         raise ArtefactError(f"{path}: not a readable Parquet file ({str(exc).splitlines()[0]})") from None
-    raw = (table.schema.metadata or {}).get(META_KEY)
-    if raw is None:
-        raise ArtefactError(f"{path}: Parquet file has no sinscli metadata (not written by sinscli "
-                            "— use `sinscli import` for foreign recordings)")
-    try:
-        meta = json.loads(raw)
-    except (json.JSONDecodeError, UnicodeDecodeError):
-        raise ArtefactError(f"{path}: sinscli metadata is not valid JSON") from None
-    if not isinstance(meta, dict):
-        raise ArtefactError(f"{path}: sinscli metadata is not a JSON object")
+    meta = sinscli_metadata(table.schema, path)
     if schema is None:
         try:
             schema = get_schema(meta.get("schema", "?"))

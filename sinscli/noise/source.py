@@ -10,7 +10,6 @@ uniform sample interval (the Allan variance assumes one; a gap is refused, namin
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Iterator
 
@@ -46,7 +45,7 @@ class ChunkedImu:
         import pyarrow.parquet as pq
 
         from sinscli.io.atomic import require_file
-        from sinscli.io.parquet import META_KEY
+        from sinscli.io.parquet import sinscli_metadata
 
         self.path = require_file(path, "a Parquet file")
         try:
@@ -54,16 +53,7 @@ class ChunkedImu:
         except (pa.ArrowInvalid, pa.ArrowException, OSError) as exc:
             raise ArtefactError(f"{self.path}: not a readable Parquet file "
                                 f"({str(exc).splitlines()[0]})") from None
-        raw = (self._file.schema_arrow.metadata or {}).get(META_KEY)
-        if raw is None:
-            raise ArtefactError(f"{self.path}: Parquet file has no sinscli metadata (not written "
-                                "by sinscli — use `sinscli import` for foreign recordings)")
-        try:
-            meta = json.loads(raw)
-        except (json.JSONDecodeError, UnicodeDecodeError):
-            raise ArtefactError(f"{self.path}: sinscli metadata is not valid JSON") from None
-        if not isinstance(meta, dict):
-            raise ArtefactError(f"{self.path}: sinscli metadata is not a JSON object")
+        meta = sinscli_metadata(self._file.schema_arrow, self.path)
         if meta.get("schema") != "imu":
             raise ArtefactError(f"{self.path}: schema is {meta.get('schema')!r}, expected 'imu'")
         self.meta = meta
