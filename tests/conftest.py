@@ -36,3 +36,21 @@ def imu_frame(n=50, h=0.01):
     meta = {"schema": "imu", "schema_version": 1, "units": units, "gyro_kind": "increment",
             "accel_kind": "specific_force", "sample_interval_s": h, "frame": "enu-rfu"}
     return df, units, meta
+
+
+def command_tree():
+    """Every (command path, click command) of `sinscli`, groups and their leaves, walked from
+    the command table (so a new command is covered without listing it)."""
+    from click import Context, Group
+
+    out = [([], cli)]
+
+    def walk(group, path):
+        ctx = Context(group)
+        for name in group.list_commands(ctx):
+            cmd = group.get_command(ctx, name)
+            out.append((path + [name], cmd))
+            if isinstance(cmd, Group):
+                walk(cmd, path + [name])
+    walk(cli, [])
+    return out

@@ -160,20 +160,9 @@ def test_no_partial_file_on_failure(tmp_path):
 
 
 def _all_commands():
-    from sinscli.cli.main import cli
-    from click import Context, Group
+    from tests.conftest import command_tree
 
-    out = []
-
-    def walk(group, path):
-        ctx = Context(group)
-        for name in group.list_commands(ctx):
-            cmd = group.get_command(ctx, name)
-            out.append((path + [name], cmd))
-            if isinstance(cmd, Group):
-                walk(cmd, path + [name])
-    walk(cli, [])
-    return out
+    return command_tree()[1:]                  # the subcommands, not the group itself
 
 
 @pytest.mark.parametrize("path", [p for p, _ in _all_commands()], ids=" ".join)

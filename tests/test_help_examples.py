@@ -15,10 +15,11 @@ import shlex
 from pathlib import Path
 
 import pytest
-from click import Context, Group
+from click import Group
 from click.testing import CliRunner
 
 from sinscli.cli.main import cli
+from tests.conftest import command_tree
 
 REPO = Path(__file__).resolve().parents[1]
 #: options whose value is a file the command writes
@@ -28,21 +29,7 @@ SIBLINGS = {"sweep-coning": (".fits.yaml",), "calibrate": (".summary.yaml",),
             "simulate calibration": (".stand.parquet",)}
 
 
-def _tree():
-    out = [([], cli)]
-
-    def walk(group, path):
-        ctx = Context(group)
-        for name in group.list_commands(ctx):
-            cmd = group.get_command(ctx, name)
-            out.append((path + [name], cmd))
-            if isinstance(cmd, Group):
-                walk(cmd, path + [name])
-    walk(cli, [])
-    return out
-
-
-TREE = _tree()
+TREE = command_tree()
 LEAVES = {" ".join(p): c for p, c in TREE if not isinstance(c, Group)}
 
 
