@@ -94,7 +94,9 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
                    f"(heading {result.heading}); window {result.window.t_start_s:g}–"
                    f"{result.window.t_end_s:g} s ({result.window.samples} samples, "
                    f"{result.window.found}); expected 1σ roll {acc['roll']:.3g}°, pitch "
-                   f"{acc['pitch']:.3g}°, heading {head}")
+                   f"{acc['pitch']:.3g}°, heading {head}"
+                   + (" (noise on the window only: no sensor errors configured, biases not "
+                      "counted)" if e.get("sensor_errors") == "measured" else ""))
 
 
 def _study(config, overrides, seed, output, force, quiet):
