@@ -142,13 +142,7 @@ class AtomicSet:
     def member(self, path: Path | str, force: bool | None = None):
         """Yield the temporary file of the member ``path`` (written again: replaced);
         ``force`` as for :func:`check_output`, default the set's."""
-        path = check_output(path, self.force if force is None else force)
-        self._clean(folder_of(path))
-        tmp = create_temporary(path)
-        old = self._members.pop(path, None)
-        if old is not None:
-            unlink(old)
-        self._members[path] = tmp
+        path, tmp = self._allocate(path, force)
         try:
             yield tmp
         except OSError as exc:
@@ -167,17 +161,23 @@ class AtomicSet:
         if self._members.get(path) == tmp:
             del self._members[path]
 
-    def path(self, path: Path | str) -> Path:
+    def path(self, path: Path | str, force: bool | None = None) -> Path:
         """The temporary file to write the member ``path`` into, for a writer that does
-        not go through :func:`atomic_path` (the rename waits for the end of the set)."""
-        path = check_output(path, self.force)
+        not go through :func:`atomic_path` (the rename waits for the end of the set);
+        ``force`` as for :func:`check_output`, default the set's."""
+        return self._allocate(path, force)[1]
+
+    def _allocate(self, path: Path | str, force: bool | None) -> tuple[Path, Path]:
+        """(checked destination, its new temporary file); a previous temporary of the same
+        member is removed."""
+        path = check_output(path, self.force if force is None else force)
         self._clean(folder_of(path))
         tmp = create_temporary(path)
         old = self._members.pop(path, None)
         if old is not None:
             unlink(old)
         self._members[path] = tmp
-        return tmp
+        return path, tmp
 
     def remove(self, path: Path | str) -> None:
         """Delete ``path`` when the set is renamed into place (a stale output of a previous
