@@ -50,8 +50,41 @@ def _jsonable(obj):
     return obj
 
 
-def validate(data: pd.DataFrame, meta: dict, schema: Schema, where: str) -> None:
-    """Check columns, units, finiteness and time order; raise naming file and column."""
+def _pandas_kind(values) -> tuple[str, str]:
+    """(kind, dtype) of a pandas column, kind "float", "int", "str" or "other" (booleans)."""
+    if pd.api.types.is_bool_dtype(values):
+        return "other", str(values.dtype)
+    if pd.api.types.is_integer_dtype(values):
+        return "int", str(values.dtype)
+    if pd.api.types.is_numeric_dtype(values):
+        return "float", str(values.dtype)
+    if pd.api.types.is_string_dtype(values) or pd.api.types.is_object_dtype(values):
+        return "str", str(values.dtype)
+    return "other", str(values.dtype)
+
+
+def arrow_kind(arrow_type) -> tuple[str, str]:
+    """(kind, type) of an Arrow column type, in the words of :func:`validate_columns`."""
+    import pyarrow.types as pat
+
+    text = str(arrow_type)
+    if pat.is_boolean(arrow_type):
+        return "other", text
+    if pat.is_integer(arrow_type):
+        return "int", text
+    if pat.is_floating(arrow_type):
+        return "float", text
+    if pat.is_string(arrow_type) or pat.is_large_string(arrow_type) or pat.is_dictionary(arrow_type):
+        return "str", text
+    return "other", text
+
+
+def validate_columns(kinds: dict, meta: dict, schema: Schema, where: str) -> None:
+    """Check the schema name and version, the columns present, their units and the frame:
+    everything but the values, so a streaming reader can check a file before any row.
+
+    ``kinds`` maps each column, in file order, to (kind, dtype text), kind one of "float",
+    "int", "str" or "other"."""
     if meta.get("schema") != schema.name:
         raise ArtefactError(f"{where}: schema is {meta.get('schema')!r}, expected {schema.name!r}")
     version = meta.get("schema_version")
@@ -62,48 +95,30 @@ def validate(data: pd.DataFrame, meta: dict, schema: Schema, where: str) -> None
     if not isinstance(units, dict):
         raise ArtefactError(f"{where}: metadata has no 'units' table")
     for col in schema.columns:
-        if col.name not in data.columns:
+        if col.name not in kinds:
             if col.required:
                 raise ArtefactError(f"{where}: missing column {col.name!r}")
             continue
-        values = data[col.name]
-        numeric = (pd.api.types.is_numeric_dtype(values)
-                   and not pd.api.types.is_bool_dtype(values))
-        if col.kind in ("float", "int") and not numeric:
-            raise ArtefactError(f"{where}: column {col.name!r} holds {values.dtype} values, "
+        kind, dtype = kinds[col.name]
+        if col.kind == "float" and kind not in ("float", "int"):
+            raise ArtefactError(f"{where}: column {col.name!r} holds {dtype} values, "
                                 "expected numbers")
-        if col.kind == "int" and not pd.api.types.is_integer_dtype(values):
-            raise ArtefactError(f"{where}: column {col.name!r} holds {values.dtype} values, "
+        if col.kind == "int" and kind != "int":
+            raise ArtefactError(f"{where}: column {col.name!r} holds {dtype} values, "
                                 "expected integers")
-        if col.kind == "str" and not (pd.api.types.is_string_dtype(values)
-                                      or pd.api.types.is_object_dtype(values)):
-            raise ArtefactError(f"{where}: column {col.name!r} holds {values.dtype} values, "
+        if col.kind == "str" and kind != "str":
+            raise ArtefactError(f"{where}: column {col.name!r} holds {dtype} values, "
                                 "expected text")
         unit = units.get(col.name)
         if unit not in col.units:
             raise ArtefactError(f"{where}: column {col.name!r} has units {unit!r}, expected "
                                 f"{' or '.join(map(repr, col.units))}")
     known = {c.name for c in schema.columns}
-    for name in data.columns:
+    for name in kinds:
         if name not in known:
             raise ArtefactError(f"{where}: unexpected column {name!r} for schema {schema.name!r}")
         if name not in units:
             raise ArtefactError(f"{where}: column {name!r} has no units in the metadata")
-    for name in data.columns:
-        values = data[name]
-        if pd.api.types.is_numeric_dtype(values) and not pd.api.types.is_bool_dtype(values):
-            arr = values.to_numpy(dtype=float)
-            bad = np.isinf(arr) if name in schema.nan_ok else ~np.isfinite(arr)
-            if bad.any():
-                row = int(np.argmax(bad))
-                raise ArtefactError(f"{where}: column {name!r} has {int(bad.sum())} NaN or "
-                                    f"infinite value(s), first at row {row}")
-    if schema.time_column and schema.time_column in data.columns and len(data) > 1:
-        dt = np.diff(data[schema.time_column].to_numpy(dtype=float))
-        if (dt <= 0).any():
-            row = int(np.argmax(dt <= 0)) + 1
-            raise ArtefactError(f"{where}: column {schema.time_column!r} is not strictly "
-                                f"increasing (at row {row})")
     frame = meta.get("frame")
     if frame is not None:
         from sinscli.attitude import CONVENTIONS
@@ -113,6 +128,30 @@ def validate(data: pd.DataFrame, meta: dict, schema: Schema, where: str) -> None
                                 f"{', '.join(CONVENTIONS)}")
     if schema.check is not None:
         schema.check(meta, where)
+
+
+def check_values(name: str, arr: np.ndarray, schema: Schema, where: str, first_row: int = 0):
+    """Refuse NaN or infinite values (infinite only, where NaN means "not available")."""
+    bad = np.isinf(arr) if name in schema.nan_ok else ~np.isfinite(arr)
+    if bad.any():
+        row = first_row + int(np.argmax(bad))
+        raise ArtefactError(f"{where}: column {name!r} has {int(bad.sum())} NaN or "
+                            f"infinite value(s), first at row {row}")
+
+
+def validate(data: pd.DataFrame, meta: dict, schema: Schema, where: str) -> None:
+    """Check columns, units, finiteness and time order; raise naming file and column."""
+    validate_columns({n: _pandas_kind(data[n]) for n in data.columns}, meta, schema, where)
+    for name in data.columns:
+        values = data[name]
+        if pd.api.types.is_numeric_dtype(values) and not pd.api.types.is_bool_dtype(values):
+            check_values(name, values.to_numpy(dtype=float), schema, where)
+    if schema.time_column and schema.time_column in data.columns and len(data) > 1:
+        dt = np.diff(data[schema.time_column].to_numpy(dtype=float))
+        if (dt <= 0).any():
+            row = int(np.argmax(dt <= 0)) + 1
+            raise ArtefactError(f"{where}: column {schema.time_column!r} is not strictly "
+                                f"increasing (at row {row})")
 
 
 def write_table(path: Path | str, data: pd.DataFrame, schema: Schema | str, units: dict,
