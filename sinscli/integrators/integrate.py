@@ -59,6 +59,44 @@ def frame_step(frame_rate: np.ndarray | None, T: float, output: str) -> np.ndarr
     return dcm_from_rotvec(rv) if output == "dcm" else quat_from_rotvec(rv)
 
 
+def check_input(m: Method, kind: str) -> None:
+    """Refuse gyro data of ``kind`` that method ``m`` does not take."""
+    if m.input == "analytic" and kind != "analytic":
+        raise SinsError(f"method {m.name!r} needs the exact rate between gyro samples, which "
+                        "only an analytic motion gives: use it in `sinscli sweep-coning`")
+    if kind != m.input:
+        raise SinsError(f"method {m.name!r} takes gyro {m.input}s, the data are {kind}s "
+                        f"(`sinscli methods` lists the methods for {kind}s)")
+
+
+def advance(m: Method, v: np.ndarray, h: float, c0: np.ndarray, q0: np.ndarray | None,
+            left_dcm: np.ndarray, left_quat: np.ndarray, previous: np.ndarray | None = None):
+    """The attitudes over windows ``v`` (M, nodes, 3) rad (sample interval ``h`` s).
+
+    From ``c0`` (3, 3), or from ``q0`` (4,) for a method that keeps a quaternion; returns
+    (dcm (M + 1, 3, 3), quat (M + 1, 4) or None), row 0 the start. A transition may read
+    the window before its own (``bortz-1sample-prev`` does): ``previous`` (nodes, 3) is the
+    window before ``v[0]`` when ``v`` continues a record (None at its start). So consecutive
+    calls, carrying the last attitude and window, give what one call gives
+    (:mod:`sinscli.stream.engine`).
+    """
+    from sinscli.attitude import dcm_from_quat, quat_from_rotvec
+    from sinscli.integrators import kernels
+
+    if m.run is not None:
+        return m.run(v, c0, left_dcm), None
+    if previous is None:
+        trans = m.transition(v, h)
+    else:
+        trans = m.transition(np.concatenate([previous[None], v]), h)[1:]
+    if m.output == "dcm":
+        return kernels.chain_dcm(c0, np.ascontiguousarray(trans), left_dcm), None
+    if m.output == "rotvec":
+        trans = quat_from_rotvec(trans)
+    q = kernels.chain_quat(q0, np.ascontiguousarray(trans), left_quat)
+    return dcm_from_quat(q), q
+
+
 def integrate(gyro: np.ndarray, h: float, method: str | Method, kind: str,
               initial_dcm: np.ndarray | None = None, frame_rate: np.ndarray | None = None,
               t0: float = 0.0) -> AttitudeHistory:
@@ -76,16 +114,10 @@ def integrate(gyro: np.ndarray, h: float, method: str | Method, kind: str,
     frame_rate : (3,) rad/s, angular rate of the reference frame in its own axes (e.g. the
         Earth rate in ENU to integrate relative to the geographic frame), or None.
     """
-    from sinscli.attitude import dcm_from_quat, quat_from_dcm, quat_from_rotvec
-    from sinscli.integrators import kernels
+    from sinscli.attitude import quat_from_dcm
 
     m = get_method(method) if isinstance(method, str) else method
-    if m.input == "analytic" and kind != "analytic":
-        raise SinsError(f"method {m.name!r} needs the exact rate between gyro samples, which "
-                        "only an analytic motion gives: use it in `sinscli sweep-coning`")
-    if kind != m.input:
-        raise SinsError(f"method {m.name!r} takes gyro {m.input}s, the data are {kind}s "
-                        f"(`sinscli methods` lists the methods for {kind}s)")
+    check_input(m, kind)
     if m.input == "analytic":
         v = np.asarray(gyro, dtype=float) * h
     else:
@@ -95,14 +127,7 @@ def integrate(gyro: np.ndarray, h: float, method: str | Method, kind: str,
     c0 = np.eye(3) if initial_dcm is None else np.asarray(initial_dcm, dtype=float)
     T = m.span * h
     t = t0 + T * np.arange(len(v) + 1)
-    if m.run is not None:
-        return AttitudeHistory(t, m.run(v, c0, frame_step(frame_rate, T, "dcm")), None, m)
-    trans = m.transition(v, h)
-    if m.output == "dcm":
-        dcm = kernels.chain_dcm(c0, np.ascontiguousarray(trans), frame_step(frame_rate, T, "dcm"))
-        return AttitudeHistory(t, dcm, None, m)
-    if m.output == "rotvec":
-        trans = quat_from_rotvec(trans)
-    q = kernels.chain_quat(quat_from_dcm(c0), np.ascontiguousarray(trans),
-                           frame_step(frame_rate, T, "quat"))
-    return AttitudeHistory(t, dcm_from_quat(q), q, m)
+    q0 = None if m.output == "dcm" else quat_from_dcm(c0)
+    dcm, q = advance(m, v, h, c0, q0, frame_step(frame_rate, T, "dcm"),
+                     frame_step(frame_rate, T, "quat"))
+    return AttitudeHistory(t, dcm, q, m)

@@ -112,6 +112,9 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     from sinscli.integrators.record import ATTITUDE, attitude_columns
     from sinscli.io.schemas import ACCEL, GYRO, REF_Q, T
     from sinscli.pipeline import calibration as cal
+    from sinscli.pipeline.bias import window_rows
+    from sinscli.pipeline.initial import truth_at
+    from sinscli.pipeline.steps import frame_of, gyro_bias, initial_attitude
     from sinscli.pipeline.timebase import check_time_base
 
     m = get_method(spec.method)
@@ -150,25 +153,9 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     mount = np.eye(3)
     if spec.mounting_euler_deg is not None:
         mount = dcm_from_euler(np.radians(np.asarray(spec.mounting_euler_deg, float)), conv)
-    c0, source, alignment = _initial(table, spec, conv, mount, t_start, h, increments, sp.a, where)
-    lat = spec.latitude_deg
-    if alignment is not None:
-        al_lat = float(np.degrees(alignment.latitude))
-        if lat is not None and abs(lat - al_lat) > 1e-6:
-            raise SinsError(f"--latitude-deg {lat:g} but {spec.alignment} was made at latitude "
-                            f"{al_lat:.9g}°: give one latitude (or none: the alignment's)")
-        if spec.earth_rate and lat is None:
-            lat = al_lat
-    frame_rate = None
-    if spec.earth_rate:
-        from sinscli.earth import earth_rate_reference
-
-        if alignment is not None and not alignment.heading_known:
-            raise SinsError(f"{spec.alignment}: the alignment's heading is unknown, so the "
-                            "direction of the Earth's horizontal rate is too: integrate "
-                            "relative to inertial space (no --earth-rate), or align with "
-                            "--heading-deg")
-        frame_rate = earth_rate_reference(np.radians(lat), conv)
+    c0, source, alignment = initial_attitude(
+        spec, conv, mount, t_start, h, lambda: truth_at(table, sp.a, increments), sp.a, where)
+    lat, frame_rate = frame_of(spec, alignment, conv)
     out_meta["latitude_deg"] = lat
     # --- the data the method integrates (before the bias) -------------------------------
     if m.input == "increment" and kind == "rate":
@@ -183,7 +170,11 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
             raise SinsError(f"--rate-to-increment: the data are {kind}s and method {m.name!r} "
                             f"takes {m.input}s: nothing to convert")
         converted = False
-    bias, bias_info = _bias(spec, alignment, rate_all, accel, t_all, h, where)
+    def window_data(option, span):
+        s = window_rows(t_all, span, option, where)
+        return rate_all[s], None if accel is None else accel[s], t_all[s], s
+
+    bias, bias_info = gyro_bias(spec, alignment, window_data, h)
 
     def integrate_span(b, c_init, rate_of_frame):
         rates = rate_all[sp.a:sp.b] - b
@@ -284,54 +275,6 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     lines.insert(0, f"initial attitude: {source}: yaw {euler_deg[0]:.6g}, pitch "
                     f"{euler_deg[1]:.6g}, roll {euler_deg[2]:.6g} deg ({conv})")
     return pd.DataFrame(cols), ATTITUDE.units(), out_meta, lines
-
-
-def _initial(table, spec, conv, mount, t_start, h, increments, row, where):
-    """(IMU initial DCM or None for the reference, source label, alignment or None)."""
-    from sinscli.pipeline.initial import alignment_attitude, given_attitude, truth_at
-
-    if spec.alignment is not None:
-        a = alignment_attitude(spec.alignment, conv, t_start, h, where)
-        return a.dcm, (f"alignment {spec.alignment} (window {a.window.t_start_s:g}–"
-                       f"{a.window.t_end_s:g} s, heading {a.heading})"), a
-    if any(v is not None for v in (spec.initial_euler_deg, spec.initial_quaternion,
-                                   spec.initial_dcm)):
-        c, source = given_attitude(conv, spec.initial_euler_deg, spec.initial_quaternion,
-                                   spec.initial_dcm)
-        return c @ mount.T, source, None
-    if spec.initial == "truth":
-        return truth_at(table, row, increments), \
-            "truth (metadata 'truth_initial_q' of the record)" if row == 0 else \
-            "truth (the record's truth at the start)", None
-    if spec.initial == "reference":
-        return None, "reference", None
-    if spec.initial == "level":
-        return np.eye(3), "level, zero yaw (--initial level)", None
-    return np.eye(3), ("level, zero yaw (the default; --initial truth or --initial-euler-deg "
-                       "to change)"), None
-
-
-def _bias(spec, alignment, rate_all, accel, t_all, h, where):
-    """(bias rad/s, info or None); info['needs_attitude'] when the Earth's rate must come
-    out of a window's mean with the attitude integrated there."""
-    from sinscli.pipeline.bias import alignment_bias, check_window_static, window_bias, window_rows
-
-    if spec.alignment_bias:
-        b, note = alignment_bias(alignment, str(spec.alignment))
-        return b, {"source": f"alignment {spec.alignment}", "note": note,
-                   "bias_rad_s": b.tolist(), "needs_attitude": False}
-    if spec.bias_window is None:
-        return np.zeros(3), None
-    s = window_rows(t_all, spec.bias_window, "--bias-window", where)
-    from sinscli.earth import normal_gravity
-
-    g = float(normal_gravity(np.radians(spec.latitude_deg or 45.0)))
-    figures = check_window_static(rate_all[s], None if accel is None else accel[s], t_all[s],
-                                  1.0 / h, "--bias-window", g)
-    b, note = window_bias(rate_all[s], None, None)
-    return b, {"source": f"--bias-window {spec.bias_window[0]:g}:{spec.bias_window[1]:g} s",
-               "note": note, "bias_rad_s": b.tolist(), "window_rows": [s.start, s.stop],
-               "static_figures": figures, "needs_attitude": bool(spec.earth_rate)}
 
 
 def _window_bias_geographic(spec, hist, rows, rate_all, t_all, frame_rate, where):

@@ -49,42 +49,75 @@ def check_time_base(t: np.ndarray, h: float, meta: dict, first_row: int = 0) -> 
         A stamp off the fitted grid, or (no import time base) a step off ``h``, by more
         than the tolerance: row, offset and tolerance named.
     """
-    t = np.asarray(t, dtype=float)
-    dt = np.diff(t)
-    err = dt - h
-    tb = meta.get("time_base")
-    out = {"sample_interval_s": float(h),
-           "max_abs_step_error_s": float(np.max(np.abs(err))) if len(err) else 0.0,
-           "rms_step_error_s": float(np.sqrt(np.mean(err ** 2))) if len(err) else 0.0}
-    grid = isinstance(tb, dict) and all(_number(tb.get(k)) for k in ("fit_intercept_s",
-                                                                   "jitter_tolerance_s"))
-    if grid:
-        tol = float(tb["jitter_tolerance_s"])
-        r = t - (float(tb["fit_intercept_s"]) + h * (first_row + np.arange(len(t))))
-        k = int(np.argmax(np.abs(r)))
-        row = first_row + k
-        out.update(criterion="stamps within time_base.jitter_tolerance_s of the import's "
-                             "fitted grid fit_intercept_s + k h", tolerance_s=tol,
-                   max_offset_s=float(abs(r[k])))
-        if abs(r[k]) > tol:
-            raise SinsError(f"column 't' is off the import's fitted time grid at row {row} "
-                            f"(t = {t[k]:.9g} s, {r[k]:.3g} s from fit_intercept_s + k h "
-                            f"with sample_interval_s = {h:.9g} s; tolerance "
-                            f"time_base.jitter_tolerance_s {tol:.3g} s): re-import the record")
-    else:
-        tol = UNIFORM[0] * h + UNIFORM[1]
-        out.update(criterion="uniform steps (no import time base in the metadata)",
-                   tolerance_s=tol, max_offset_s=out["max_abs_step_error_s"])
-        if len(err) and out["max_abs_step_error_s"] > tol:
-            row = first_row + int(np.argmax(np.abs(err))) + 1
+    check = TimeBaseCheck(h, meta, first_row)
+    check.add(t)
+    return check.result()
+
+
+class TimeBaseCheck:
+    """:func:`check_time_base` over stamps given in consecutive pieces (``add``), for a
+    record read in batches; ``result()`` is the figures of all the stamps added."""
+
+    def __init__(self, h: float, meta: dict, first_row: int = 0):
+        self.h = float(h)
+        self.tb = meta.get("time_base")
+        self.grid = isinstance(self.tb, dict) and all(
+            _number(self.tb.get(k)) for k in ("fit_intercept_s", "jitter_tolerance_s"))
+        self.tol = (float(self.tb["jitter_tolerance_s"]) if self.grid
+                    else UNIFORM[0] * self.h + UNIFORM[1])
+        self.row = first_row             # row of the next stamp
+        self.last = None                 # the previous piece's last stamp
+        self.steps = 0
+        self.sum_sq = 0.0
+        self.max_step = 0.0
+        self.max_offset = 0.0
+
+    def add(self, t: np.ndarray) -> None:
+        t = np.asarray(t, dtype=float)
+        if not len(t):
+            return
+        h = self.h
+        first = self.row
+        dt = np.diff(t) if self.last is None else np.diff(np.concatenate([[self.last], t]))
+        base = first if self.last is None else first - 1      # row before dt[0]'s step
+        err = dt - h
+        if len(err):
+            self.steps += len(err)
+            self.sum_sq += float(np.sum(err ** 2))
+            self.max_step = max(self.max_step, float(np.max(np.abs(err))))
+        if self.grid:
+            r = t - (float(self.tb["fit_intercept_s"]) + h * (first + np.arange(len(t))))
+            k = int(np.argmax(np.abs(r)))
+            self.max_offset = max(self.max_offset, float(abs(r[k])))
+            if abs(r[k]) > self.tol:
+                raise SinsError(f"column 't' is off the import's fitted time grid at row "
+                                f"{first + k} (t = {t[k]:.9g} s, {r[k]:.3g} s from "
+                                f"fit_intercept_s + k h with sample_interval_s = {h:.9g} s; "
+                                f"tolerance time_base.jitter_tolerance_s {self.tol:.3g} s): "
+                                "re-import the record")
+        elif len(err) and np.max(np.abs(err)) > self.tol:
+            k = int(np.argmax(np.abs(err)))
             raise SinsError(f"column 't' is not uniformly sampled at sample_interval_s = "
-                            f"{h:.9g} s (row {row}: step {dt[row - first_row - 1]:.9g} s, off "
-                            f"by {err[row - first_row - 1]:.3g} s; tolerance {tol:.3g} s, and no import "
-                            "time base in the metadata): import the recording with `sinscli "
+                            f"{h:.9g} s (row {base + k + 1}: step {dt[k]:.9g} s, off by "
+                            f"{err[k]:.3g} s; tolerance {self.tol:.3g} s, and no import time "
+                            "base in the metadata): import the recording with `sinscli "
                             "import`, which fits its time base")
-    if isinstance(tb, dict):
-        out["import"] = tb
-    return out
+        self.row += len(t)
+        self.last = float(t[-1])
+
+    def result(self) -> dict:
+        out = {"sample_interval_s": self.h, "max_abs_step_error_s": self.max_step,
+               "rms_step_error_s": float(np.sqrt(self.sum_sq / self.steps)) if self.steps else 0.0}
+        if self.grid:
+            out.update(criterion="stamps within time_base.jitter_tolerance_s of the import's "
+                                 "fitted grid fit_intercept_s + k h", tolerance_s=self.tol,
+                       max_offset_s=self.max_offset)
+        else:
+            out.update(criterion="uniform steps (no import time base in the metadata)",
+                       tolerance_s=self.tol, max_offset_s=self.max_step)
+        if isinstance(self.tb, dict):
+            out["import"] = self.tb
+        return out
 
 
 def _number(v) -> bool:

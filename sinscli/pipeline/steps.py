@@ -1,0 +1,93 @@
+"""Steps of the integration pipeline that the whole-record run (:mod:`sinscli.pipeline.run`)
+and the streamed run (:mod:`sinscli.pipeline.streamed`) share: the initial attitude, the
+reference frame's rate, and the gyro bias to remove.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from sinscli.errors import SinsError
+
+
+def initial_attitude(spec, conv: str, mount: np.ndarray, t_start: float, h: float,
+                     truth: Callable[[], np.ndarray], row: int, where: str):
+    """(IMU initial DCM or None for the reference, source label, alignment or None).
+
+    ``truth()`` gives the record's true attitude at the start (asked only for
+    ``--initial truth``); ``row`` is the first row integrated.
+    """
+    from sinscli.pipeline.initial import alignment_attitude, given_attitude
+
+    if spec.alignment is not None:
+        a = alignment_attitude(spec.alignment, conv, t_start, h, where)
+        return a.dcm, (f"alignment {spec.alignment} (window {a.window.t_start_s:g}–"
+                       f"{a.window.t_end_s:g} s, heading {a.heading})"), a
+    if any(v is not None for v in (spec.initial_euler_deg, spec.initial_quaternion,
+                                   spec.initial_dcm)):
+        c, source = given_attitude(conv, spec.initial_euler_deg, spec.initial_quaternion,
+                                   spec.initial_dcm)
+        return c @ mount.T, source, None
+    if spec.initial == "truth":
+        return truth(), \
+            "truth (metadata 'truth_initial_q' of the record)" if row == 0 else \
+            "truth (the record's truth at the start)", None
+    if spec.initial == "reference":
+        return None, "reference", None
+    if spec.initial == "level":
+        return np.eye(3), "level, zero yaw (--initial level)", None
+    return np.eye(3), ("level, zero yaw (the default; --initial truth or --initial-euler-deg "
+                       "to change)"), None
+
+
+def frame_of(spec, alignment, conv: str):
+    """(latitude deg or None, the reference frame's rate (3,) rad/s or None): the Earth's
+    rate in reference axes with ``--earth-rate``, at the latitude given or the alignment's."""
+    lat = spec.latitude_deg
+    if alignment is not None:
+        al_lat = float(np.degrees(alignment.latitude))
+        if lat is not None and abs(lat - al_lat) > 1e-6:
+            raise SinsError(f"--latitude-deg {lat:g} but {spec.alignment} was made at latitude "
+                            f"{al_lat:.9g}°: give one latitude (or none: the alignment's)")
+        if spec.earth_rate and lat is None:
+            lat = al_lat
+    frame_rate = None
+    if spec.earth_rate:
+        from sinscli.earth import earth_rate_reference
+
+        if alignment is not None and not alignment.heading_known:
+            raise SinsError(f"{spec.alignment}: the alignment's heading is unknown, so the "
+                            "direction of the Earth's horizontal rate is too: integrate "
+                            "relative to inertial space (no --earth-rate), or align with "
+                            "--heading-deg")
+        frame_rate = earth_rate_reference(np.radians(lat), conv)
+    return lat, frame_rate
+
+
+def gyro_bias(spec, alignment, window_data: Callable, h: float):
+    """(bias rad/s (3,), info or None); info['needs_attitude'] when the Earth's rate must
+    come out of a window's mean with the attitude integrated there.
+
+    ``window_data(option, (t0, t1))`` gives the window's (rates (n, 3) rad/s, specific
+    force (n, 3) m/s² or None, stamps (n,) s, rows slice), refusing a window outside the
+    record.
+    """
+    from sinscli.pipeline.bias import alignment_bias, check_window_static, window_bias
+
+    if spec.alignment_bias:
+        b, note = alignment_bias(alignment, str(spec.alignment))
+        return b, {"source": f"alignment {spec.alignment}", "note": note,
+                   "bias_rad_s": b.tolist(), "needs_attitude": False}
+    if spec.bias_window is None:
+        return np.zeros(3), None
+    rate, accel, t, s = window_data("--bias-window", spec.bias_window)
+    from sinscli.earth import normal_gravity
+
+    g = float(normal_gravity(np.radians(spec.latitude_deg or 45.0)))
+    figures = check_window_static(rate, accel, t, 1.0 / h, "--bias-window", g)
+    b, note = window_bias(rate, None, None)
+    return b, {"source": f"--bias-window {spec.bias_window[0]:g}:{spec.bias_window[1]:g} s",
+               "note": note, "bias_rad_s": b.tolist(), "window_rows": [s.start, s.stop],
+               "static_figures": figures, "needs_attitude": bool(spec.earth_rate)}

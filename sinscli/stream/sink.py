@@ -1,0 +1,73 @@
+"""A sinscli Parquet table written batch by batch, encoded and written in a background
+thread, with its metadata — known only at the end — in the file's footer.
+
+The file is written to a temporary beside the output inside :func:`sinscli.io.atomic_path`
+by the caller, so an interrupted run leaves no partial artefact.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from sinscli.stream.threads import Background
+
+#: Parquet options of streamed tables. Dictionary encoding of float columns costs 4–5× the
+#: time of plain encoding on attitude series and gains nothing (measured, bench_stream);
+#: no Arrow schema is stored, so the footer's key–value metadata is the schema's
+#: metadata on reading (the only way to add it after the rows).
+WRITE_OPTIONS = dict(compression="snappy", use_dictionary=False, write_statistics=False,
+                     store_schema=False)
+
+
+class TableSink:
+    """Write float64 columns ``names`` of schema ``schema`` to ``path`` (a temporary).
+
+    ``write(columns)`` takes a dict name -> (n,) array (copied or converted before the
+    call returns, so the caller may reuse its buffers); ``close(meta)`` adds the sinscli
+    metadata (schema, version, units, package version and ``meta``) and closes the file.
+    """
+
+    def __init__(self, path: Path | str, schema, names, units: dict):
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        self.schema = schema
+        self.names = tuple(names)
+        self.units = {n: units[n] for n in self.names}
+        self._arrow = pa.schema([(n, pa.float64()) for n in self.names])
+        self._writer = pq.ParquetWriter(str(path), self._arrow, **WRITE_OPTIONS)
+        self._pa = pa
+        self._stage = Background(self._write, depth=2)
+        self.rows = 0
+
+    def _write(self, arrays):
+        self._writer.write_batch(self._pa.record_batch(arrays, schema=self._arrow))
+
+    def write(self, columns: dict) -> None:
+        n = len(columns[self.names[0]])
+        if n == 0:
+            return
+        arrays = [self._pa.array(np.array(columns[k], dtype=np.float64, copy=True))
+                  for k in self.names]
+        self.rows += n
+        self._stage.submit(arrays)
+
+    def close(self, meta: dict) -> None:
+        from sinscli import __version__
+        from sinscli.io.parquet import META_KEY, _jsonable
+
+        self._stage.close()
+        full = {"schema": self.schema.name, "schema_version": self.schema.version,
+                "package_version": __version__, **_jsonable(meta), "units": self.units}
+        self._writer.add_key_value_metadata({META_KEY.decode(): json.dumps(full)})
+        self._writer.close()
+
+    def abandon(self) -> None:
+        self._stage.abandon()
+        try:
+            self._writer.close()
+        except Exception:       # the temporary is removed by the caller either way
+            pass

@@ -1,0 +1,121 @@
+"""A sinscli Parquet table read in batches: checked before the first row, its values
+checked batch by batch, memory bounded by the batch (and the file's row groups), never by
+the record.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+
+from sinscli.errors import ArtefactError
+
+#: rows per batch read (a row group of the file is decoded at most once per batch)
+BATCH_ROWS = 1 << 18
+
+
+class TableStream:
+    """A Parquet table of a sinscli schema, opened for reading in batches.
+
+    Attributes
+    ----------
+    path : Path. meta : dict, the sinscli metadata. schema : the table's Schema.
+    columns : tuple of str, the columns in the file. rows : int, number of rows.
+    """
+
+    def __init__(self, path: Path | str, schema: str):
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        from sinscli.io.atomic import require_file
+        from sinscli.io.parquet import arrow_kind, sinscli_metadata, validate_columns
+        from sinscli.io.schemas import get_schema
+
+        self.path = require_file(path, "a Parquet file")
+        try:
+            self._file = pq.ParquetFile(self.path)
+        except (pa.ArrowInvalid, pa.ArrowException, OSError) as exc:
+            raise ArtefactError(f"{self.path}: not a readable Parquet file "
+                                f"({str(exc).splitlines()[0]})") from None
+        arrow = self._file.schema_arrow
+        self.meta = sinscli_metadata(arrow, self.path)
+        self.schema = get_schema(schema)
+        validate_columns({f.name: arrow_kind(f.type) for f in arrow}, self.meta, self.schema,
+                         str(self.path))
+        self.columns = tuple(arrow.names)
+        self.rows = int(self._file.metadata.num_rows)
+
+    def has(self, *names: str) -> bool:
+        return all(n in self.columns for n in names)
+
+    def batches(self, columns, start: int = 0, stop: int | None = None,
+                batch_rows: int = BATCH_ROWS) -> Iterator[tuple[int, dict]]:
+        """Yield (first row, {column: (n,) array}) over rows ``start`` … ``stop`` − 1.
+
+        Numeric columns come as float64 (text columns as object arrays). The values of the
+        columns read are checked as the whole-table reader checks them (finite, NaN only where the schema allows
+        it; the time column strictly increasing, across batches too), naming the row.
+        """
+        from sinscli.io.parquet import check_values
+
+        stop = self.rows if stop is None else min(stop, self.rows)
+        columns = list(columns)
+        time_col = self.schema.time_column
+        last_t = None
+        md = self._file.metadata
+        row0 = 0
+        where = str(self.path)
+        for g in range(md.num_row_groups):
+            n_g = md.row_group(g).num_rows
+            lo, hi = max(start, row0), min(stop, row0 + n_g)
+            if lo >= hi:
+                row0 += n_g
+                continue
+            at = row0
+            for batch in self._file.iter_batches(batch_size=batch_rows, row_groups=[g],
+                                                 columns=columns, use_threads=False):
+                n = batch.num_rows
+                a, b = max(lo, at), min(hi, at + n)
+                if a < b:
+                    out = {}
+                    for name, col in zip(batch.schema.names, batch.columns):
+                        arr = col.slice(a - at, b - a)
+                        if arr.type.id in _NUMERIC:
+                            x = arr.to_numpy(zero_copy_only=False)
+                            x = x.astype(np.float64, copy=False)
+                            check_values(name, x, self.schema, where, first_row=a)
+                        else:
+                            x = np.asarray(arr.to_pylist(), dtype=object)
+                        out[name] = x
+                    if time_col in out:
+                        t = out[time_col]
+                        _increasing(t, last_t, a, time_col, where)
+                        last_t = t[-1]
+                    yield a, out
+                at += n
+                if at >= hi:
+                    break
+            row0 += n_g
+
+
+def _increasing(t: np.ndarray, last: float | None, first_row: int, name: str, where: str):
+    bad = np.diff(t) <= 0
+    if last is not None and t[0] <= last:
+        raise ArtefactError(f"{where}: column {name!r} is not strictly increasing (at row "
+                            f"{first_row})")
+    if bad.any():
+        raise ArtefactError(f"{where}: column {name!r} is not strictly increasing (at row "
+                            f"{first_row + int(np.argmax(bad)) + 1})")
+
+
+def _numeric_ids() -> frozenset:
+    import pyarrow as pa
+
+    return frozenset(t.id for t in (pa.float64(), pa.float32(), pa.float16(), pa.int8(),
+                                    pa.int16(), pa.int32(), pa.int64(), pa.uint8(),
+                                    pa.uint16(), pa.uint32(), pa.uint64()))
+
+
+_NUMERIC = _numeric_ids()
