@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sinscli.drift import coning_drift, drift_slope
-from sinscli.drift.laws import has_law, leading_coefficient, small_amplitude_delta
+from sinscli.drift.laws import delta_law, has_law, leading_coefficient, small_amplitude_delta
 from sinscli.integrators import REGISTRY, get_method
 
 A = 1e-4        # rad: small enough that fourth-order amplitude terms are < 1e-4 relative
@@ -34,11 +34,12 @@ def test_drift_matches_closed_form_law(name, eps_deg):
 @pytest.mark.parametrize("name", ODD_POISSON)
 def test_odd_order_non_orthonormal_drift_at_zero_phase(name):
     """At ε = 0 the coning term vanishes; odd-n Poisson methods still drift through their
-    symmetric defect (law term 4), which is what makes them peak at ε = 0."""
+    symmetric defect (law term 4), which is what makes them peak at ε = 0. For n = 3 that
+    defect is of fourth order in amplitude (the two-term law, :func:`delta_law`)."""
     m = get_method(name)
     a = 1e-2 if m.order == 3 else A   # the n = 3 term is itself of relative order a²
     r = coning_drift(m, a, a, 1.0, 0.0, MU, periods=40)
-    law = small_amplitude_delta(m, MU, 0.0, a, a)
+    law = delta_law(m, MU, 0.0, a, a)
     assert r.delta == pytest.approx(law, rel=0.01)
 
 

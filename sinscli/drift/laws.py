@@ -28,8 +28,9 @@ So   δ = [½F sin ε Σγ_ij sin Δ_ij − ½ sin ε (κ − sin κ) + ½(|ĝ|�
           − ½F cos ε Σ(γ_ij − ½α_iα_j) cos Δ_ij] / κ,   Δ_ij = (τ_j − τ_i) μ.
 
 For Poisson Picard with n = 3 the second-order defect vanishes and the leading cos ε
-term is of fourth order, −mean(|Φ|²Φ_xΦ_y)/24 per update: δ₃ = −¼(θ_m² + φ_m²)
-sin⁴(κ/2) cos ε / κ, added here; it is why odd orders peak at ε = 0.
+term is of fourth order (−¼(θ_m² + φ_m²) sin⁴(κ/2) cos ε / κ at small μ); it is why odd
+orders peak at ε = 0. That term and every other of fourth order in the amplitudes are in
+:mod:`sinscli.drift.laws_fourth`; :func:`delta_law` adds them to the law here.
 
 Each method's α, γ and node times are given where it is registered
 (:class:`sinscli.integrators.SecondOrderForm`, the modules of
@@ -56,8 +57,9 @@ def has_law(method) -> bool:
 
 
 def small_amplitude_delta(method, mu, epsilon, theta_m: float = 0.0, phi_m: float = 0.0):
-    """δ(μ, ε) by the closed-form law of the module docstring (leading order in the
-    amplitudes; ``theta_m``, ``phi_m`` only enter the n = 3 Poisson fourth-order term)."""
+    """δ(μ, ε) by the closed-form law of the module docstring: the term of second order
+    in the amplitudes, which does not depend on them (``theta_m``, ``phi_m`` are accepted
+    for the callers of the two-term :func:`delta_law` and ignored)."""
     form = second_order_form(method)
     mu = np.asarray(mu, dtype=float)[..., None, None]
     kappa = method.span * mu[..., 0, 0]
@@ -74,11 +76,25 @@ def small_amplitude_delta(method, mu, epsilon, theta_m: float = 0.0, phi_m: floa
     if form.symmetric_defect:
         sym = form.gamma - 0.5 * np.outer(form.alpha, form.alpha)
         delta = delta - 0.5 * np.cos(epsilon) * np.sum(F * sym * np.cos(d), axis=(-2, -1))
-    if form.quartic_cos:
-        # |Φ|⁴ of the method's own first-order increment: exact one times |ĝ|⁴
-        delta = delta - form.quartic_cos * (theta_m ** 2 + phi_m ** 2) \
-            * np.sin(kappa / 2) ** 4 * np.cos(epsilon) * gain2 ** 2
     return delta / kappa
+
+
+def fourth_order_delta(method, mu, epsilon, theta_m: float, phi_m: float):
+    """The term of δ of fourth order in the amplitudes θ_m, φ_m (rad), exact in μ
+    (:mod:`sinscli.drift.laws_fourth`); shape of ``mu``."""
+    from sinscli.drift.laws_fourth import thesis_terms
+
+    second_order_form(method)
+    shape = np.shape(mu)
+    _, d4 = thesis_terms(method, np.ravel(mu), epsilon, theta_m, phi_m)
+    return d4.reshape(shape)
+
+
+def delta_law(method, mu, epsilon, theta_m: float, phi_m: float):
+    """The two-term law δ = δ₂ + δ₄: :func:`small_amplitude_delta` (second order in the
+    amplitudes) plus :func:`fourth_order_delta`."""
+    return small_amplitude_delta(method, mu, epsilon) \
+        + fourth_order_delta(method, mu, epsilon, theta_m, phi_m)
 
 
 def leading_coefficient(method, epsilon: float = np.pi / 2, mu0: float = 2e-2):

@@ -34,12 +34,17 @@ ORDER_KINDS = {"approximations": "successive approximations n kept by Picard's m
 
 @dataclass(frozen=True, kw_only=True)
 class SecondOrderForm:
-    """A method's transition to second order in its data v_j (rad):
+    """A method's transition as a polynomial in its data v_j (rad), to degree 4, the
+    input of the closed-form drift laws (:mod:`sinscli.drift.laws`, second order in the
+    amplitudes, and :mod:`sinscli.drift.laws_fourth`, fourth order). With V_j = [v_j×]:
 
-        A = I + Σ_j α_j V_j + Σ_ij γ_ij V_i V_j,   V_j = [v_j×]
+        A = I + Σ_j α_j V_j + Σ_ij γ_ij V_i V_j + Σ cubic_ijk V_iV_jV_k + Σ quartic_ijkl V_iV_jV_kV_l
 
-    (quaternion and rotation-vector methods likewise), the input of the closed-form
-    drift law (:mod:`sinscli.drift.laws`, whose docstring derives it).
+    for a DCM method (output ``dcm``); the same with the pure quaternions ½v_j for the
+    letters, a = 1 + …, for a quaternion method (output ``quat``); for a rotation-vector
+    method (output ``rotvec``) the rotation vector φ = Σ α_j v_j + ½ Σ γ_ij v_i × v_j +
+    (the Lie element of degree 3 and 4: [φ×]'s words ``cubic`` and ``quartic``). Data
+    beyond degree 4 do not enter the drift to fourth order in amplitude.
 
     tau : (p,) node times of the data in units of h from the update start (an increment
         sits at the middle of its interval, j + ½).
@@ -48,10 +53,8 @@ class SecondOrderForm:
     data : "rate" (v = h w at the nodes) or "increment".
     symmetric_defect : True for Poisson DCM methods, whose symmetric second-order part
         accumulates in the DCM; rotations and quaternions have none.
-    quartic_cos : coefficient c of the fourth-order-in-amplitude term
-        −c (θ_m² + φ_m²) sin⁴(κ/2) cos ε |ĝ|⁴ per update, which leads where the
-        second-order cos ε term vanishes (Poisson Picard with three approximations:
-        c = ¼); 0 elsewhere.
+    cubic, quartic : (p, p, p), (p, p, p, p) word weights of degree 3 and 4; None (the
+        default) for a transition with no such terms.
     """
 
     tau: np.ndarray
@@ -59,7 +62,8 @@ class SecondOrderForm:
     gamma: np.ndarray
     data: str
     symmetric_defect: bool
-    quartic_cos: float = 0.0
+    cubic: np.ndarray | None = None
+    quartic: np.ndarray | None = None
 
     def __post_init__(self):
         for key in ("tau", "alpha", "gamma"):
@@ -68,8 +72,20 @@ class SecondOrderForm:
         if self.alpha.shape != (p,) or self.gamma.shape != (p, p):
             raise ValueError(f"second-order form: tau {self.tau.shape}, alpha "
                              f"{self.alpha.shape} and gamma {self.gamma.shape} do not match")
+        for key, r in (("cubic", 3), ("quartic", 4)):
+            w = getattr(self, key)
+            w = np.zeros((p,) * r) if w is None else np.asarray(w, dtype=float)
+            if w.shape != (p,) * r:
+                raise ValueError(f"second-order form: {key} {w.shape} does not match {p} data")
+            object.__setattr__(self, key, w)
         if self.data not in ("rate", "increment"):
             raise ValueError(f"second-order form: data {self.data!r} is not 'rate' or 'increment'")
+
+    def words(self, output: str) -> list[np.ndarray]:
+        """The word weights of degree 1..4 of the transition (``output`` dcm or quat) or
+        of [φ×] (rotvec): the second-order weights written as words."""
+        second = 0.5 * (self.gamma - self.gamma.T) if output == "rotvec" else self.gamma
+        return [self.alpha, second, self.cubic, self.quartic]
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -103,5 +103,5 @@ for s in range(1, 5):
         description=f"Picard, Bortz equation, 4th order: {s} increment(s)/update, "
                     f"degree-{s - 1} rate polynomial.",
         transition=picard_transition("bortz_picard", fit, 4),
-        law=fit_form(fit, 4, increment_nodes(s), "increment", False),
+        law=fit_form(fit, 4, increment_nodes(s), "increment", False, rotvec=True),
         family="bortz-picard"))

@@ -13,7 +13,8 @@ import numpy as np
 from sinscli.attitude import skew
 from sinscli.integrators import polynomial as poly
 from sinscli.integrators.method import Method, SecondOrderForm
-from sinscli.integrators.picard import (fit_form, increment_nodes, picard_transition,
+from sinscli.integrators.picard import (fit_form, form_from_words, g_add, g_mul, graded,
+                                        increment_nodes, letter, picard_transition,
                                         poisson_picard_run)
 from sinscli.integrators.registry import register
 
@@ -50,12 +51,35 @@ def rk4_dcm(v0, vm, v1):
     return eye + (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
 
 
+def rk4_words(c: float, letters=(0, 1, 2)):
+    """The RK4 recursion of :func:`rk4_dcm` evaluated on letters (W = c·V at the nodes
+    ``letters``): its words to degree 4 — (W0 + 4Wm + W1)/6, (W0Wm + WmWm + WmW1)/6,
+    (W0WmWm + WmWmW1)/12, W0WmWmW1/24."""
+    p = max(letters) + 1
+    one = graded(p, 1.0)
+    w0, wm, w1 = (letter(j, p, c) for j in letters)
+    k1 = w0
+    k2 = g_mul(g_add((1.0, one), (0.5, k1)), wm)
+    k3 = g_mul(g_add((1.0, one), (0.5, k2)), wm)
+    k4 = g_mul(g_add((1.0, one), (1.0, k3)), w1)
+    return g_add((1.0, one), (1 / 6, k1), (2 / 6, k2), (2 / 6, k3), (1 / 6, k4))
+
+
 def rk4_form(c: float, tau, symmetric_defect: bool) -> SecondOrderForm:
-    """RK4 on a linear equation: M1 = (W0 + 4Wm + W1)/6, M2 = (W0Wm + WmWm + WmW1)/6, with
-    W = c·v at the nodes (c = T/h, the update interval in sample intervals)."""
-    return SecondOrderForm(tau=tau, alpha=c * np.array([1.0, 4.0, 1.0]) / 6.0,
-                           gamma=c * c * np.array([[0, 1.0, 0], [0, 1.0, 1.0], [0, 0, 0]]) / 6.0,
-                           data="rate", symmetric_defect=symmetric_defect)
+    """RK4 on a linear equation (:func:`rk4_words`), W = c·v at the nodes (c = T/h, the
+    update interval in sample intervals)."""
+    return form_from_words(rk4_words(c), tau, "rate", symmetric_defect)
+
+
+def _trap_words():
+    # (I + ½V0)(I − ½V1)⁻¹ = (I + ½V0) Σ_k (½V1)^k
+    one = graded(2, 1.0)
+    half1 = letter(1, 2, 0.5)
+    series, power = one, one
+    for _ in range(4):
+        power = g_mul(power, half1)
+        series = g_add((1.0, series), (1.0, power))
+    return g_mul(g_add((1.0, one), (1.0, letter(0, 2, 0.5))), series)
 
 
 def _classic(name, span, nodes, order, description, transition, law, input="rate"):
@@ -68,11 +92,9 @@ def _classic(name, span, nodes, order, description, transition, law, input="rate
 _classic("poisson-rect", 1, (0,), 1, "Rectangles (Euler): A = I + h[w_k×], left rate sample.",
          _rect, SecondOrderForm(tau=(0,), alpha=(1.0,), gamma=[[0.0]], data="rate",
                                 symmetric_defect=True))
-# (I + ½V0)(I − ½V1)⁻¹ = I + ½V0 + ½V1 + ¼V0V1 + ¼V1² + …
 _classic("poisson-trap", 1, (0, 1), 2,
          "Trapezoids (implicit, solved exactly): A = (I + h/2 W_k)(I − h/2 W_{k+1})⁻¹.", _trap,
-         SecondOrderForm(tau=(0, 1), alpha=(0.5, 0.5), gamma=[[0, 0.25], [0, 0.25]],
-                         data="rate", symmetric_defect=True))
+         form_from_words(_trap_words(), (0, 1), "rate", True))
 _classic("poisson-heun", 1, (0, 1), 2,
          "Predictor–corrector: Euler predictor, trapezoidal corrector (Heun).", _heun,
          SecondOrderForm(tau=(0, 1), alpha=(0.5, 0.5), gamma=[[0, 0.5], [0, 0]], data="rate",
@@ -87,8 +109,7 @@ _classic("poisson-rk4-hold", 1, (0,), 4,
          "Runge–Kutta 4 over T = h with one rate sample per step held through the step "
          "(no intra-step rate information).",
          lambda v, h: rk4_dcm(v[:, 0], v[:, 0], v[:, 0]),
-         SecondOrderForm(tau=(0,), alpha=(1.0,), gamma=[[0.5]], data="rate",
-                         symmetric_defect=True))
+         form_from_words(rk4_words(1.0, (0, 0, 0)), (0,), "rate", True))
 _classic("poisson-rk4-exact", 1, (0, 0.5, 1), 4,
          "Runge–Kutta 4 over T = h with the exact analytic rate at t, t+h/2, t+h (study).",
          lambda v, h: rk4_dcm(v[:, 0], v[:, 1], v[:, 2]), rk4_form(1.0, (0, 0.5, 1), True),

@@ -1,0 +1,161 @@
+"""Truncated power series ("jets") in an amplitude scale λ, vectorised over phases, for
+the fourth-order drift laws (:mod:`sinscli.drift.laws_fourth`).
+
+A jet is an array whose first axis holds the coefficients of λ⁰ … λ⁴ (``ORDER`` + 1 of
+them); the other axes are the caller's (grid of μ, phases, vector or matrix axes).
+Products are Cauchy products truncated above λ⁴. The motions' amplitudes carry one power
+of λ each, so at λ = 1 the coefficient of λ^r is the term of order r in the amplitudes.
+
+The phase functions met here are trigonometric polynomials whose λ^r coefficient has
+degree ≤ r in the phase; on ``N_PHASE`` equally spaced phases (more than twice the
+highest degree) their mean and shifts are exact (:func:`phase_mean`, :func:`phase_shift`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+ORDER = 4
+J = ORDER + 1
+#: phases per period: harmonics up to ORDER (and products of them up to ORDER) are exact
+N_PHASE = 16
+
+
+def zeros(shape) -> np.ndarray:
+    return np.zeros((J, *shape))
+
+
+def const(x) -> np.ndarray:
+    """The jet whose λ⁰ coefficient is ``x`` (broadcast array)."""
+    x = np.asarray(x, dtype=float)
+    out = np.zeros((J, *x.shape))
+    out[0] = x
+    return out
+
+
+def lin(x) -> np.ndarray:
+    """The jet λ·x."""
+    x = np.asarray(x, dtype=float)
+    out = np.zeros((J, *x.shape))
+    out[1] = x
+    return out
+
+
+def mul(a, b, op=np.multiply) -> np.ndarray:
+    """Truncated Cauchy product Σ_{i+j=r} op(a_i, b_j) (``op`` e.g. np.matmul, np.cross)."""
+    first = op(a[0], b[0])
+    out = np.zeros((J, *first.shape), dtype=np.result_type(a, b))
+    for r in range(J):
+        for i in range(r + 1):
+            if np.any(a[i]) and np.any(b[r - i]):
+                out[r] += op(a[i], b[r - i])
+    return out
+
+
+def matmul(a, b) -> np.ndarray:
+    return mul(a, b, np.matmul)
+
+
+def series(x, coeffs) -> np.ndarray:
+    """Σ_k coeffs[k] x^k for a jet x without λ⁰ term (x^k = O(λ^k): k ≤ 4 suffice)."""
+    out = np.zeros_like(x)
+    out[0] = coeffs[0]
+    power = None
+    for k in range(1, min(len(coeffs), J)):
+        power = x if power is None else mul(power, x)
+        out = out + coeffs[k] * power
+    return out
+
+
+def sin(x):
+    return series(x, [0.0, 1.0, 0.0, -1 / 6, 0.0])
+
+
+def cos(x):
+    return series(x, [1.0, 0.0, -0.5, 0.0, 1 / 24])
+
+
+def reciprocal(x) -> np.ndarray:
+    """1/x for a scalar jet with a nonzero λ⁰ term."""
+    c = x[0]
+    u = x / c
+    u[0] = 0.0
+    return series(u, [1.0, -1.0, 1.0, -1.0, 1.0]) / c
+
+
+def _eye_like(x):
+    n = x.shape[-1]
+    return const(np.broadcast_to(np.eye(n), x.shape[1:]).copy())
+
+
+def mat_series(x, coeffs) -> np.ndarray:
+    """Σ_k coeffs[k] X^k (matrix powers) for a matrix jet X without λ⁰ term."""
+    out = coeffs[0] * _eye_like(x)
+    power = None
+    for k in range(1, min(len(coeffs), J)):
+        power = x if power is None else matmul(power, x)
+        out = out + coeffs[k] * power
+    return out
+
+
+def expm(x):
+    """exp(X), X a matrix jet with no λ⁰ term."""
+    return mat_series(x, [1.0, 1.0, 0.5, 1 / 6, 1 / 24])
+
+
+def logm(x):
+    """log(X) for a matrix jet X = I + O(λ)."""
+    return mat_series(x - _eye_like(x), [0.0, 1.0, -0.5, 1 / 3, -0.25])
+
+
+def skew(v) -> np.ndarray:
+    """[v×] of a (…, 3) array (any leading axes, jets included)."""
+    out = np.zeros(v.shape + (3,), dtype=v.dtype)
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    out[..., 0, 1], out[..., 0, 2] = -z, y
+    out[..., 1, 0], out[..., 1, 2] = z, -x
+    out[..., 2, 0], out[..., 2, 1] = -y, x
+    return out
+
+
+def transpose(x):
+    return np.swapaxes(x, -1, -2)
+
+
+def phase_grid(n: int = N_PHASE) -> np.ndarray:
+    return 2 * np.pi * np.arange(n) / n
+
+
+def phase_mean(x, axis: int) -> np.ndarray:
+    """Mean over the phase axis ``axis`` (exact for the jets met here)."""
+    return np.mean(x, axis=axis)
+
+
+def _kappa(kappa, ndim: int, axis: int):
+    """κ (one per μ, the axis just before the phase axis) shaped against an array of
+    ``ndim`` axes whose phase axis was moved last."""
+    return np.asarray(kappa, dtype=float).reshape((-1,) + (1,) * (ndim - axis))
+
+
+def phase_shift(x, kappa, axis: int) -> np.ndarray:
+    """x(φ + κ) from its values on the phase grid (axis ``axis``; the μ axis, of κ, just
+    before it), by its harmonics."""
+    x = np.moveaxis(x, axis, -1)
+    n = x.shape[-1]
+    k = np.fft.fftfreq(n, 1.0 / n)
+    out = np.fft.ifft(np.fft.fft(x, axis=-1) * np.exp(1j * k * _kappa(kappa, x.ndim, axis)),
+                      axis=-1).real
+    return np.moveaxis(out, -1, axis)
+
+
+def solve_shift(r, kappa, axis: int) -> np.ndarray:
+    """Periodic q with zero mean and q(φ + κ) − q(φ) = r(φ) − mean r (harmonic by
+    harmonic: q̂_n = r̂_n / (e^{inκ} − 1), n ≠ 0)."""
+    r = np.moveaxis(r, axis, -1)
+    n = r.shape[-1]
+    k = np.fft.fftfreq(n, 1.0 / n)
+    den = np.exp(1j * k * _kappa(kappa, r.ndim, axis)) - 1.0
+    den = np.where(k == 0, 1.0, den)
+    spec = np.fft.fft(r, axis=-1) / den
+    spec[..., 0] = 0.0
+    return np.moveaxis(np.fft.ifft(spec, axis=-1).real, -1, axis)

@@ -1,0 +1,253 @@
+"""Drift laws to fourth order in the amplitudes, exact in μ, for every registered method.
+
+Derivation. Let C_k be the computed attitude after k updates and C(t) the exact one;
+write C_k = F_k C(t_k), F the error in the reference frame. With C_{k+1} = C_k A_k
+(A_k the method's transition: a DCM factor, or the DCM of its quaternion or rotation
+vector),
+
+    F_{k+1} = F_k H_k,   H_k = C(t_k) A_k C(t_{k+1})ᵀ,
+
+exactly. H_k = H(φ_k) depends on the update only through the motion's phase φ_k = ω t_k,
+which advances by κ = ωT (T = span·h) per update. Such a product has a discrete Floquet
+normal form: a periodic P(φ) and a constant generator L with
+
+    H(φ) = P(φ)⁻¹ e^L P(φ + κ),   so   F_k = P(φ_0)⁻¹ e^{kL} P(φ_k).
+
+Expanded in an amplitude scale λ (θ_m, φ_m ∝ λ; H = I at λ = 0), P = e^Q and the order-r
+terms follow one by one: with R_r the λ^r term of log(e^Q H(φ) e^{−Q(φ+κ)}) computed with
+Q's lower terms, L_r = mean_φ R_r and Q_r solves Q_r(φ + κ) − Q_r(φ) = R_r − L_r (for each
+harmonic n ≠ 0, Q̂_n = R̂_n / (e^{inκ} − 1)). This is the phase average of the chained
+updates with every between-update (BCH) term of order ≤ 4 included: the non-orthonormal
+(symmetric) part of a Poisson method's H, the first-order gain error of rate methods and
+their cross terms are all in R_r. The yaw read from the DCM's elements,
+ψ = atan2(−C₀₁, C₁₁) (:func:`sinscli.attitude.yaw_from_elements`), then grows per update by
+
+    dψ/dk = mean_φ ∇ψ(X) : (P(φ_0)⁻¹ L P(φ) C(φ)),   X = P(φ_0)⁻¹ P(φ) C(φ),
+
+(to first order in L, which is O(λ² μ^N); the simulation starts at φ_0 = 0 from the exact
+attitude), and δ = (dψ/dk) / (κ θ_m φ_m). Odd orders in λ vanish (λ → −λ is the phase
+shift φ → φ + π); the λ² term is the second-order law of :mod:`sinscli.drift.laws` (an
+independent derivation of it, compared in the tests), the λ⁴ term the new one.
+
+Every ingredient is exact: the data (rate samples h w(t + τh), increments ∫w dt) and C(t)
+are trigonometric functions of the phase, expanded in λ (their λ^r terms are
+trigonometric polynomials of degree ≤ r, integrated harmonic by harmonic); A is the
+method's own polynomial in its data to degree 4 (its words,
+:meth:`sinscli.integrators.SecondOrderForm.words`, from its fit, Picard/Bortz structure or
+rule), exponentiated for rotation vectors and normalised for quaternions; means and
+shifts over 16 phases are exact for degree ≤ 4 (:mod:`sinscli.drift.jets`). The result is
+therefore exact in μ up to rounding (no series in μ is truncated); rounding sets a floor
+where the drift of a high-order method is below ~1e-16 relative to the data
+(μ^N ≲ 1e-13).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sinscli.drift import jets
+
+#: where the error is read: the yaw from DCM elements (thesis) or the z rotation (cone)
+READOUTS = ("yaw", "z")
+
+
+@dataclass(frozen=True)
+class ThesisMotionJet:
+    """Thesis coning ψ = 0, θ = θ_m sin(φ + ε), γ = φ_m sin φ, φ = ωt, as λ-jets."""
+
+    theta_m: float
+    phi_m: float
+    epsilon: float
+    readout: str = "yaw"
+
+    def angles(self, phase):
+        th = jets.lin(self.theta_m * np.sin(phase + self.epsilon))
+        ga = jets.lin(self.phi_m * np.sin(phase))
+        return th, ga
+
+    def rate(self, phase):
+        """Body rate / ω, (J, *phase.shape, 3): (θ' cos γ, γ', θ' sin γ)."""
+        _, ga = self.angles(phase)
+        dth = jets.lin(self.theta_m * np.cos(phase + self.epsilon))
+        dga = jets.lin(self.phi_m * np.cos(phase))
+        return np.stack([jets.mul(dth, jets.cos(ga)), dga, jets.mul(dth, jets.sin(ga))], -1)
+
+    def dcm(self, phase):
+        """C = R_x(θ) R_y(γ) (enu-rfu, ψ = 0), (J, *phase.shape, 3, 3)."""
+        th, ga = self.angles(phase)
+        ct, st, cg, sg = jets.cos(th), jets.sin(th), jets.cos(ga), jets.sin(ga)
+        one, zero = jets.const(np.ones(phase.shape)), jets.zeros(phase.shape)
+        rx = np.stack([np.stack([one, zero, zero], -1), np.stack([zero, ct, -st], -1),
+                       np.stack([zero, st, ct], -1)], -2)
+        ry = np.stack([np.stack([cg, zero, sg], -1), np.stack([zero, one, zero], -1),
+                       np.stack([-sg, zero, cg], -1)], -2)
+        return jets.matmul(rx, ry)
+
+
+@dataclass(frozen=True)
+class ConeMotionJet:
+    """Classical cone of half-angle α (:class:`sinscli.motion.ClassicalCone`), φ = Ωt:
+    C = I + sin α [n×] + (1 − cos α)[n×]², n = (cos φ, sin φ, 0); its error read as the
+    rotation about z."""
+
+    half_angle: float
+    readout: str = "z"
+
+    def _trig(self, shape):
+        a = jets.const(np.zeros(shape))
+        a[1] = self.half_angle
+        one_minus_cos = -jets.cos(a)
+        one_minus_cos[0] += 1.0          # only the λ⁰ term of 1
+        return jets.sin(a), one_minus_cos
+
+    def rate(self, phase):
+        s, c1 = self._trig(phase.shape)
+        return np.stack([-s * np.sin(phase), s * np.cos(phase), -c1], -1)
+
+    def dcm(self, phase):
+        s, c1 = self._trig(phase.shape)
+        n = np.stack([np.cos(phase), np.sin(phase), np.zeros_like(phase)], -1)
+        k = jets.skew(n)
+        eye = np.broadcast_to(np.eye(3), k.shape)
+        return eye[None] * jets.const(np.ones(phase.shape))[..., None, None] \
+            + s[..., None, None] * k[None] + c1[..., None, None] * (k @ k)[None]
+
+
+def _increments(motion, start, stop):
+    """∫ w dt over phases [start, stop] (arrays of one shape), harmonic by harmonic."""
+    grid = jets.phase_grid()
+    spec = np.fft.fft(motion.rate(grid), axis=1) / len(grid)        # (J, n, 3)
+    n = np.fft.fftfreq(len(grid), 1.0 / len(grid))
+    safe = np.where(n == 0, 1.0, n)
+
+    def primitive(x):
+        e = np.exp(1j * n * x[..., None])
+        return np.where(n == 0, x[..., None], e / (1j * safe))
+    basis = primitive(stop) - primitive(start)                       # (*shape, n)
+    return np.einsum("jnc,...n->j...c", spec, basis).real
+
+
+def method_data(method, motion, mu, phase):
+    """The method's data v_j per update, (J, p, nμ, nφ, 3) rad, at update-start phases."""
+    form = method.law
+    mu = np.asarray(mu, dtype=float)[:, None]
+    out = []
+    for tau in form.tau:
+        if form.data == "rate":
+            out.append(motion.rate(phase[None, :] + tau * mu) * mu[None, ..., None])
+        else:
+            out.append(_increments(motion, phase + (tau - 0.5) * mu, phase + (tau + 0.5) * mu))
+    return np.stack(out, axis=1)
+
+
+def _generators(v, output):
+    """The letters: [v×] (3×3), or for quaternions the left product by the pure
+    quaternion ½v (4×4, u⊗q = [−u·q_v, q₀u + u×q_v])."""
+    if output != "quat":
+        return jets.skew(v)
+    u = 0.5 * v
+    g = np.zeros(v.shape[:-1] + (4, 4))
+    g[..., 1:, 0] = u
+    g[..., 0, 1:] = -u
+    g[..., 1:, 1:] = jets.skew(u)
+    return g
+
+
+def _word_sum(words, G):
+    """Σ over words of degree 1..4 of w[i1..ir] G_i1 ⋯ G_ir (Horner from the right).
+    G: (J, p, …, n, n) jets; returns (J, …, n, n)."""
+    p = G.shape[1]
+    eye = np.eye(G.shape[-1])
+    tail = None                          # Σ over the last letters, indexed by the prefix
+    for r in range(4, 0, -1):
+        w = words[r - 1].reshape((p,) * r + (1,) * (G.ndim - 4) + (1, 1))
+        term = jets.const(w * eye)                                    # (J, p^r, …)
+        if tail is not None:
+            term = term + tail
+        # G_{i_r} @ term[..., i_r], summed over i_r: G broadcast over the prefix
+        g = G.reshape((G.shape[0],) + (1,) * (r - 1) + G.shape[1:])
+        tail = jets.matmul(g, term).sum(axis=r)
+    return tail
+
+
+def _quat_dcm(a):
+    """DCM of the quaternion jets a (J, …, 4), normalised (as dcm_from_quat does)."""
+    q0, qv = a[..., 0], a[..., 1:]
+    n2 = jets.mul(q0, q0) + jets.mul(qv, qv).sum(-1)
+    eye = np.eye(3)
+    c = (jets.mul(q0, q0) - jets.mul(qv, qv).sum(-1))[..., None, None] * eye \
+        + 2.0 * jets.mul(qv[..., :, None], qv[..., None, :]) \
+        + 2.0 * jets.mul(q0[..., None, None], jets.skew(qv))
+    return jets.mul(c, jets.reciprocal(n2)[..., None, None])
+
+
+def transition(method, v):
+    """The method's transition A (J, …, 3, 3) from its data jets v (J, p, …, 3)."""
+    words = method.law.words(method.output)
+    total = _word_sum(words, _generators(v, method.output))
+    if method.output == "rotvec":
+        return jets.expm(total)
+    n = total.shape[-1]
+    one = jets.const(np.broadcast_to(np.eye(n), total.shape[1:]).copy())
+    if method.output == "quat":
+        return _quat_dcm((one + total)[..., :, 0])
+    return one + total
+
+
+def floquet(H, kappa):
+    """(L (J, nμ, n, n), Q (J, nμ, nφ, n, n)) of H(φ) = e^{−Q(φ)} e^L e^{Q(φ+κ)}."""
+    Q = np.zeros_like(H)
+    L = np.zeros_like(H[:, :, 0])
+    for r in range(1, jets.J):
+        M = jets.logm(jets.matmul(jets.matmul(jets.expm(Q), H),
+                                  jets.expm(-jets.phase_shift(Q, kappa, axis=2))))
+        L[r] = jets.phase_mean(M[r], axis=1)
+        Q[r] = jets.solve_shift(M[r], kappa, axis=1)
+    return L, Q
+
+
+def drift_per_update(method, motion, mu):
+    """Jet (J, nμ) of the error's growth per update: yaw (rad) or z rotation (rad)."""
+    mu = np.atleast_1d(np.asarray(mu, dtype=float))
+    phase = jets.phase_grid()
+    kappa = method.span * mu
+    c_now = motion.dcm(phase)[:, None]                                # (J, 1, nφ, 3, 3)
+    c_next = motion.dcm(phase[None, :] + kappa[:, None])               # (J, nμ, nφ, 3, 3)
+    A = transition(method, method_data(method, motion, mu, phase))
+    H = jets.matmul(jets.matmul(c_now, A), jets.transpose(c_next))
+    L, Q = floquet(H, kappa)
+    P = jets.expm(Q)
+    p0_inv = jets.expm(-Q[:, :, :1])                                   # φ_0 = 0
+    left = jets.matmul(p0_inv, L[:, :, None])
+    if motion.readout == "z":
+        d = jets.matmul(left, P)
+        return jets.phase_mean(0.5 * (d[..., 1, 0] - d[..., 0, 1]), axis=2)
+    X = jets.matmul(jets.matmul(p0_inv, P), c_now)
+    dX = jets.matmul(jets.matmul(left, P), c_now)
+    x01, x11, d01, d11 = X[..., 0, 1], X[..., 1, 1], dX[..., 0, 1], dX[..., 1, 1]
+    num = jets.mul(x01, d11) - jets.mul(d01, x11)
+    den = jets.mul(x01, x01) + jets.mul(x11, x11)
+    return jets.phase_mean(jets.mul(num, jets.reciprocal(den)), axis=2)
+
+
+def thesis_terms(method, mu, epsilon, theta_m, phi_m):
+    """(δ₂, δ₄): the second- and fourth-order terms of δ = (dψ/dt)/(θ_m φ_m ω) for the
+    thesis motion (arrays over ``mu``; δ₂ + δ₄ is the two-term law)."""
+    mu = np.atleast_1d(np.asarray(mu, dtype=float))
+    d = drift_per_update(method, ThesisMotionJet(theta_m, phi_m, epsilon), mu)
+    scale = method.span * mu * theta_m * phi_m
+    return d[2] / scale, d[4] / scale
+
+
+def cone_terms(method, half_angle, coning_rate, h):
+    """(second, fourth)-order terms of the drift (rad/s, about body/reference z) of a
+    method on the classical cone of ``half_angle`` (rad) at ``coning_rate`` (rad/s, > 0),
+    sampled at ``h`` (s); arrays over ``h``."""
+    if coning_rate <= 0:
+        raise ValueError("cone_terms: the coning rate must be positive")
+    h = np.atleast_1d(np.asarray(h, dtype=float))
+    d = drift_per_update(method, ConeMotionJet(half_angle), coning_rate * h)
+    T = method.span * h
+    return d[2] / T, d[4] / T
