@@ -5,9 +5,9 @@ the estimated parameters, and subtract it at every step from the angle about the
 Prediction. The drift is dΔψ/dt = δ θ_m φ_m ω (rad/s) with μ = ω h, h the gyro sample
 interval. δ comes from
 
-* the closed-form law of the method (:func:`sinscli.drift.laws.small_amplitude_delta`),
-  exact in μ and carrying the ε dependence (sin ε, and cos ε terms where the method has
-  them) — the default; or
+* the closed-form law of the method (:func:`sinscli.drift.laws.delta_law`: second plus
+  fourth order in the amplitudes, exact in μ) carrying the ε and amplitude dependence
+  (sin ε, and cos ε terms where the method has them) — the default; or
 * model (13) of a ``sweep-coning`` fits file, δ₁₃ = k μ^N + g μ^(N+2), fitted at one phase
   ε₀ (and one amplitude). It is carried to the estimated ε by the law's ratio
   δ_law(μ, ε)/δ_law(μ, ε₀) where the method has a law, otherwise by sin ε / sin ε₀ — a
@@ -54,19 +54,19 @@ def load_model13(path, method_name: str) -> dict:
 
 def predict_delta(method, mu, epsilon, theta_m, phi_m, model: dict | None = None):
     """δ at μ = ω h and phase ε (rad) by the law (``model`` None) or model (13)."""
-    from sinscli.drift.laws import has_law, small_amplitude_delta
+    from sinscli.drift.laws import delta_law, has_law
     from sinscli.drift.models import model13
 
     if model is None:
         if not has_law(method):
             raise SinsError(f"method {method.name!r} has no closed-form drift law: give a "
                             "model (13) fits file (`sinscli sweep-coning`) to compensate")
-        return float(small_amplitude_delta(method, mu, epsilon, theta_m, phi_m))
+        return float(delta_law(method, mu, epsilon, theta_m, phi_m))
     d13 = float(model13(mu, model["k"], model["N"], model["g"]))
     e0 = model["epsilon"]
     if has_law(method):
-        ref = float(small_amplitude_delta(method, mu, e0, theta_m, phi_m))
-        now = float(small_amplitude_delta(method, mu, epsilon, theta_m, phi_m))
+        ref = float(delta_law(method, mu, e0, theta_m, phi_m))
+        now = float(delta_law(method, mu, epsilon, theta_m, phi_m))
         return d13 * now / ref if ref != 0 else 0.0
     return d13 * np.sin(epsilon) / np.sin(e0) if np.sin(e0) != 0 else 0.0
 

@@ -86,6 +86,9 @@ def fourth_order_delta(method, mu, epsilon, theta_m: float, phi_m: float):
 
     second_order_form(method)
     shape = np.shape(mu)
+    if theta_m * phi_m == 0:
+        # no coning: every term of the yaw drift carries the factor θ_m φ_m
+        return np.zeros(shape)
     _, d4 = thesis_terms(method, np.ravel(mu), epsilon, theta_m, phi_m)
     return d4.reshape(shape)
 

@@ -140,7 +140,7 @@ def sweep_tasks(cfg: SweepConfig):
 
 def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> list[dict]:
     """One task of the sweep: a row of drift results per method at one point."""
-    from sinscli.drift.laws import has_law, small_amplitude_delta
+    from sinscli.drift.laws import fourth_order_delta, has_law, small_amplitude_delta
     from sinscli.drift.measure import coning_drift, gyro_for, updates_for
     from sinscli.motion import ThesisConing
 
@@ -150,13 +150,17 @@ def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> l
     for m in cfg.method_list():
         data = gyro_for(m, motion, h, updates_for(m, motion.period_s, h, cfg.periods), cache)
         r = coning_drift(m, a, a, w, eps, h, cfg.periods, gyro=data)
-        law = (float(small_amplitude_delta(m, r.mu, eps, a, a))
-               if has_law(m) else float("nan"))
+        # the two-term law (second + fourth order in the amplitudes) and its second-order
+        # part alone, so that the sweep shows what the fourth-order terms do
+        law2 = float(small_amplitude_delta(m, r.mu, eps)) if has_law(m) else float("nan")
+        law = law2 + float(fourth_order_delta(m, r.mu, eps, a, a)) if has_law(m) \
+            else float("nan")
         rows.append({"method": m.name, "equation": m.equation, "amplitude": a,
                      "epsilon": eps, "omega": w, "frequency_hz": w / (2 * np.pi), "h": h,
                      "mu": r.mu, "drift": r.drift, "drift_deg_h": np.degrees(r.drift) * 3600,
                      "drift_stderr": r.drift_stderr, "delta": r.delta,
-                     "delta_law": law, "orthonormality": r.orthonormality,
+                     "delta_law": law, "delta_law2": law2,
+                     "orthonormality": r.orthonormality,
                      "updates": r.updates})
         if cfg.compensation is not None:
             from sinscli.drift.compensation import compensated_drift
@@ -204,16 +208,20 @@ def run_sweep(cfg: SweepConfig, progress=None, scheduler=None, parts=None):
     return pd.DataFrame([row for rows in results for row in rows])
 
 
-#: rows of a coning-drift sweep (`sinscli sweep-coning`), one per method and grid point
+#: rows of a coning-drift sweep (`sinscli sweep-coning`), one per method and grid point.
+#: Version 2: ``delta_law`` is the two-term law (second + fourth order in the amplitudes,
+#: :func:`sinscli.drift.laws.delta_law`) and ``delta_law2`` its second-order part; in a
+#: version-1 table ``delta_law`` was the second-order law alone and ``delta_law2`` absent.
 SWEEP = register_schema(Schema(
     name="coning_sweep",
-    version=1,
+    version=2,
     columns=(Column("method", ("-",), kind="str"), Column("equation", ("-",), kind="str"),
              Column("amplitude", ("rad",)), Column("epsilon", ("rad",)),
              Column("omega", ("rad/s",)), Column("frequency_hz", ("Hz",)), Column("h", ("s",)),
              Column("mu", ("rad",)), Column("drift", ("rad/s",)),
              Column("drift_deg_h", ("deg/h",)), Column("drift_stderr", ("rad/s",)),
              Column("delta", ("-",)), Column("delta_law", ("-",)),
+             Column("delta_law2", ("-",), required=False),
              Column("orthonormality", ("-",)), Column("updates", ("-",), kind="int"),
              # with key 'compensation' (sweep-coning --coning-compensation)
              Column("drift_compensated", ("rad/s",), required=False),
@@ -221,7 +229,7 @@ SWEEP = register_schema(Schema(
              Column("delta_compensated", ("-",), required=False),
              Column("epsilon_estimated", ("rad",), required=False),
              Column("drift_predicted", ("rad/s",), required=False)),
-    nan_ok=("delta_law", "drift_compensated", "drift_compensated_stderr", "delta_compensated",
+    nan_ok=("delta_law", "delta_law2", "drift_compensated", "drift_compensated_stderr", "delta_compensated",
             "epsilon_estimated", "drift_predicted"),
 ))
 SWEEP_UNITS = SWEEP.units()
