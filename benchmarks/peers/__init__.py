@@ -1,0 +1,1 @@
+"""Benchmark peers: other packages run on the same records as sinscli, for comparison."""
