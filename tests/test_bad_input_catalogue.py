@@ -352,7 +352,10 @@ MEMORY_CASES = [
                           "periods=30", "-o", OUT), 1,
          "1.88e+07 gyro samples in the largest case (key 'periods' 30, smallest μ 1e-05 rad "
          "from key 'mu.min')", env=MEMORY),
-    Case("memory-integrate", ("integrate", "{in}/imu.parquet", "-o", OUT), 1,
+    # a streamed integration needs a batch, whatever the record: only the options that hold
+    # the whole record in memory (here the coning compensation) estimate what they need
+    Case("memory-integrate", ("integrate", "{in}/imu.parquet", "--coning-compensation",
+                              "-o", OUT), 1,
          "imu.parquet: 100 gyro samples: the run needs about 90 kB of memory",
          env={"SINSCLI_MEMORY_LIMIT": "10K"}),
     Case("memory-study", ("calibrate", "--study", "-c", AKS, "--set", "runs=100000", "-o", OUT),

@@ -231,15 +231,15 @@ def test_a_calibration_for_other_units_or_another_layout_is_refused(run, miscali
 
 def test_a_given_mounting_with_the_reference_start_and_no_dcm(run, recording, tmp_path):
     """The mounting known beforehand (--mounting-euler-deg) instead of estimated: from the
-    reference's first fix the error stays at the reference's noise; --no-dcm leaves the DCM
-    columns out."""
+    reference's first fix the error stays at the reference's noise; the DCM columns
+    are left out by default and written on request (--columns)."""
     from sinscli.attitude import euler_from_dcm
 
     angles = np.degrees(euler_from_dcm(MOUNT))
     out = tmp_path / "a.parquet"
     r = run("integrate", recording / "ref.parquet", "--initial", "reference",
             "--mounting-euler-deg", *map(str, angles), "--earth-rate", "--latitude-deg", "50.45",
-            "--no-dcm", "-o", out)
+            "-o", out)
     assert r.exit_code == 0, r.output
     t = read_table(out)
     assert "c00" not in t.data.columns and "q0" in t.data.columns
@@ -248,3 +248,13 @@ def test_a_given_mounting_with_the_reference_start_and_no_dcm(run, recording, tm
     # one noisy fix fixes the start (≤ 0.05°), the rest is the reference's own noise
     assert np.degrees(np.nanmax(t.data["ref_err_angle"])) < 0.12
     assert np.degrees(t.data["err_angle"].max()) < 0.06
+    out2 = tmp_path / "b.parquet"
+    r = run("integrate", recording / "ref.parquet", "--initial", "reference",
+            "--mounting-euler-deg", *map(str, angles), "--earth-rate", "--latitude-deg", "50.45",
+            "--columns", "time,dcm,ref_errors", "--every", "5", "-o", out2)
+    assert r.exit_code == 0, r.output
+    t2 = read_table(out2)
+    assert list(t2.data.columns) == ["t", *(f"c{i}{j}" for i in range(3) for j in range(3)),
+                                     "ref_err_yaw", "ref_err_pitch", "ref_err_roll",
+                                     "ref_err_angle"]
+    np.testing.assert_array_equal(t2.data["t"], t.data["t"][::5])

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import click
 
-from sinscli.cli.options import (force_option, input_argument, output_option, quiet_option,
-                                 time_span)
+from sinscli.cli.options import (force_option, input_argument, output_option, progress,
+                                 quiet_option, steps, time_span)
 
 _FILE = click.Path(dir_okay=False, path_type=Path)
 
@@ -53,8 +53,16 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
 @click.option("--window", callback=time_span, metavar="T0:T1", default=None,
               help="Integrate only the samples stamped in this window (s; an increment "
                    "covers the interval before its stamp).")
-@click.option("--dcm/--no-dcm", default=True, show_default=True,
-              help="Also write the raw DCM elements c00..c22.")
+@click.option("--columns", default=None, metavar="LIST",
+              help="Columns to write, comma-separated: groups time, quaternion, euler, dcm "
+                   "(raw c00..c22), errors, ref_errors, or single column names [default: "
+                   "time,quaternion,euler, and errors / ref_errors where the record has "
+                   "truth / a reference]. The time is always written.")
+@click.option("--every", type=click.IntRange(min=1), default=1, show_default=True,
+              metavar="K", help="Write every K-th update (update 0, the initial attitude, "
+                                "and each K-th after it).")
+@click.option("--batch-rows", type=click.IntRange(min=1024), default=None, metavar="N",
+              help="Rows read per batch (memory is bounded by it) [default: 262144].")
 @click.option("--coning-compensation", "coning_compensation", is_flag=False,
               flag_value="law", default=None, metavar="[MODEL.yaml]",
               help="Estimate coning from the gyros (sliding windows) and subtract the "
@@ -67,8 +75,8 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
 def integrate(record, output, method, initial, initial_euler_deg, initial_quaternion,
               initial_dcm, alignment, alignment_bias, bias_window, calibration,
               mounting_euler_deg, estimate_mounting, earth_rate, latitude_deg,
-              rate_to_increment, section, window, dcm, coning_compensation, coning_window,
-              force, quiet):
+              rate_to_increment, section, window, columns, every, batch_rows,
+              coning_compensation, coning_window, force, quiet):
     """Attitude from a record's gyro outputs by a chosen kinematic equation and method:
     calibration applied, gyro bias removed, rates turned into increments for an increment
     method, from an initial attitude (truth, level, given, an alignment or a reference),
@@ -78,6 +86,11 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
     The initial attitude used (and where it came from) is said on stderr and recorded in
     the attitude's metadata under 'initial_attitude'; given angles, quaternion or DCM are
     the body's, truth, alignment and reference the IMU's.
+
+    The record is read, integrated and written in batches (memory bounded by --batch-rows,
+    the results bit for bit those of one pass), except with --estimate-mounting,
+    --initial reference, --coning-compensation, --rate-to-increment or --bias-window with
+    --earth-rate, which need the whole record in memory.
 
     \b
     Example:
@@ -90,13 +103,11 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
     """
     import numpy as np
 
-    from sinscli.cli.options import steps, summary
+    from sinscli.cli.options import summary
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.errors import SinsError
     from sinscli.integrators import get_method
-    from sinscli.io import read_table, write_table
-    from sinscli.memory import integration_bytes, require_memory
-    from sinscli.pipeline import PipelineSpec, run_pipeline
+    from sinscli.pipeline.run import PipelineSpec
 
     try:
         get_method(method)  # an unknown method fails before any reading
@@ -133,6 +144,7 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
     if coning_compensation not in (None, "law") and not Path(coning_compensation).is_file():
         raise click.BadParameter(f"{coning_compensation}: no such file",
                                  param_hint="'--coning-compensation'")
+    want = _columns(columns)
     spec = PipelineSpec(method=method, initial=initial, initial_euler_deg=initial_euler_deg,
                         initial_quaternion=initial_quaternion, initial_dcm=initial_dcm,
                         alignment=alignment, alignment_bias=alignment_bias,
@@ -140,10 +152,67 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
                         mounting_euler_deg=mounting_euler_deg,
                         estimate_mounting=estimate_mounting, earth_rate=earth_rate,
                         latitude_deg=latitude_deg, rate_to_increment=rate_to_increment,
-                        section=section, window=window, dcm=dcm,
+                        section=section, window=window,
+                        dcm=want is not None and any(c.startswith("c") for c in want),
                         coning_compensation=coning_compensation,
                         coning_window_s=coning_window)
     prepare_outputs([output], [record, alignment, calibration], force)
+    from sinscli.pipeline.streamed import whole_record_reason
+
+    if whole_record_reason(spec) is None:
+        lines, written, meta = _streamed(record, spec, output, want, every, batch_rows, force,
+                                         quiet, earth_rate)
+    else:
+        lines, written, meta = _whole(record, spec, output, want, every, force, quiet,
+                                      earth_rate)
+    for line in lines:
+        summary(quiet, line, err=True)
+    summary(quiet, f"wrote {output} ({written} attitudes, method {meta['method']})", err=True)
+
+
+def _columns(text):
+    """The columns named by --columns (None: the defaults)."""
+    if text is None:
+        return None
+    from sinscli.integrators.record import column_group
+
+    names = []
+    for item in (p.strip() for p in text.split(",")):
+        try:
+            names += [c for c in column_group(item) if c not in names]
+        except ValueError as exc:
+            raise click.BadParameter(str(exc), param_hint="'--columns'") from None
+    return tuple(names) if "t" in names else ("t", *names)
+
+
+def _streamed(record, spec, output, want, every, batch_rows, force, quiet, earth_rate):
+    from sinscli.io.atomic import atomic_path
+    from sinscli.pipeline.streamed import run_streamed
+    from sinscli.stream.source import BATCH_ROWS, TableStream
+
+    stream = TableStream(record, "imu")
+    with progress(range(stream.rows), quiet, "integrate", length=stream.rows) as bar:
+        done = [0]
+
+        def tick(rows):
+            if hasattr(bar, "update"):
+                bar.update(rows - done[0])
+            done[0] = rows
+        with atomic_path(output, force) as tmp:
+            meta, lines, sink, written = _about(
+                record, run_streamed, stream, spec, tmp, want, every,
+                batch_rows or BATCH_ROWS, str(record), tick)
+            meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate})
+            sink.close(meta)
+    return lines, written, meta
+
+
+def _whole(record, spec, output, want, every, force, quiet, earth_rate):
+    from sinscli.errors import SinsError
+    from sinscli.io import read_table, write_table
+    from sinscli.memory import integration_bytes, require_memory
+    from sinscli.pipeline import run_pipeline
+
     with steps(quiet, "integrate", 3) as advance:
         table = read_table(record, "imu")
         advance("read")
@@ -152,12 +221,19 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
                        "integrate a shorter record")
         df, units, meta, lines = _about(record, run_pipeline, table, spec, str(record))
         advance("integrated")
-        meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate})
+        if want is not None:
+            missing = [c for c in want if c not in df.columns]
+            if missing:
+                raise SinsError(f"--columns {missing[0]}: not available for {record} (it has "
+                                f"{', '.join(df.columns)})")
+            df = df[list(want)]
+        if every > 1:
+            df = df.iloc[::every].reset_index(drop=True)
+        meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate,
+                     "columns": list(df.columns), "every": int(every)})
         write_table(output, df, "attitude", units, meta, force=force)
         advance("written")
-    for line in lines:
-        summary(quiet, line, err=True)
-    summary(quiet, f"wrote {output} ({len(df)} attitudes, method {meta['method']})", err=True)
+    return lines, len(df), meta
 
 
 def _about(record, func, *args):

@@ -20,17 +20,34 @@ ERR_ANGLE = "err_angle"
 REF_ERRORS = ("ref_err_yaw", "ref_err_pitch", "ref_err_roll")
 REF_ERR_ANGLE = "ref_err_angle"
 DCM = tuple(f"c{i}{j}" for i in range(3) for j in range(3))
+#: groups of columns that ``--columns`` takes by name, beside single column names
+COLUMN_GROUPS = {"time": ("t",), "quaternion": ("q0", "q1", "q2", "q3"),
+                 "euler": ("yaw", "pitch", "roll"), "dcm": DCM, "errors": (*ERRORS, ERR_ANGLE),
+                 "ref_errors": (*REF_ERRORS, REF_ERR_ANGLE)}
 
-#: attitude time series written by `sinscli integrate`, one row per update instant:
-#: orthonormalised attitude as a quaternion and Euler–Krylov angles; the method's raw DCM
-#: (unless --no-dcm); for a record with truth the errors against it; for a record with a
-#: reference attitude (ref_q columns) the errors against that (NaN where it had no fix)
+
+def column_group(name: str) -> tuple[str, ...]:
+    """The columns of group ``name`` of :data:`COLUMN_GROUPS`, or (``name``,) for one of the
+    schema's own column names; ValueError for anything else."""
+    if name in COLUMN_GROUPS:
+        return COLUMN_GROUPS[name]
+    if name in {c.name for c in ATTITUDE.columns}:
+        return (name,)
+    raise ValueError(f"{name!r} is not an attitude column or group (groups: "
+                     f"{', '.join(COLUMN_GROUPS)}; columns: "
+                     f"{', '.join(c.name for c in ATTITUDE.columns)})")
+
+#: attitude time series written by `sinscli integrate`, one row per update instant (or
+#: every K-th, --every): by default the orthonormalised attitude as a quaternion and
+#: Euler–Krylov angles, for a record with truth the errors against it, for a record with
+#: a reference attitude (ref_q columns) the errors against that (NaN where it had no fix);
+#: the method's raw DCM on request (--columns dcm). Only the time is always there.
 ATTITUDE = register_schema(Schema(
     name="attitude",
     version=1,
     columns=(Column("t", ("s",)),
-             *(Column(f"q{i}", ("-",)) for i in range(4)),
-             Column("yaw", ("rad",)), Column("pitch", ("rad",)), Column("roll", ("rad",)),
+             *(Column(f"q{i}", ("-",), required=False) for i in range(4)),
+             *(Column(c, ("rad",), required=False) for c in ("yaw", "pitch", "roll")),
              *(Column(c, ("-",), required=False) for c in DCM),
              *(Column(c, ("rad",), required=False) for c in ERRORS),
              Column(ERR_ANGLE, ("rad",), required=False),
@@ -43,9 +60,14 @@ ATTITUDE = register_schema(Schema(
 
 def initial_from_truth(table) -> np.ndarray:
     """The exact initial DCM of a simulated record (metadata ``truth_initial_q``)."""
+    return initial_from_meta(table.meta)
+
+
+def initial_from_meta(meta: dict) -> np.ndarray:
+    """The exact initial DCM in a simulated record's metadata ``truth_initial_q``."""
     from sinscli.attitude import dcm_from_quat
 
-    q = table.meta.get("truth_initial_q")
+    q = meta.get("truth_initial_q")
     if q is None:
         raise SinsError("the record has no truth (metadata 'truth_initial_q'); give "
                         "--initial-euler-deg instead of --initial truth")

@@ -11,14 +11,17 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from sinscli import __version__
 from sinscli.errors import ArtefactError
 from sinscli.io.atomic import atomic_path, require_file
 from sinscli.io.schemas import Schema, get_schema
+
+if TYPE_CHECKING:  # pandas is imported where a table is made: a streamed run never needs it
+    import pandas as pd
 
 META_KEY = b"sinscli"
 
@@ -52,6 +55,8 @@ def _jsonable(obj):
 
 def _pandas_kind(values) -> tuple[str, str]:
     """(kind, dtype) of a pandas column, kind "float", "int", "str" or "other" (booleans)."""
+    import pandas as pd
+
     if pd.api.types.is_bool_dtype(values):
         return "other", str(values.dtype)
     if pd.api.types.is_integer_dtype(values):
@@ -141,6 +146,8 @@ def check_values(name: str, arr: np.ndarray, schema: Schema, where: str, first_r
 
 def validate(data: pd.DataFrame, meta: dict, schema: Schema, where: str) -> None:
     """Check columns, units, finiteness and time order; raise naming file and column."""
+    import pandas as pd
+
     validate_columns({n: _pandas_kind(data[n]) for n in data.columns}, meta, schema, where)
     for name in data.columns:
         values = data[name]

@@ -149,20 +149,49 @@ def reference_errors(cols: dict, ref: np.ndarray, conv: str):
     from sinscli.integrators.record import REF_ERR_ANGLE, REF_ERRORS, error_columns
 
     out = error_columns(cols, ref, conv, REF_ERRORS, REF_ERR_ANGLE)
-    ang = out[REF_ERR_ANGLE]
-    fix = np.isfinite(ang)
-    info = {"fixes": int(fix.sum()), "updates": int(len(ang))}
-    if fix.any():
+    stats = RefStats()
+    stats.add(cols["t"], out)
+    return out, stats.info()
+
+
+class RefStats:
+    """The figures of the rotation-angle errors against a reference, over updates given in
+    consecutive pieces (``add``): fixes, RMS, largest and final angle, and when."""
+
+    def __init__(self):
+        self.fixes = 0
+        self.updates = 0
+        self.sum_sq = 0.0
+        self.max = (-1.0, np.nan)
+        self.final = (np.nan, np.nan)
+
+    def add(self, t, cols: dict) -> None:
+        from sinscli.integrators.record import REF_ERR_ANGLE
+
+        ang = np.asarray(cols[REF_ERR_ANGLE])
+        fix = np.isfinite(ang)
+        self.updates += len(ang)
+        if not fix.any():
+            return
         deg = np.degrees(ang[fix])
+        tt = np.asarray(t)[fix]
+        self.fixes += int(fix.sum())
+        self.sum_sq += float(np.sum(deg ** 2))
         i = int(np.argmax(deg))
-        t = np.asarray(cols["t"])[fix]
-        info.update(rms_angle_deg=float(np.sqrt(np.mean(deg ** 2))),
-                    max_angle_deg=float(deg[i]), max_at_s=float(t[i]),
-                    final_angle_deg=float(deg[-1]), final_at_s=float(t[-1]))
-        info["summary"] = (f"error against the reference ({info['fixes']} of {info['updates']} "
-                           f"updates with a fix): RMS {info['rms_angle_deg']:.4g}°, max "
-                           f"{info['max_angle_deg']:.4g}° at {info['max_at_s']:g} s, final "
-                           f"{info['final_angle_deg']:.4g}°")
-    else:
-        info["summary"] = "error against the reference: no update has a reference fix"
-    return out, info
+        if deg[i] > self.max[0]:
+            self.max = (float(deg[i]), float(tt[i]))
+        self.final = (float(deg[-1]), float(tt[-1]))
+
+    def info(self) -> dict:
+        info = {"fixes": self.fixes, "updates": self.updates}
+        if self.fixes:
+            info.update(rms_angle_deg=float(np.sqrt(self.sum_sq / self.fixes)),
+                        max_angle_deg=self.max[0], max_at_s=self.max[1],
+                        final_angle_deg=self.final[0], final_at_s=self.final[1])
+            info["summary"] = (f"error against the reference ({info['fixes']} of "
+                               f"{info['updates']} updates with a fix): RMS "
+                               f"{info['rms_angle_deg']:.4g}°, max {info['max_angle_deg']:.4g}° "
+                               f"at {info['max_at_s']:g} s, final {info['final_angle_deg']:.4g}°")
+        else:
+            info["summary"] = "error against the reference: no update has a reference fix"
+        return info

@@ -52,7 +52,7 @@ class PipelineSpec:
     rate_to_increment: str | None = None
     section: str | None = None
     window: tuple | None = None
-    dcm: bool = True
+    dcm: bool = False                       # also the raw DCM elements (--columns dcm)
     coning_compensation: str | None = None  # "law" or a sweep-coning fits YAML (model 13)
     coning_window_s: float | None = 1.0     # sliding window of the coning estimate (s)
 

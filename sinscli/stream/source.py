@@ -22,7 +22,8 @@ class TableStream:
     Attributes
     ----------
     path : Path. meta : dict, the sinscli metadata. schema : the table's Schema.
-    columns : tuple of str, the columns in the file. rows : int, number of rows.
+    columns : tuple of str, the columns in the file; numeric : those holding numbers.
+    rows : int, number of rows.
     """
 
     def __init__(self, path: Path | str, schema: str):
@@ -45,6 +46,7 @@ class TableStream:
         validate_columns({f.name: arrow_kind(f.type) for f in arrow}, self.meta, self.schema,
                          str(self.path))
         self.columns = tuple(arrow.names)
+        self.numeric = tuple(f.name for f in arrow if f.type.id in _NUMERIC)
         self.rows = int(self._file.metadata.num_rows)
 
     def has(self, *names: str) -> bool:

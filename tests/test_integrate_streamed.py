@@ -1,0 +1,133 @@
+"""`sinscli integrate` streamed (issue 11): the attitude is bit for bit the same whatever
+the batch size — batches that cut through updates, and one batch holding the whole record
+— for methods that carry history, share a node with the next update, keep a quaternion or
+hold their last sample; and the fused output columns agree with the whole-record pipeline,
+whose columns come from the library's own numpy conversions (SVD orthonormalisation,
+``euler_from_dcm``, ``quat_from_dcm``), to rounding."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sinscli.io import read_table
+
+SAMPLES = 9001          # not a multiple of any method's span, nor of 64 updates
+
+
+@pytest.fixture(scope="module")
+def records(tmp_path_factory):
+    """Thesis coning at μ = 0.05 with truth, as increments and as rates."""
+    from click.testing import CliRunner
+
+    from sinscli.cli.main import cli
+
+    d = tmp_path_factory.mktemp("streamed")
+    for kind in ("increment", "rate"):
+        r = CliRunner().invoke(cli, ["simulate", "motion", "--set", "motion.kind=coning",
+                                     "--set", "motion.theta_m=0.1", "--set", "motion.phi_m=0.1",
+                                     "--set", "motion.omega=25", "--set", "motion.epsilon_deg=60",
+                                     "--set", "sample_interval=0.002", "--set",
+                                     f"duration={SAMPLES * 0.002}", "--set", f"gyro_kind={kind}",
+                                     "-o", str(d / f"{kind}.parquet"), "-q"])
+        assert r.exit_code == 0, r.output
+    return d
+
+
+CASES = [
+    ("SAKS3h4", "increment", ()),
+    ("SAKS3h4", "increment", ("--earth-rate", "--latitude-deg", "50", "--every", "7")),
+    ("SAKS3h4", "increment", ("--mounting-euler-deg", "10", "-3", "2", "--columns",
+                              "time,quaternion,euler,dcm,errors")),
+    ("bortz-1sample-prev", "increment", ()),       # reads the previous update's increment
+    ("bortz-opt-s4", "increment", ("--window", "1.5:14.2")),
+    ("quat-rk4", "rate", ()),
+    ("poisson-rk4", "rate", ("--every", "4")),     # nodes 0, 1, 2: shares one per update
+    ("poisson-rect", "rate", ()),                  # holds its last sample past the record
+]
+
+
+def _integrate(run, src, out, method, extra, batch):
+    args = ["integrate", str(src), "-m", method, "--initial", "truth", "-o", str(out),
+            "--force", "-q", *extra]
+    if batch is not None:
+        args += ["--batch-rows", str(batch)]
+    r = run(*args)
+    assert r.exit_code == 0, r.output
+    return read_table(out)
+
+
+@pytest.mark.parametrize("method,kind,extra", CASES, ids=[f"{c[0]}{'-'.join(c[2])}"
+                                                           for c in CASES])
+def test_batch_size_does_not_change_a_bit(run, records, tmp_path, method, kind, extra):
+    """Batches of 1024 and 1031 rows (a prime: they cut through updates and through the
+    kernels' 64-update blocks) and one batch of the whole record give identical tables."""
+    src = records / f"{kind}.parquet"
+    ref = _integrate(run, src, tmp_path / "one.parquet", method, extra, 10 ** 6)
+    assert ref.meta["streamed"]["batch_rows"] == 10 ** 6
+    for batch in (1024, 1031):
+        t = _integrate(run, src, tmp_path / f"b{batch}.parquet", method, extra, batch)
+        assert list(t.data.columns) == list(ref.data.columns)
+        for c in ref.data.columns:
+            assert np.array_equal(t.data[c].to_numpy(), ref.data[c].to_numpy(),
+                                  equal_nan=True), (batch, c)
+
+
+@pytest.mark.parametrize("method,kind,extra", CASES[:1] + CASES[2:3] + CASES[4:6],
+                         ids=lambda v: str(v))
+def test_fused_columns_agree_with_the_whole_record_pipeline(records, method, kind, extra):
+    """The streamed run against :func:`run_pipeline` on the whole table, whose columns come
+    from numpy (SVD, euler_from_dcm, quat_from_dcm): same rows, same stamps, the same
+    attitude to rounding — a few 1e-16 rad for angles accumulated over thousands of updates
+    is the floor set by two different orthonormalisations of the same DCM."""
+    from sinscli.io import read_table as read
+    from sinscli.pipeline import PipelineSpec, run_pipeline
+    from sinscli.pipeline.streamed import run_streamed
+    from sinscli.stream.source import TableStream
+
+    src = records / f"{kind}.parquet"
+    opts = dict(zip(extra[::2], extra[1:][::2]))
+    spec = PipelineSpec(method=method, initial="truth", dcm=True,
+                        mounting_euler_deg=tuple(float(v) for v in extra[1:4])
+                        if extra[:1] == ("--mounting-euler-deg",) else None,
+                        window=tuple(map(float, opts["--window"].split(":")))
+                        if "--window" in opts else None)
+    whole, _, meta_w, _ = run_pipeline(read(src, "imu"), spec, "record")
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        out = f"{d}/a.parquet"
+        stream = TableStream(src, "imu")
+        want = tuple(c for c in whole.columns)
+        meta_s, _, sink, n = run_streamed(stream, spec, out, want, 1, 2048, "record")
+        sink.close(meta_s)
+        streamed = read(out).data
+    assert n == len(whole) and list(streamed.columns) == list(whole.columns)
+    np.testing.assert_array_equal(streamed["t"], whole["t"])
+    for c in whole.columns:
+        if c.startswith("c") and c != "t":
+            # the raw DCM: the same kernels, the same data; the whole-record path forms
+            # increments as (Δθ/h_k − b)·h_k, the streamed one as Δθ − b·h_k
+            np.testing.assert_allclose(streamed[c], whole[c], rtol=0, atol=1e-14, err_msg=c)
+        else:
+            np.testing.assert_allclose(streamed[c], whole[c], rtol=0, atol=2e-13, err_msg=c)
+    for key in ("method", "frame", "update_interval_s", "initial_attitude", "span"):
+        assert meta_s[key] == meta_w[key], key
+    assert meta_s["time_base"]["criterion"] == meta_w["time_base"]["criterion"]
+
+
+def test_columns_and_every_choose_what_is_written(run, records, tmp_path):
+    src = records / "increment.parquet"
+    full = _integrate(run, src, tmp_path / "f.parquet", "SAKS3h4", ("--columns", "time,euler,errors,dcm"), None)
+    some = _integrate(run, src, tmp_path / "s.parquet", "SAKS3h4",
+                      ("--columns", "yaw,err_angle", "--every", "10"), None)
+    assert list(some.data.columns) == ["t", "yaw", "err_angle"]
+    assert some.meta["every"] == 10 and some.meta["columns"] == ["t", "yaw", "err_angle"]
+    for c in ("t", "yaw", "err_angle"):
+        np.testing.assert_array_equal(some.data[c], full.data[c].to_numpy()[::10])
+    default = _integrate(run, src, tmp_path / "d.parquet", "SAKS3h4", (), None)
+    assert list(default.data.columns) == ["t", "q0", "q1", "q2", "q3", "yaw", "pitch", "roll",
+                                          "err_yaw", "err_pitch", "err_roll", "err_angle"]
+    r = run("integrate", str(src), "--columns", "time,nope", "-o", str(tmp_path / "x.parquet"))
+    assert r.exit_code == 2 and "'nope' is not an attitude column or group" in r.output
+    assert not (tmp_path / "x.parquet").exists()
