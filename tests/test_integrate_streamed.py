@@ -131,3 +131,21 @@ def test_columns_and_every_choose_what_is_written(run, records, tmp_path):
     r = run("integrate", str(src), "--columns", "time,nope", "-o", str(tmp_path / "x.parquet"))
     assert r.exit_code == 2 and "'nope' is not an attitude column or group" in r.output
     assert not (tmp_path / "x.parquet").exists()
+
+
+@pytest.mark.parametrize("method", ["SAKS3h4", "poisson-rk4", "bortz-1sample-prev",
+                                    "quat-picard-s2n4"])
+def test_long_coning_records_stream_to_the_same_drift(method):
+    """The sweeps' drift measurement on a record integrated in batches (as records longer
+    than LONG_SAMPLES are) gives the one-pass result bit for bit."""
+    from sinscli.drift import measure
+
+    args = (method, 0.1, 0.1, 2.0, 0.6, 0.02)
+    one = measure.coning_drift(*args, periods=4)
+    old = measure.CHUNK_SAMPLES
+    try:
+        measure.CHUNK_SAMPLES = 1000     # many batches that cut through updates
+        batched = measure.coning_drift(*args, periods=4, long_samples=10)
+    finally:
+        measure.CHUNK_SAMPLES = old
+    assert batched == one

@@ -14,6 +14,26 @@ import numpy as np
 from sinscli.errors import SinsError
 
 
+#: records of more gyro samples than this are integrated in batches (memory bounded by
+#: :data:`CHUNK_SAMPLES`, results bit for bit those of one pass)
+LONG_SAMPLES = 1 << 21
+CHUNK_SAMPLES = 1 << 18
+
+
+def slope_rows(n_points: int, T: float | None, period: float | None, max_points: int = 4000,
+               t: np.ndarray | None = None):
+    """The indices :func:`drift_slope` keeps of ``n_points`` instants (``t``, or ``k·T``):
+    those within whole periods from the first, decimated to at most about ``max_points``
+    (all of them without a period)."""
+    if period is None:
+        return np.arange(n_points)
+    t = T * np.arange(n_points) if t is None else t
+    span = t[-1] - t[0]
+    whole = np.floor(span / period + 1e-9) * period
+    n = int(np.count_nonzero(t <= t[0] + whole + 1e-9 * period)) if whole > 0 else n_points
+    return np.arange(0, n, max(1, n // max_points))
+
+
 def drift_slope(t: np.ndarray, err: np.ndarray, period: float | None,
                 harmonics: int = 3, max_points: int = 4000) -> tuple[float, float]:
     """LS slope (rad/s) of ``err`` over whole periods from t[0], and its standard error.
@@ -26,16 +46,19 @@ def drift_slope(t: np.ndarray, err: np.ndarray, period: float | None,
     """
     t = np.asarray(t, float)
     err = np.asarray(err, float)
-    span = t[-1] - t[0]
+    if period is not None:
+        span = t[-1] - t[0]
+        if np.floor(span / period + 1e-9) <= 0:
+            raise SinsError("record shorter than one oscillation period: no drift to measure")
+        keep = slope_rows(len(t), None, period, max_points, t=t)
+        t, err = t[keep], err[keep]
+    return fit_slope(t, err, period, harmonics)
+
+
+def fit_slope(t: np.ndarray, err: np.ndarray, period: float | None, harmonics: int = 3):
+    """:func:`drift_slope` on instants already chosen (:func:`slope_rows`)."""
     cols = []
     if period is not None:
-        whole = np.floor(span / period + 1e-9) * period
-        if whole <= 0:
-            raise SinsError("record shorter than one oscillation period: no drift to measure")
-        sel = t <= t[0] + whole + 1e-9 * period
-        t, err = t[sel], err[sel]
-        step = max(1, len(t) // max_points)
-        t, err = t[::step], err[::step]
         w = 2.0 * np.pi / period
         dt = float(np.median(np.diff(t))) if len(t) > 1 else period
         for k in range(1, harmonics + 1):
@@ -87,8 +110,18 @@ def updates_for(method, period_s: float, h: float, periods: int) -> int:
     return max(int(np.ceil(periods * period_s / (method.span * h) - 1e-9)), 3)
 
 
+def gyro_rows(motion, h: float, i: int, j: int, kind: str) -> np.ndarray:
+    """Rows ``i`` … ``j`` − 1 of ``gyro_samples(motion, h, n, kind)``, bit for bit."""
+    k = np.arange(i, j, dtype=float)
+    if kind == "increment":
+        return motion.increments(k * h, (k + 1.0) * h)
+    return motion.rate(k * h)
+
+
 def gyro_for(method, motion, h: float, n_updates: int, cache: dict | None = None):
-    """The gyro data a method needs for ``n_updates`` updates of an analytic motion.
+    """The gyro data a method needs for ``n_updates`` updates of an analytic motion, or
+    None when they are more than :data:`LONG_SAMPLES` samples (:func:`coning_drift` then
+    makes and integrates them in batches).
 
     With a ``cache`` dict, one record per gyro kind is made (long enough for every
     method that asks) and sliced, so a sweep computes each motion's increments once.
@@ -97,6 +130,8 @@ def gyro_for(method, motion, h: float, n_updates: int, cache: dict | None = None
 
     if method.input in ("increment", "rate"):
         n = samples_needed(method, n_updates)
+        if n > LONG_SAMPLES:
+            return None
         if cache is None:
             return gyro_samples(motion, h, n, method.input)
         have = cache.get(method.input)
@@ -109,11 +144,16 @@ def gyro_for(method, motion, h: float, n_updates: int, cache: dict | None = None
 
 
 def coning_drift(method, theta_m: float, phi_m: float, omega: float, epsilon: float,
-                 h: float, periods: int = 10, gyro=None) -> DriftResult:
+                 h: float, periods: int = 10, gyro=None, long_samples: int | None = None
+                 ) -> DriftResult:
     """Simulate the thesis coning motion for ``periods`` periods and measure the drift.
 
     The initial attitude is the exact one; the true yaw is 0, so the computed yaw is the
-    error. ``gyro`` may pass precomputed data (as :func:`gyro_for` makes them).
+    error. ``gyro`` may pass precomputed data (as :func:`gyro_for` makes them). A record
+    of more than ``long_samples`` (default :data:`LONG_SAMPLES`) gyro samples is made and
+    integrated in batches (:class:`sinscli.stream.engine.AttitudeStream`), keeping only the
+    updates the slope fit and the orthonormality figure read: the same result, bit for bit,
+    in bounded memory.
     """
     from sinscli.attitude import orthonormality_error, yaw_from_elements
     from sinscli.integrators import get_method, integrate
@@ -122,13 +162,42 @@ def coning_drift(method, theta_m: float, phi_m: float, omega: float, epsilon: fl
     m = get_method(method) if isinstance(method, str) else method
     motion = ThesisConing(theta_m, phi_m, omega, epsilon)
     n_updates = updates_for(m, motion.period_s, h, periods)
-    data = gyro_for(m, motion, h, n_updates) if gyro is None else gyro
-    hist = integrate(data, h, m, m.input, initial_dcm=motion.dcm(0.0))
-    yaw = yaw_from_elements(hist.dcm)
-    slope, se = drift_slope(hist.t, yaw, motion.period_s)
+    limit = LONG_SAMPLES if long_samples is None else long_samples
+    T = m.span * h
+    if gyro is None and m.input != "analytic" and samples_needed(m, n_updates) > limit:
+        t, dcm, sample = _streamed_history(m, motion, h, n_updates)
+    else:
+        data = gyro_for(m, motion, h, n_updates) if gyro is None else gyro
+        hist = integrate(data, h, m, m.input, initial_dcm=motion.dcm(0.0))
+        keep = slope_rows(len(hist.t), T, motion.period_s)
+        t, dcm = hist.t[keep], hist.dcm[keep]
+        # orthonormality is lost steadily, so a sparse sample and the last DCM show its max
+        sample = np.concatenate([hist.dcm[::64], hist.dcm[-1:]])
+    slope, se = fit_slope(t, yaw_from_elements(dcm), motion.period_s)
     scale = theta_m * phi_m * omega
-    # orthonormality is lost steadily, so a sparse sample and the last DCM show its max
-    sample = np.concatenate([hist.dcm[::64], hist.dcm[-1:]])
     return DriftResult(m.name, omega * h, h, omega, theta_m, phi_m, epsilon, slope, se,
-                       slope / scale, float(orthonormality_error(sample).max()),
-                       len(hist.t) - 1)
+                       slope / scale, float(orthonormality_error(sample).max()), n_updates)
+
+
+def _streamed_history(m, motion, h: float, n_updates: int):
+    """(t, DCMs) at the updates the slope fit keeps and the DCMs at every 64th update and
+    the last, integrating the gyro record in batches of :data:`CHUNK_SAMPLES` samples."""
+    from sinscli.stream.engine import AttitudeStream
+
+    T = m.span * h
+    keep = slope_rows(n_updates + 1, T, motion.period_s)
+    engine = AttitudeStream(m, h, m.input, motion.dcm(0.0), None)
+    n = samples_needed(m, n_updates)
+    parts, sparse = [motion.dcm(0.0)[None]], [motion.dcm(0.0)[None]]
+    last = None
+    for i in range(0, n, CHUNK_SAMPLES):
+        j = min(i + CHUNK_SAMPLES, n)
+        step = engine.push(gyro_rows(motion, h, i, j, m.input), final=j == n)
+        if not len(step.dcm):
+            continue
+        idx = np.arange(step.first, step.first + len(step.dcm))
+        parts.append(step.dcm[np.isin(idx, keep[keep > 0])])
+        sparse.append(step.dcm[idx % 64 == 0])
+        last = step.dcm[-1:]
+    dcm = np.concatenate(parts)
+    return T * keep, dcm, np.concatenate(sparse + [last])
