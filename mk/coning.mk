@@ -32,5 +32,7 @@ $(eval $(call sweep_rule,phase,configs/thesis/phase.yaml))
 $(eval $(call sweep_rule,fig7,configs/thesis/fig7.yaml))
 $(eval $(call sweep_rule,all,configs/thesis/all_methods.yaml))
 $(eval $(call sweep_rule,amplitude,configs/thesis/amplitude.yaml))
+# every method at nine amplitudes and three phases: where the two-term law holds to 1 %
+$(eval $(call sweep_rule,law_amplitude,configs/thesis/law_amplitude.yaml))
 
 THESIS_ARTEFACTS += $(RUNS)/fig4/attitude.parquet $(RUNS)/fig4/attitude_hold.parquet

@@ -219,3 +219,22 @@ def test_sympy_fourth_order_coefficient_of_three_approximations_at_zero_phase():
             for t, p in ((0.1, 0.1), (0.1, 0.03)):
                 assert fourth_order_delta(m, mu, 0.0, t, p) == pytest.approx(
                     value(t, p, s * mu), rel=1e-7)
+
+
+def test_model13_series_of_the_law_for_saks3h4():
+    """The law's series at small amplitude is the hand expansion of the second-order law,
+    δ = μ⁴/80 − (13/1680) μ⁶ + … (configs/thesis/README.md); at 1° the fourth-order terms
+    move k and g by −(3/8)a² of themselves (derived by the series fit, checked here
+    against the two-term law at μ = 0.05, where the third term is 1e-6 relative)."""
+    from sinscli.drift.laws_model13 import implied_model13
+
+    m = get_method("SAKS3h4")
+    a = math.radians(1.0)
+    s = implied_model13(m, math.pi / 2, a, a)
+    assert s["N"] == 4
+    assert s["k2"] == pytest.approx(1 / 80, rel=1e-8)
+    assert s["g2"] == pytest.approx(-13 / 1680, rel=1e-6)
+    mu = 0.05
+    assert float(delta_law(m, mu, math.pi / 2, a, a)) == pytest.approx(
+        s["k"] * mu ** 4 + s["g"] * mu ** 6, rel=1e-5)
+    assert s["g"] - s["g2"] == pytest.approx(-0.375 * a * a * s["g2"], rel=1e-3)

@@ -17,20 +17,22 @@ from sinscli.drift.sweep import SWEEP_UNITS, FitConfig, fit_models
 from sinscli.io import write_table, write_yaml_artefact
 
 FIGURES = ("fig4_yaw_error", "fig4b_yaw_error_rate_held", "fig5_delta_vs_mu", "fig6_ratio", "phase_delta_vs_epsilon",
-           "fig7_drift_vs_frequency")
+           "fig7_drift_vs_frequency", "law_fourth_vs_simulation")
 TABLES = ("all_methods_fits", "law_validity", "table1_calibration_accelerometers",
-          "table2_calibration_gyros")
+          "table2_calibration_gyros", "law_fourth_amplitude_range")
 
 
 # --- tiny artefacts -------------------------------------------------------------------
 
-def _rows(method, equation, a, eps, omega, h, delta, law=math.nan):
+def _rows(method, equation, a, eps, omega, h, delta, law=math.nan, law2=None):
+    """One sweep row; ``law`` the two-term law (delta_law), ``law2`` its second-order part
+    (delta_law2, the same as ``law`` unless given)."""
     drift = delta * a * a * omega
     return {"method": method, "equation": equation, "amplitude": a, "epsilon": eps,
             "omega": omega, "frequency_hz": omega / (2 * math.pi), "h": h, "mu": omega * h,
             "drift": drift, "drift_deg_h": math.degrees(drift) * 3600,
             "drift_stderr": abs(drift) * 1e-6 + 1e-30, "delta": delta, "delta_law": law,
-            "orthonormality": 1e-15, "updates": 100}
+            "delta_law2": law if law2 is None else law2, "orthonormality": 1e-15, "updates": 100}
 
 
 def _write_sweep(folder, rows, fit: FitConfig, config: dict):
@@ -94,6 +96,21 @@ def _write_calibration(run):
                                   "config_file": "configs/none.yaml"})
 
 
+def _write_law_amplitude(run):
+    """The law_amplitude sweep: two methods at three amplitudes, the simulated δ off the
+    two-term law by a sixth-order term c·a⁴, the second-order law off by a further
+    fourth-order one."""
+    rows = []
+    for m, eq, k, c in (("bortz-2sample", "bortz", -0.0165, 0.5), ("SAKS3h4", "poisson", 0.0123, 500.0)):
+        for a in (0.01, 0.1, 0.3):
+            for mu in np.geomspace(0.01, 0.5, 7):
+                law2 = k * mu ** 4
+                law = law2 * (1 - 0.4 * a * a)
+                rows.append(_rows(m, eq, a, math.pi / 2, 1.0, mu, law * (1 + c * a ** 4), law, law2))
+    _write_sweep(run / "law_amplitude", rows, FitConfig(mu_min=0.01, mu_max=0.1, floor=1e-13),
+                 {"methods": ["bortz-2sample", "SAKS3h4"], "fit": {"floor": 1e-13}})
+
+
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     run = tmp_path_factory.mktemp("run")
@@ -117,9 +134,11 @@ def run_dir(tmp_path_factory):
     _write_sweep(run / "phase", rows, FitConfig(mu_min=0, mu_max=1), {"methods": "phase"})
     amp, h = math.radians(1.0), 0.005
     rows = [_rows("poisson-picard-s3n4", "poisson", amp, eps, 2 * math.pi * f, h,
-                  0.0123 * (2 * math.pi * f * h) ** 4 - 0.005 * (2 * math.pi * f * h) ** 6)
+                  0.0123 * (2 * math.pi * f * h) ** 4 - 0.005 * (2 * math.pi * f * h) ** 6,
+                  0.0125 * (2 * math.pi * f * h) ** 4 - 0.0051 * (2 * math.pi * f * h) ** 6)
             for f in np.linspace(0.5, 60, 60)]
     _write_sweep(run / "fig7", rows, FitConfig(mu_min=0, mu_max=0.1), {"methods": ["SAKS3h4"]})
+    _write_law_amplitude(run)
     _write_calibration(run)
     from test_alignment_study import write_study_artefact
     from test_chapter5 import write_ch5_artefacts
@@ -161,6 +180,15 @@ def test_every_figure_and_table_is_built(run_dir, tmp_path):
         assert f'<img src="{name}.png"' in html
     assert "Thesis claims" in html and "Measured here" in html
     assert "-5.1994e-03" in html                      # thesis g shown next to ours
+    assert "g implied by the two-term law" in html    # and the g the law implies
+    amp_tab = pd.read_csv(out / "law_fourth_amplitude_range.csv").set_index("method")
+    # δ = law (1 + c a⁴): c = 0.5 holds to 1 % at every amplitude (0.4 % at 0.3 rad), c = 500
+    # up to 0.01 rad (5 % at 0.1); the second-order law, off by a further −0.4 a², fails at
+    # 0.3 rad (−3.6 %) for c = 0.5
+    assert amp_tab.loc["bortz-2sample", "two-term law holds up to a [rad]"] == pytest.approx(0.3)
+    assert amp_tab.loc["bortz-2sample", "second-order law holds up to a [rad]"] == pytest.approx(0.1)
+    assert amp_tab.loc["SAKS3h4", "two-term law holds up to a [rad]"] == pytest.approx(0.01)
+    assert amp_tab.loc["SAKS3h4", "fails from a [rad]"] == pytest.approx(0.1)
     assert "theta_m" in html                      # fig4 config followed to the IMU source
     links = re.findall(r'(?:href|src)="([^"#]*)"', html)
     assert links and not [u for u in links if u.startswith(("/", "file:", "http"))]

@@ -86,9 +86,13 @@ FIG7_CLAIM = (f"SAKS3h4, h = 0.005 s (200 Hz), θ_m = φ_m = 1°, ε = 90°, 0�
 ALL_FITS_CLAIM = ("Model (11)/(12): δ = k μ^N with N the method's order and k a constant, both "
                   "found by fitting simulated drifts over μ. The thesis's Panov method, SAKS3h4 "
                   "and SAKS4h4 are 4th order (N = 4).")
-LAW_CLAIM = ("(Not a thesis claim: our closed-form drift laws.) The laws are of second order "
-             "in the amplitudes and exact in μ; they describe a method only where the "
-             "fourth-order amplitude terms are small.")
+LAW_CLAIM = ("(Not a thesis claim: our closed-form drift laws.) The laws are of second plus "
+             "fourth order in the amplitudes and exact in μ; they describe a method only where "
+             "the sixth-order amplitude terms are small.")
+LAW4_CLAIM = ("(Not a thesis claim: our closed-form drift laws.) The drift's fourth-order "
+              "amplitude term, derived for every method from its own definition, carries the "
+              "law from small amplitudes to the thesis's 0.1 rad: within 1 % of the "
+              "simulation wherever no sixth-order term matters.")
 
 # --- coning-drift compensation (Fig. 9, issue 12) ----------------------------------------------
 

@@ -97,6 +97,7 @@ def fig7_drift_vs_frequency(src: Sources) -> Output:
     axr.set_xlim(0, f.max() * 1.02)
 
     measured = _measured(f, drift, h, res, r11, r13, m13, m13e)
+    measured += _law_implied_g(g, name, amp, eps, e, tab.meta.get("config"), m13e)
     if src.has("fits5"):
         e5 = fit_entry(src.yaml("fits5"), name)
         if e5 and e5.get("model13"):
@@ -111,6 +112,39 @@ def fig7_drift_vs_frequency(src: Sources) -> Output:
                f"gyro accuracy of {L:g} °/h (the thesis names no number). Bottom: "
                "relative deviation of each model from the simulation.")
     return Output(figure=fig, measured=measured, caption=caption, config=tab.meta.get("config"))
+
+
+def _law_implied_g(g, name, amp, eps, e, config, m13e) -> list[str]:
+    """Model (13)'s g as the two-term drift law implies it (sinscli.drift.laws_model13):
+    the thesis's fit applied to the law's values on this grid (column delta_law), and the
+    law's Taylor coefficient of μ^(N+2) at this amplitude and phase."""
+    from sinscli.drift.laws_model13 import fitted_on_law, implied_model13
+    from sinscli.drift.sweep import FitConfig
+    from sinscli.report.format import method
+
+    law = g["delta_law"].to_numpy(float) if "delta_law" in g.columns else np.array([])
+    m = method(name)
+    if not np.isfinite(law).any() or m is None or m.law is None:
+        return []
+    lo, hi = e.get("fit_range_mu", [0.0, 0.1])
+    fit = FitConfig(mu_min=float(lo), mu_max=float(hi), floor=fit_floor(config))
+    on_law = (fitted_on_law(g, fit).get(name) or [{}])[0].get("model13")
+    series = implied_model13(m, eps, amp, amp)
+    out = []
+    if on_law:
+        out.append(f"g implied by the two-term law (second + fourth order in the amplitudes), "
+                   f"fitted as the thesis fits (model (13) on the law's values over this "
+                   f"grid): {on_law['g']:.5g} (k = {on_law['k']:.5g}); from the simulation "
+                   f"{m13e['g'] if m13e else float('nan'):.5g}; thesis "
+                   f"{thesis.THESIS_G_SAKS3H4:.5g}")
+    out.append(f"the two-term law's own series at θ_m = φ_m = {np.degrees(amp):.3g}°: "
+               f"δ = {series['k']:.6g} μ^{series['N']} {series['g']:+.6g} μ^{series['N'] + 2} + … "
+               f"(second order alone: {series['k2']:.6g}, {series['g2']:+.6g}): the fourth-order "
+               "amplitude terms move g by "
+               f"{series['g'] - series['g2']:+.2g}; the fitted g is an effective value over the "
+               "band (μ up to " + fmt(float(g['mu'].max()), 3) + "), where higher powers of μ "
+               "matter, not this coefficient")
+    return out
 
 
 def _measured(f, drift, h, res, r11, r13, m13, m13e) -> list[str]:

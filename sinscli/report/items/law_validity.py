@@ -1,8 +1,10 @@
 """Where the closed-form drift laws hold: δ/δ_law of every method in the all-methods sweep.
 
-The laws (:mod:`sinscli.drift.laws`, column ``delta_law``) are of second order in the
-amplitudes and exact in μ, so at one amplitude a ratio δ/δ_law away from 1 at resolved
-points is the work of the fourth- (and higher-) order amplitude terms the law leaves out.
+The laws (:func:`sinscli.drift.laws.delta_law`, column ``delta_law``) are of second plus
+fourth order in the amplitudes and exact in μ, so at one amplitude a ratio δ/δ_law away
+from 1 at resolved points is the work of the sixth- (and higher-) order amplitude terms the
+law leaves out. (In a sweep of schema version 1, ``delta_law`` was the second-order law
+alone; the caption says which the table holds.)
 """
 
 from __future__ import annotations
@@ -55,6 +57,9 @@ def law_validity(src: Sources) -> Output:
     hi = float((cfg.get("fit") or {}).get("mu_max", 0.1))
     if "delta_law" not in tab.data.columns:
         raise ArtefactError(f"{where}: no column 'delta_law' (sweep written without laws)")
+    two_term = "delta_law2" in tab.data.columns
+    order = "second + fourth" if two_term else "second"
+    left_out = "sixth" if two_term else "fourth"
     groups = facets(tab.data, ("amplitude", "epsilon"), where)
     rows, measured = [], []
     for key, df in groups:
@@ -78,21 +83,21 @@ def law_validity(src: Sources) -> Output:
                         "resolved points": int(sel.sum())})
             facet_rows.append(row)
         rows += facet_rows
-        measured += [prefix + m for m in _measured(facet_rows, key, lo, hi)]
+        measured += [prefix + m for m in _measured(facet_rows, key, lo, hi, left_out)]
     out = pd.DataFrame(rows)
     fmts = {c: ".4g" for c in out.columns if c not in ("method", "resolved points")}
-    caption = (f"δ (simulated) over δ_law (closed-form, second order in the amplitudes, exact "
+    caption = (f"δ (simulated) over δ_law (closed-form, {order} order in the amplitudes, exact "
                f"in μ) at the resolved points of the all-methods sweep; the ratio at μ = "
                f"{', '.join(f'{x:g}' for x in MU_SHOWN)} (blank where the grid has no such "
                f"point), its median over the fit range {lo:g} ≤ μ ≤ {hi:g}, and the smallest μ "
                f"from which every resolved point is within {percent(LAW_TOL)} of the law (blank: "
-               "not even at the largest μ). A ratio far from 1 means the fourth-order amplitude "
+               f"not even at the largest μ). A ratio far from 1 means the {left_out}-order amplitude "
                "terms the law leaves out dominate at this amplitude: where the method's "
-               "second-order drift is small, they are of lower order in μ and take over at small μ.")
+               "lower-order drift is small, they are of lower order in μ and take over at small μ.")
     return Output(table=out, measured=measured, caption=caption, config=cfg, formats=fmts)
 
 
-def _measured(rows, key, lo, hi) -> list[str]:
+def _measured(rows, key, lo, hi, left_out: str = "sixth") -> list[str]:
     """With δ = δ_law + δ_rest: |r − 1| = |δ_rest / δ_law|; the left-out terms matter where
     it exceeds LAW_TOL and take over where it exceeds 1 (r > 2 or r < 0)."""
     med = "median δ/δ_law (fit range)"
@@ -109,7 +114,7 @@ def _measured(rows, key, lo, hi) -> list[str]:
                          for r in rs)
 
     if over:
-        out.append(f"the fourth-order amplitude terms take over (larger than the law's term: "
+        out.append(f"the {left_out}-order amplitude terms take over (larger than the law's term: "
                    f"median δ/δ_law > 2 or < 0) for {len(over)} methods: " + listing(over))
     if matter:
         out.append(f"they matter (δ/δ_law off 1 by {percent(LAW_TOL)}…100 %) for {len(matter)} "
