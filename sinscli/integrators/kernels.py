@@ -13,6 +13,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from sinscli.integrators.picard_kernel import _is_identity, poisson_picard_into
 from sinscli.numba_cache import cache_setting
 
 # cache=True where numba can write its cache (a read-only install or home folder falls back
@@ -32,155 +33,30 @@ def _poly_coeffs(v, L, c):
             c[m, q] = acc
 
 
-_BLOCK = 64  # updates processed together: the innermost loops run over them (SIMD)
+def poisson_picard(v, L, n):
+    """Transitions A (M, 3, 3) of the Poisson Picard method, C_{k+1} = C_k A_k.
 
-
-@nb.njit(**_JIT)
-def _is_identity(m):
-    for r in range(3):
-        for q in range(3):
-            if m[r, q] != (1.0 if r == q else 0.0):
-                return False
-    return True
-
-
-@nb.njit(**_JIT)
-def _acc_right_skew(src, i, c, m, f, dst, o, nb):
-    """dst[o] += f · src[i] @ [c_m×] for a block of 3×3 matrices stored as (9, block):
-    row r of the product is row r of src × c."""
-    for r in range(3):
-        for b in range(nb):
-            c0 = f * c[m, 0, b]
-            c1 = f * c[m, 1, b]
-            c2 = f * c[m, 2, b]
-            a0 = src[i, 3 * r, b]
-            a1 = src[i, 3 * r + 1, b]
-            a2 = src[i, 3 * r + 2, b]
-            dst[o, 3 * r, b] += a1 * c2 - a2 * c1
-            dst[o, 3 * r + 1, b] += a2 * c0 - a0 * c2
-            dst[o, 3 * r + 2, b] += a0 * c1 - a1 * c0
-
-
-@nb.njit(**_JIT)
-def _poisson_picard_impl(v, L, n, c0, left, chain):
-    """Picard's successive approximations for dC/dx = C [ω̃(x)×] over x ∈ [0, 1].
-
-    P_0 = I, P_j(x) = ∫₀ˣ P_{j−1}(u) [ω̃(u)×] du with ω̃ the rate polynomial c = L v, so
-    A = Σ_{j=0}^{n} P_j(1) (n approximations). Polynomials are exact; P_j has terms of
-    degree j … j·p only, and the last level is evaluated at x = 1 alone. Updates are
-    processed in blocks, structure-of-arrays, so that the arithmetic vectorises.
-    v: (M, s, 3) rad; L: (p, s). With ``chain`` the block's transitions are chained at
-    once, C_{k+1} = left C_k A_k (returns (M + 1, 3, 3)), else returns A (M, 3, 3).
+    v: (M, s, 3) rad, the updates' gyro data; L: (p, s), the rate-polynomial fit;
+    n: approximations. The compiled kernel is :mod:`sinscli.integrators.picard_kernel`;
+    the result is allocated here by numpy (large arrays get transparent huge pages,
+    which numba's allocator does not ask for).
     """
-    M = v.shape[0]
-    s = v.shape[1]
-    p = L.shape[0]
-    B = _BLOCK
-    maxdeg = n * p + 2
-    out = np.empty((M + 1, 3, 3)) if chain else np.empty((M, 3, 3))
-    if chain:
-        out[0] = c0
-    tmp = np.empty((3, 3))
-    use_left = not _is_identity(left)
-    c = np.empty((p, 3, B))
-    prev = np.zeros((maxdeg, 9, B))
-    new = np.zeros((maxdeg, 9, B))
-    acc = np.zeros((1, 9, B))
-    A = np.zeros((1, 9, B))
-    for start in range(0, M, B):
-        nb = min(B, M - start)
-        for m in range(p):
-            for q in range(3):
-                for b in range(nb):
-                    x = 0.0
-                    for i in range(s):
-                        x += L[m, i] * v[start + b, i, q]
-                    c[m, q, b] = x
-        A[0, :, :nb] = 0.0
-        for b in range(nb):
-            A[0, 0, b] = 1.0
-            A[0, 4, b] = 1.0
-            A[0, 8, b] = 1.0
-        # P_1(x) = Σ_m [c_m×] x^{m+1}/(m+1): skew coefficients, written directly
-        for m in range(p):
-            f = 1.0 / (m + 1)
-            d = m + 1
-            for b in range(nb):
-                x = f * c[m, 0, b]
-                y = f * c[m, 1, b]
-                z = f * c[m, 2, b]
-                prev[d, 0, b] = 0.0
-                prev[d, 1, b] = -z
-                prev[d, 2, b] = y
-                prev[d, 3, b] = z
-                prev[d, 4, b] = 0.0
-                prev[d, 5, b] = -x
-                prev[d, 6, b] = -y
-                prev[d, 7, b] = x
-                prev[d, 8, b] = 0.0
-                A[0, 1, b] -= z
-                A[0, 2, b] += y
-                A[0, 3, b] += z
-                A[0, 5, b] -= x
-                A[0, 6, b] -= y
-                A[0, 7, b] += x
-        lo, hi = 1, p
-        for j in range(2, n + 1):
-            if j < n:
-                for d in range(lo + 1, hi + p + 1):
-                    new[d, :, :nb] = 0.0
-                for d in range(lo, hi + 1):
-                    for m in range(p):
-                        _acc_right_skew(prev, d, c, m, 1.0 / (d + m + 1), new, d + m + 1, nb)
-                lo, hi = lo + 1, hi + p
-                for d in range(lo, hi + 1):
-                    for q in range(9):
-                        for b in range(nb):
-                            prev[d, q, b] = new[d, q, b]
-                            A[0, q, b] += new[d, q, b]
-            else:
-                # only P_n(1) = Σ_m (Σ_d prev[d] / (d + m + 1)) [c_m×] is needed
-                for m in range(p):
-                    acc[0, :, :nb] = 0.0
-                    for d in range(lo, hi + 1):
-                        f = 1.0 / (d + m + 1)
-                        for q in range(9):
-                            for b in range(nb):
-                                acc[0, q, b] += f * prev[d, q, b]
-                    _acc_right_skew(acc, 0, c, m, 1.0, A, 0, nb)
-        if not chain:
-            for b in range(nb):
-                for r in range(3):
-                    for q in range(3):
-                        out[start + b, r, q] = A[0, 3 * r + q, b]
-            continue
-        for b in range(nb):
-            C = out[start + b]
-            nxt = out[start + b + 1]
-            dst = tmp if use_left else nxt
-            for r in range(3):
-                for q in range(3):
-                    dst[r, q] = (C[r, 0] * A[0, q, b] + C[r, 1] * A[0, 3 + q, b]
-                                 + C[r, 2] * A[0, 6 + q, b])
-            if use_left:
-                for r in range(3):
-                    for q in range(3):
-                        nxt[r, q] = (left[r, 0] * tmp[0, q] + left[r, 1] * tmp[1, q]
-                                     + left[r, 2] * tmp[2, q])
+    out = np.empty((v.shape[0], 3, 3))
+    poisson_picard_into(v, L, n, _EYE, _EYE, False, out)
     return out
 
 
-@nb.njit(**_JIT)
-def poisson_picard(v, L, n):
-    """Transitions A (M, 3, 3) of the Poisson Picard method (see the implementation)."""
-    return _poisson_picard_impl(v, L, n, np.eye(3), np.eye(3), False)
-
-
-@nb.njit(**_JIT)
 def poisson_picard_chain(v, L, n, c0, left):
-    """Attitudes (M + 1, 3, 3) of the Poisson Picard method, chained block by block
-    while the transitions are still in cache: C_{k+1} = left C_k A_k."""
-    return _poisson_picard_impl(v, L, n, c0, left, True)
+    """Attitudes (M + 1, 3, 3) of the Poisson Picard method, C_0 = c0,
+    C_{k+1} = left (C_k A_k), the chain fused into the compiled pass (see
+    :func:`poisson_picard`). Bit for bit the same however the record is cut into calls,
+    when each call's c0 is the previous call's last attitude."""
+    out = np.empty((v.shape[0] + 1, 3, 3))
+    poisson_picard_into(v, L, n, c0, left, True, out)
+    return out
+
+
+_EYE = np.eye(3)
 
 
 @nb.njit(**_JIT)
