@@ -20,6 +20,21 @@ from sinscli.report.sweeps import fit_floor, resolved_rows
 TOL = 0.01
 #: μ range judged in the amplitude table (the tests' range)
 MU_RANGE = (0.01, 0.5)
+#: a point is near a resonance when some nκ (n ≤ 4, κ = span·μ) is within this of a
+#: nonzero multiple of 2π: the per-update error's n-th harmonic then changes little from
+#: one update to the next, and a 20-period record does not average it out — the measured
+#: slope is not yet the phase average the law gives (seen converging only over hundreds of
+#: periods, tests/test_drift_fourth.py); such points are not judged
+NEAR_RESONANCE = 0.35
+
+
+def near_resonance(span: int, mu) -> np.ndarray:
+    kappa = span * np.asarray(mu, dtype=float)
+    out = np.zeros(kappa.shape, dtype=bool)
+    for n in (1, 2, 3, 4):
+        m = np.round(n * kappa / (2 * np.pi))
+        out |= (m >= 1) & (np.abs(n * kappa - 2 * np.pi * m) < NEAR_RESONANCE)
+    return out
 
 
 def _laws(df, where):
@@ -109,14 +124,16 @@ def law_fourth_vs_simulation(src: Sources) -> Output:
     return Output(figure=fig, measured=measured, caption=caption, config=tab.meta.get("config"))
 
 
-def _holds_up_to(g, floor, column) -> tuple[float, float]:
-    """(largest amplitude up to which every resolved point of MU_RANGE is within TOL of
-    the law ``column``, smallest amplitude at which one is not) — NaN where none."""
+def _holds_up_to(g, floor, column, span: int) -> tuple[float, float]:
+    """(largest amplitude up to which every resolved point of MU_RANGE, away from the
+    resonances, is within TOL of the law ``column``, smallest amplitude at which one is
+    not) — NaN where none."""
     good, first_bad = math.nan, math.nan
     for a in sorted(set(g["amplitude"])):
         ga = g[g["amplitude"] == a]
         mu = ga["mu"].to_numpy(float)
-        sel = resolved_rows(ga, floor) & (mu >= MU_RANGE[0]) & (mu <= MU_RANGE[1])
+        sel = resolved_rows(ga, floor) & (mu >= MU_RANGE[0]) & (mu <= MU_RANGE[1]) \
+            & ~near_resonance(span, mu)
         law = ga[column].to_numpy(float)[sel]
         if not sel.any():
             continue
@@ -142,8 +159,10 @@ def law_fourth_amplitude_range(src: Sources) -> Output:
     floor = fit_floor(tab.meta.get("config"))
     rows = []
     for (name, eps), g in df.groupby(["method", "epsilon"], sort=False):
-        a4, bad4 = _holds_up_to(g, floor, "delta_law")
-        a2, bad2 = _holds_up_to(g, floor, "delta_law2")
+        m = method(name)
+        span = m.span if m is not None else 1
+        a4, bad4 = _holds_up_to(g, floor, "delta_law", span)
+        a2, bad2 = _holds_up_to(g, floor, "delta_law2", span)
         rows.append({"method": name, "epsilon [deg]": math.degrees(eps),
                      "two-term law holds up to a [rad]": a4, "fails from a [rad]": bad4,
                      "second-order law holds up to a [rad]": a2, "fails from a [rad] (2nd)": bad2})
@@ -165,8 +184,12 @@ def law_fourth_amplitude_range(src: Sources) -> Output:
                f"resolved point with {fmt(MU_RANGE[0], 2)} ≤ μ ≤ {fmt(MU_RANGE[1], 2)} is within "
                f"{percent(TOL)} of the two-term law (second + fourth order in the amplitudes), "
                "the first a at which one is not, and the same for the second-order law alone. "
-               "Blank: at no amplitude of the sweep (or no resolved point). Beyond the range a "
-               "sixth-order term matters; for first-order methods at large μ the yaw error over "
-               "the record stops being small.")
+               "Blank: at no amplitude of the sweep (or no resolved point). Points near a "
+               f"resonance (nκ within {NEAR_RESONANCE:g} rad of a multiple of 2π, n ≤ 4, κ = "
+               "s·μ) are not judged: a 20-period record does not average the phases there. "
+               "Beyond the range a sixth-order term matters — first where δ₂ and δ₄ nearly "
+               "cancel (δ changes sign with μ or a), since any left-out term is then large "
+               "against δ; for first-order methods at large μ the yaw error over the record "
+               "stops being small.")
     return Output(table=out, measured=measured, caption=caption, config=tab.meta.get("config"),
                   formats=fmts)
