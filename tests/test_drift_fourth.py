@@ -238,3 +238,56 @@ def test_model13_series_of_the_law_for_saks3h4():
     assert float(delta_law(m, mu, math.pi / 2, a, a)) == pytest.approx(
         s["k"] * mu ** 4 + s["g"] * mu ** 6, rel=1e-5)
     assert s["g"] - s["g2"] == pytest.approx(-0.375 * a * a * s["g2"], rel=1e-3)
+
+
+TOY_FILE = '''
+"""A toy family: A = I + V + V²/2 + V³/6 per increment (exp truncated after the cube)."""
+import numpy as np
+from sinscli.attitude import skew
+from sinscli.integrators.method import Method, SecondOrderForm
+from sinscli.integrators.registry import register
+
+
+def _transition(v, h):
+    w = skew(v[:, 0])
+    return np.eye(3) + w + 0.5 * w @ w + w @ w @ w / 6.0
+
+
+register(Method(name="toy-expm3", equation="poisson", input="increment", span=1, nodes=(0,),
+                order=3, order_means="approximations", output="dcm",
+                description="Toy: exp([Δθ×]) to third order.", transition=_transition,
+                law=SecondOrderForm(tau=(0.5,), alpha=(1.0,), gamma=[[0.5]],
+                                    cubic=[[[1 / 6]]], data="increment",
+                                    symmetric_defect=True)))
+'''
+
+
+def test_a_method_declared_in_one_file_gets_its_fourth_order_law(tmp_path):
+    """The fourth-order law of a new method follows from the words it declares: a toy
+    with A = Σ_{k≤3} V^k/k! has the law of Picard s1n3 (the same transition), and at
+    ε = 0, where its whole drift is of fourth order (the cubic word's symmetric defect),
+    the law matches its simulation at 0.1 rad."""
+    import sys
+    import textwrap
+
+    from sinscli.integrators import load_methods, methods
+    from sinscli.integrators import registry as reg
+
+    (tmp_path / "toy_fourth.py").write_text(textwrap.dedent(TOY_FILE))
+    methods.__path__.append(str(tmp_path))
+    try:
+        load_methods()
+        toy = get_method("toy-expm3")
+        mu = np.array([0.05, 0.2, 0.5])
+        for eps in (0.0, 0.8):
+            np.testing.assert_allclose(delta_law(toy, mu, eps, A, A),
+                                       delta_law(get_method("poisson-picard-s1n3"), mu, eps, A, A),
+                                       rtol=1e-10)
+        assert small_amplitude_delta(toy, 0.2, 0.0) == pytest.approx(0.0, abs=1e-15)
+        r = coning_drift(toy, A, A, 1.0, 0.0, 0.2, periods=PERIODS)
+        assert r.delta == pytest.approx(float(delta_law(toy, 0.2, 0.0, A, A)), rel=TOL)
+    finally:
+        methods.__path__.remove(str(tmp_path))
+        REGISTRY.pop("toy-expm3", None)
+        reg._LOADED.discard("sinscli.integrators.methods.toy_fourth")
+        sys.modules.pop("sinscli.integrators.methods.toy_fourth", None)

@@ -45,9 +45,12 @@ def mul(a, b, op=np.multiply) -> np.ndarray:
     """Truncated Cauchy product Σ_{i+j=r} op(a_i, b_j) (``op`` e.g. np.matmul, np.cross)."""
     first = op(a[0], b[0])
     out = np.zeros((J, *first.shape), dtype=np.result_type(a, b))
+    # skip the products of zero coefficients (most jets here start at λ¹ or λ²)
+    na = np.asarray(a).reshape(J, -1).any(axis=1)
+    nb = np.asarray(b).reshape(J, -1).any(axis=1)
     for r in range(J):
         for i in range(r + 1):
-            if np.any(a[i]) and np.any(b[r - i]):
+            if na[i] and nb[r - i]:
                 out[r] += op(a[i], b[r - i])
     return out
 
