@@ -1,5 +1,4 @@
-"""One compiled pass from a method's raw DCMs to the attitude table's output columns.
-
+"""One compiled pass from a method's raw DCMs to the attitude table's output columns:
 :func:`attitude_outputs` computes per update, only as asked, what ``attitude_columns`` /
 ``error_columns`` (:mod:`sinscli.integrators.record`) and ``truth_errors`` /
 ``reference_errors`` (:mod:`sinscli.pipeline.reference`) compute with numpy, to rounding.
@@ -12,13 +11,11 @@ singular value ``1 + δ`` maps to ``1 − 3δ²/2 − δ³/2``, so after the ste
 Poisson method's DCM, ``‖E‖ ~ 1e-12 … 1e-6``, takes one or two steps). Farther out,
 Newton's polar iteration with Higham's (1986) Frobenius scaling ``X ← (ζX + X⁻ᵀ/ζ)/2``,
 ``ζ = (‖X⁻¹‖_F/‖X‖_F)^½``, which converges from any nonsingular ``X`` keeping the sign of
-``det X``, until the first bound holds.
-
-Validity: any ``C`` with ``det C > 1e-14 (‖C‖_F/√3)³`` gives its polar factor to rounding
-(times the factor's own condition, ``~ 1/(σ₂ + σ₃)``). A ``C`` singular to that bound, with
-``det C ≤ 0`` (the polar factor is then a reflection, not an attitude) or non-finite gives
-**NaN** for everything derived from the orthonormalised DCM (Shepperd's q, yaw, pitch,
-roll, errors); the raw c00..c22 and a method's own quaternion are still written.
+``det X``, until the first bound holds. Valid for ``det C > 1e-14 (‖C‖_F/√3)³``: the polar
+factor to rounding (times its condition ``~ 1/(σ₂ + σ₃)``). A ``C`` singular to that bound,
+with ``det C ≤ 0`` (a reflection, not an attitude) or non-finite gives **NaN** for all that
+derives from the orthonormalised DCM (Shepperd's q, yaw, pitch, roll, errors); c00..c22 and
+a method's own quaternion are still written.
 
 Quaternions: Shepperd's (1978) largest-diagonal rows, canonical ``q0 ≥ 0``. An angle error
 is atan2 of the angles' (sin, cos) pairs, ``atan2(y_a x_b − x_a y_b, x_a x_b + y_a y_b)`` (=
@@ -37,11 +34,10 @@ from sinscli.numba_cache import cache_setting
 
 __all__ = ["COLUMNS", "attitude_outputs"]
 
-# cache as the integrator kernels do (sinscli/numba_cache.py). fastmath only "contract"
-# (fused multiply-add: rounding-level changes): no "nnan"/"ninf" (NaN rows must stay
-# NaN), no "nsz" (atan2(±0, x < 0) = ±π), no "arcp"/"afn" (kept to numpy's rounding)
-_JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract"},
-            error_model="numpy")      # IEEE division: x/0 = ±inf, 0/0 = NaN, no check
+# cache as kernels.py does; fastmath only "contract" (FMA: rounding-level), not "nnan"/"ninf"
+# (NaN rows must stay NaN), "nsz" (atan2(±0, x < 0) = ±π) nor "arcp"/"afn" (numpy's rounding);
+# IEEE division (x/0 = ±inf, 0/0 = NaN, no check)
+_JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract"}, error_model="numpy")
 
 #: every column :func:`attitude_outputs` can fill, in the kernel's slot order
 COLUMNS = ("q0", "q1", "q2", "q3", "yaw", "pitch", "roll", *DCM, *ERRORS, ERR_ANGLE,
@@ -111,8 +107,7 @@ def _shepperd(m):
     m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
     tr = m00 + m11 + m22
     d0, d1, d2, d3 = 1.0 + tr, 1.0 + 2 * m00 - tr, 1.0 + 2 * m11 - tr, 1.0 + 2 * m22 - tr
-    k01, k02, k03 = m21 - m12, m02 - m20, m10 - m01
-    k12, k13, k23 = m01 + m10, m02 + m20, m12 + m21
+    k01, k02, k03, k12, k13, k23 = m21 - m12, m02 - m20, m10 - m01, m01 + m10, m02 + m20, m12 + m21
     # numpy's argmax (first of equals): the best-conditioned row of K = 4 q qᵀ
     if d0 >= d1 and d0 >= d2 and d0 >= d3:
         r0, r1, r2, r3 = d0, k01, k02, k03
@@ -128,9 +123,8 @@ def _shepperd(m):
 
 
 @nb.njit(**_JIT)
-def _unit(src, n, qi, e):
-    """Row n of a (K, 4) quaternion array, relabelled (see _kernel), unit (NaN if 0)."""
-    a0, a1, a2, a3 = src[n, 0], e * src[n, qi[0]], e * src[n, qi[1]], e * src[n, qi[2]]
+def _unit(a0, a1, a2, a3):
+    """The quaternion a scaled to unit norm (NaN if zero)."""
     s = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2 + a3 * a3)
     f = 1.0 / s if s > 0.0 else np.nan
     return a0 * f, a1 * f, a2 * f, a3 * f
@@ -165,8 +159,7 @@ def _mul(a, b):
 
 @nb.njit(**_JIT)
 def _pitch_roll(g, e):
-    """Pitch and roll pairs ∝ (sin, cos) of the relabelled g (euler.py: pitch = atan2(e g02,
-    hypot(g00, −e g01)), roll = atan2(−e g01, g00)), √(ps² + cp²) and the lock flag."""
+    """euler.py's pitch atan2(e g02, hypot(g00, −e g01)), roll atan2(−e g01, g00) as pairs."""
     ps, rc, rs = e * g[2], g[0], -e * g[1]
     cp = math.sqrt(rc * rc + rs * rs)
     return ps, cp, rs, rc, math.sqrt(ps * ps + cp * cp), cp <= _GIMBAL_LOCK_COS
@@ -174,13 +167,11 @@ def _pitch_roll(g, e):
 
 @nb.njit(**_JIT)
 def _yaw_pair(g, e, ps, cp, rs, rc, hp, lock):
-    """Yaw's pair from the residual g R_k(−roll) R_j(−pitch) = R_i(yaw) (euler.py), in
-    relabelled axes (i, j, k) → (0, 1, 2), rows j and k only; the sines and cosines of
-    pitch and roll are the normalised pairs (no trigonometry)."""
-    f = 1.0 / cp
+    """Yaw's pair from euler.py's residual g R_k(−roll) R_j(−pitch) = R_i(yaw) (rows j, k),
+    relabelled; the sines and cosines of pitch and roll as normalised pairs (no trig)."""
+    f, h = 1.0 / cp, 1.0 / hp
     cr, sr = (1.0, 0.0) if lock else (rc * f, rs * f)
-    f = 1.0 / hp
-    c, s = cp * f, ps * f
+    c, s = cp * h, ps * h
     w1a, w0a = g[4] * cr + e * g[3] * sr, g[3] * cr - e * g[4] * sr    # row j after R_k
     w1b, w0b = g[7] * cr + e * g[6] * sr, g[6] * cr - e * g[7] * sr    # row k after R_k
     return e * (w1b - (g[5] * c - e * w0a * s)), w1a + (g[8] * c - e * w0b * s)
@@ -191,7 +182,7 @@ def _yaw_pair(g, e, ps, cp, rs, rc, hp, lock):
 _RED_T = tuple(math.tan((2 * m + 1) * math.pi / 24) for m in range(3))
 _RED_C = tuple(math.tan(m * math.pi / 12) for m in range(4))
 _RED_A = tuple(m * math.pi / 12 for m in range(4))
-_ATAN_COEF = tuple((-1.0) ** n / (2 * n + 1) for n in range(8, 0, -1))
+_ATAN_P = tuple((-1.0) ** (m + 1) / (2 * m + 3) for m in range(8))   # atan u = u + u z P(z)
 
 
 @nb.njit(**_JIT)
@@ -204,24 +195,31 @@ def _atan2(y, x):
     m = (lo > _RED_T[0] * hi) + (lo > _RED_T[1] * hi) + (lo > _RED_T[2] * hi)
     c = _RED_C[0] if m == 0 else (_RED_C[1] if m == 1 else (_RED_C[2] if m == 2 else _RED_C[3]))
     a0 = _RED_A[0] if m == 0 else (_RED_A[1] if m == 1 else (_RED_A[2] if m == 2 else _RED_A[3]))
-    den = hi + c * lo
-    u = (lo - c * hi) / (den if den > 0.0 else 1.0)   # tan(atan(lo/hi) − mπ/12); 0/0 → 0
-    u2 = u * u
-    p = _ATAN_COEF[0]
-    for n in range(1, 8):
-        p = p * u2 + _ATAN_COEF[n]
-    a = a0 + (u + u * u2 * p)
+    u = (lo - c * hi) / (hi + c * lo + (hi == 0.0))  # tan(atan(lo/hi) − mπ/12); 0/0 → 0
+    z = u * u                            # Σ_m _ATAN_P[m] zᵐ by Estrin's scheme (latency)
+    z2, pc = z * z, _ATAN_P
+    p = ((pc[0] + pc[1] * z) + (pc[2] + pc[3] * z) * z2
+         + ((pc[4] + pc[5] * z) + (pc[6] + pc[7] * z) * z2) * (z2 * z2))
+    a = a0 + (u + u * z * p)
     a = 0.5 * math.pi - a if ay > ax else a
     a = math.pi - a if math.copysign(1.0, x) < 0.0 else a
     return a if math.copysign(1.0, y) > 0.0 or a == math.pi else -a
 
 
 @nb.njit(**_JIT)
-def _errors(src, n, qi, e, mount, has_mount, pairs, qc, w_euler, w_angle):
+def _atan2_small(y, x):
+    """_atan2, by atan's series to t⁷ (rest < 1.2e-17 t) for |y| ≤ 0.01 x (small errors)."""
+    if x > 0.0 and abs(y) <= 0.01 * x:
+        t = y / x
+        t2 = t * t
+        return t + t * t2 * (-1.0 / 3.0 + t2 * (0.2 - t2 * (1.0 / 7.0)))
+    return _atan2(y, x)
+
+
+@nb.njit(**_JIT)
+def _errors(a, e, mount, has_mount, pairs, qc, w_euler, w_angle):
     """(err_yaw, err_pitch, err_roll, err_angle) of the computed attitude (angle pairs,
-    quaternion qc) against row n of ``src`` (turned by the mount when has_mount); NaN
-    where the row is NaN or not asked for."""
-    a = _unit(src, n, qi, e)
+    quaternion qc) against the unit quaternion a (turned by the mount when has_mount)."""
     ey = ep = er = ea = np.nan
     if a[0] != a[0]:                     # no truth / no fix (or a zero row)
         return ey, ep, er, ea
@@ -232,14 +230,14 @@ def _errors(src, n, qi, e, mount, has_mount, pairs, qc, w_euler, w_angle):
         yy, yx = _yaw_pair(g, e, ps, cp, rs, rc, hp, lock)
         rs, rc = (0.0, 1.0) if lock else (rs, rc)
         (ya, xa), (pa, qa), (ra, sa) = pairs            # wrap(a − b) from the pairs
-        ey = _atan2(ya * yx - xa * yy, xa * yx + ya * yy)
-        ep = _atan2(pa * cp - qa * ps, qa * cp + pa * ps)
-        er = _atan2(ra * rc - sa * rs, sa * rc + ra * rs)
+        ey = _atan2_small(ya * yx - xa * yy, xa * yx + ya * yy)
+        ep = _atan2_small(pa * cp - qa * ps, qa * cp + pa * ps)
+        er = _atan2_small(ra * rc - sa * rs, sa * rc + ra * rs)
     if w_angle:
         if has_mount:                    # Shepperd of the true DCM dcm(q) M, as numpy
             a = _shepperd(g)
         s0, v1, v2, v3 = _qmul((qc[0], -qc[1], -qc[2], -qc[3]), a)     # q* ⊗ q_true
-        ea = 2.0 * _atan2(math.sqrt(v1 * v1 + v2 * v2 + v3 * v3), abs(s0))
+        ea = 2.0 * _atan2_small(math.sqrt(v1 * v1 + v2 * v2 + v3 * v3), abs(s0))
     return ey, ep, er, ea
 
 
@@ -261,11 +259,10 @@ def _kernel(c9, p, qi, e, quat, has_quat, mount, qm, has_mount, tq, has_t, rq, h
     quaternions as conjugated by the permutation (det e): (q0, e q[qi[0]], e q[qi[1]],
     e q[qi[2]]), qi = 1 + σ. The polar factor and Shepperd's rows commute with this; ``sl``
     maps relabelled columns to rows of ``out``."""
-    w_q = np.any(sl[_Q:_Q + 4] >= 0)
+    w_dcm, w_q = np.any(sl[_C:_C + 9] >= 0), np.any(sl[_Q:_Q + 4] >= 0)
     te, re = has_t and np.any(sl[_ERR:_ERR + 3] >= 0), has_r and np.any(sl[_REF:_REF + 3] >= 0)
     ta, ra = has_t and sl[_EANG] >= 0, has_r and sl[_RANG] >= 0
-    w_qc = w_q or ta or ra
-    w_angles = np.any(sl[_YAW:_ROLL + 1] >= 0) or te or re
+    w_qc, w_angles = w_q or ta or ra, np.any(sl[_YAW:_ROLL + 1] >= 0) or te or re
     w_ortho = w_angles or (w_qc and not has_quat)
     pairs, qc = ((0.0, 1.0), (0.0, 1.0), (0.0, 1.0)), (1.0, 0.0, 0.0, 0.0)
     x = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
@@ -274,7 +271,8 @@ def _kernel(c9, p, qi, e, quat, has_quat, mount, qm, has_mount, tq, has_t, rq, h
              c9[n, p[6]], c9[n, p[7]], c9[n, p[8]])
         if has_mount:                    # the body's raw DCM C M
             b = _mul(b, mount)
-        _put(out, sl, _C, b, n)
+        if w_dcm:
+            _put(out, sl, _C, b, n)
         if w_ortho:
             x = _polar(b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7], b[8])
         if w_angles:
@@ -292,15 +290,18 @@ def _kernel(c9, p, qi, e, quat, has_quat, mount, qm, has_mount, tq, has_t, rq, h
                 out[sl[_ROLL], n] = 0.0 if lock else _atan2(rs, rc)
         if w_qc:
             if has_quat:                 # the method's own, normalised, sign kept
-                qc = _unit(quat, n, qi, e)
+                qc = _unit(quat[n, 0], e * quat[n, qi[0]], e * quat[n, qi[1]],
+                           e * quat[n, qi[2]])
                 qc = _qmul(qc, qm) if has_mount else qc
             else:
                 qc = _shepperd(x)
             _put(out, sl, _Q, (qc[0], e * qc[1], e * qc[2], e * qc[3]), n)
-        for base, w_e, w_a, src, turn in ((_ERR, te, ta, tq, has_mount),
-                                          (_REF, re, ra, rq, False)):
-            if w_e or w_a:
-                _put(out, sl, base, _errors(src, n, qi, e, mount, turn, pairs, qc, w_e, w_a), n)
+        if te or ta:
+            a = _unit(tq[n, 0], e * tq[n, qi[0]], e * tq[n, qi[1]], e * tq[n, qi[2]])
+            _put(out, sl, _ERR, _errors(a, e, mount, has_mount, pairs, qc, te, ta), n)
+        if re or ra:
+            a = _unit(rq[n, 0], e * rq[n, qi[0]], e * rq[n, qi[1]], e * rq[n, qi[2]])
+            _put(out, sl, _REF, _errors(a, e, mount, False, pairs, qc, re, ra), n)
 
 
 def attitude_outputs(c, conv, want, quat=None, mount=None, truth_q=None, ref_q=None,
@@ -340,8 +341,8 @@ def attitude_outputs(c, conv, want, quat=None, mount=None, truth_q=None, ref_q=N
     Raises
     ------
     ValueError
-        An unknown, repeated or unobtainable column (an error without its truth or
-        reference), an unknown convention or an array of the wrong shape.
+        An unknown, repeated or unobtainable (no truth or reference) column, an unknown
+        convention or an array of the wrong shape.
 
     Notes
     -----
@@ -380,12 +381,11 @@ def attitude_outputs(c, conv, want, quat=None, mount=None, truth_q=None, ref_q=N
     for name, a, given in (("quat", quat, has_quat), ("truth_q", tq, has_t), ("ref_q", rq, has_r)):
         if given and a.shape != (k, 4):
             raise ValueError(f"{name} must have shape ({k}, 4), got {a.shape}")
-    has_mount = mount is not None
     m = np.asarray(np.eye(3) if mount is None else mount, dtype=np.float64)
     if m.shape != (3, 3) or not np.all(np.isfinite(m)):
         raise ValueError(f"mount must be a finite (3, 3) array, got shape {m.shape}")
-    qm = quat_from_dcm(m)
-    qm = (float(qm[0]), *(float(e * qm[1 + s]) for s in sigma))
+    qm = [float(v) for v in quat_from_dcm(m)]
+    qm = (qm[0], *(e * qm[1 + s] for s in sigma))
     if out is None:
         out = np.empty((len(want), k))
     elif not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.shape ==
@@ -395,6 +395,6 @@ def attitude_outputs(c, conv, want, quat=None, mount=None, truth_q=None, ref_q=N
     if k and want:
         perm = tuple(3 * sa + sb for sa in sigma for sb in sigma)
         _kernel(c.reshape(k, 9), perm, tuple(1 + s for s in sigma), e, quat, has_quat,
-                tuple(float(v) for v in m[np.ix_(sigma, sigma)].ravel()), qm, has_mount,
-                tq, has_t, rq, has_r, slot, out)
+                tuple(float(v) for v in m[np.ix_(sigma, sigma)].ravel()), qm,
+                mount is not None, tq, has_t, rq, has_r, slot, out)
     return {name: out[row] for row, name in enumerate(want)}
