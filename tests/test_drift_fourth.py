@@ -291,3 +291,23 @@ def test_a_method_declared_in_one_file_gets_its_fourth_order_law(tmp_path):
         REGISTRY.pop("toy-expm3", None)
         reg._LOADED.discard("sinscli.integrators.methods.toy_fourth")
         sys.modules.pop("sinscli.integrators.methods.toy_fourth", None)
+
+
+@pytest.mark.parametrize("name,cases", [
+    ("poisson-picard-s2n2", ((0.1, 0.05, 45), (0.05, 0.12, 90), (0.12, 0.06, 0))),
+    ("poisson-picard-s1n3", ((0.1, 0.05, 45), (0.05, 0.12, 90), (0.12, 0.06, 0))),
+    ("poisson-picard-rate-s3n2", ((0.1, 0.05, 45), (0.05, 0.12, 90), (0.12, 0.06, 0))),
+    ("SAKS3h4", ((0.1, 0.05, 45), (0.05, 0.12, 90))),
+    ("bortz-2sample", ((0.1, 0.05, 45), (0.05, 0.12, 90))),
+    ("bortz-picard-s3n4", ((0.1, 0.05, 45), (0.05, 0.12, 90))),
+    ("quat-rk4", ((0.1, 0.05, 45), (0.05, 0.12, 90))),
+])
+def test_two_term_law_with_unequal_amplitudes(name, cases):
+    """θ_m ≠ φ_m: the fourth-order terms are not a function of θ_m φ_m alone (for n = 2
+    the second-order law is off by factors of −2 to −90 here, the two-term law by < 1 %)."""
+    m = get_method(name)
+    for th, ph, e in cases:
+        for mu in (0.05, 0.2):
+            r = coning_drift(m, th, ph, 1.0, math.radians(e), mu, periods=PERIODS)
+            assert r.delta == pytest.approx(float(delta_law(m, mu, math.radians(e), th, ph)),
+                                            rel=TOL), (th, ph, e, mu)
