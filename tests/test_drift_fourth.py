@@ -174,11 +174,13 @@ def _cone_drift(m, half_angle, rate, h, periods=40):
 
 @pytest.mark.parametrize("name", CONE_METHODS)
 def test_classical_cone_one_degree_two_hertz_ten_ms(name):
+    from sinscli.drift.laws import cone_drift_law
+
     m = get_method(name)
     a, rate, h = math.radians(1.0), 2 * math.pi * 2.0, 0.01
-    d2, d4 = L4.cone_terms(m, a, rate, h)
+    _, law = cone_drift_law(m, a, rate, h)
     sim = _cone_drift(m, a, rate, h)
-    assert sim == pytest.approx(d2[0] + d4[0], rel=TOL)
+    assert sim == pytest.approx(law[0], rel=TOL)
 
 
 def test_the_two_four_sample_sets_differ_by_their_fourth_order_terms():

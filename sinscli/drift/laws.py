@@ -100,6 +100,17 @@ def delta_law(method, mu, epsilon, theta_m: float, phi_m: float):
         + fourth_order_delta(method, mu, epsilon, theta_m, phi_m)
 
 
+def cone_drift_law(method, half_angle: float, coning_rate: float, h):
+    """(second-order, two-term) drift (rad/s, the error's rotation about z) of ``method``
+    on the classical cone of ``half_angle`` (rad) at ``coning_rate`` (rad/s, > 0), gyro
+    sample interval ``h`` (s; array): :func:`sinscli.drift.laws_fourth.cone_terms`."""
+    from sinscli.drift.laws_fourth import cone_terms
+
+    second_order_form(method)
+    d2, d4 = cone_terms(method, half_angle, coning_rate, h)
+    return d2, d2 + d4
+
+
 def leading_coefficient(method, epsilon: float = np.pi / 2, mu0: float = 2e-2):
     """(N, k) of δ ≈ k μ^N at small μ from the law, by its log–log slope over one octave
     below ``mu0`` (the law is a difference of O(μ³) terms: closer to 0 it cancels)."""

@@ -1,5 +1,6 @@
 """Fitted drift model (11)/(12) δ = k μ^N of every method in the all-methods sweep, beside
-the same fit of its closed-form small-amplitude law."""
+the same fit of its closed-form law (column ``delta_law``: second + fourth order in the
+amplitudes, exact in μ)."""
 
 from __future__ import annotations
 
