@@ -2,25 +2,33 @@
 over one update, for many updates at once, optionally chained (numba).
 
 Layout. Updates are processed in blocks of ``_B`` lanes, structure-of-arrays: every
-working array is (rows, _B) with the update (lane) index last and contiguous, and every
+working array is flat, row r (one scalar of every lane) at [r·_B, (r+1)·_B), and every
 arithmetic loop runs over the full ``range(_B)`` — a compile-time constant, so LLVM
-vectorises it with no remainder loop. The block's data are first *copied* (transposed)
-into a zero-padded buffer; a last, partial block simply computes padding lanes that are
-thrown away.
+vectorises it with no remainder loop. Each helper takes one slice per operand and reads it
+at constant row offsets: LLVM then sees a handful of pointer groups, few enough for its
+run-time alias checks (a 2-D array's runtime row stride, or one pointer per row, would
+exceed its limit and leave the loop scalar). The block's data are first *copied*
+(transposed) into a zero-padded buffer; a last, partial block computes padding lanes that
+are thrown away. The chain C_{k+1} = left (C_k A_k) is fused into the block loop while
+the transitions are in cache, with the attitude carried in registers.
 
 Lane independence (bit for bit). A vector loop and a scalar remainder loop may round
-differently (FMA contraction happens per instruction form), so the transition of an
-update could depend on where it falls in a block, and hence on how a record is cut into
-calls. Here the only loops whose length depends on the number of updates M are exact
-copies (data in, transitions out) and the chain, which is sequential and runs the same
-scalar code for every update. Every update's transition is therefore computed by the same
-instructions wherever it sits, and a streaming caller that cuts a record anywhere
-(carrying the last attitude as the next ``c0``) reproduces a one-shot call bit for bit
-(tests/test_kernels_streaming.py).
+differently (FMA contraction is decided per instruction form), so an update's transition
+could depend on where it falls in a block, and hence on how a record is cut into calls.
+Here the only loops whose length depends on the number of updates M are exact copies
+(data in, transitions out) and the chain, which is sequential and runs the same scalar
+code for every update; all arithmetic on transitions runs over whole blocks, every lane
+in the same vector instructions. (The scalar fall-back LLVM keeps behind its alias checks
+is never taken: the working arrays are distinct allocations.) A streaming caller that cuts
+a record anywhere, carrying the last attitude as the next ``c0``, therefore reproduces a
+one-shot call bit for bit (tests/test_kernels_streaming.py).
 
-Operation order. Each level accumulates in the same order as the original kernel (one
-matrix × skew product per (degree, polynomial term) pair, degrees ascending), so the
-transitions agree with it to rounding.
+Operation order. Each level sums in the order of the previous kernel (64-update blocks,
+one matrix × skew product per (degree, term) pair accumulated into memory, degrees
+ascending); terms summed in registers keep that order, and no product is summed where
+contraction could fuse it differently (see :func:`_block`). The results are bit for bit
+those of the previous kernel on the machine this was measured on (all s, n, random data;
+benchmarks/bench_kernel.py prints the check), and equal to rounding in any case.
 """
 
 from __future__ import annotations
@@ -32,8 +40,9 @@ from sinscli.numba_cache import cache_setting
 
 _JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract", "arcp", "nsz"})
 
-#: lanes per block: a multiple of the widest vector (8 doubles), small enough that the
-#: degree buffers (2 × (deg + 1) × 9 × _B doubles) stay in the L1 cache
+#: lanes per block: a multiple of the widest vector (8 doubles); for SAKS3h4 the two degree
+#: buffers (2 × 90 rows × _B doubles) then about fill the L1 cache (48 KiB here); 16 is
+#: slower (more per-call overhead), 64 no faster
 _B = 32
 
 
@@ -258,10 +267,8 @@ def poisson_picard_into(v, L, n, c0, left, chain, out):
     left : (3, 3), constant left factor per update (a rotating reference frame).
     chain : bool.
 
-    Returns
-    -------
-    (M + 1, 3, 3) attitudes C_{k+1} = left · (C_k · A_k) with ``chain``, else the
-    transitions A_k, (M, 3, 3).
+    out : (M + 1, 3, 3), filled with the attitudes C_0 = c0, C_{k+1} = left · (C_k · A_k)
+        with ``chain``, else (M, 3, 3), filled with the transitions A_k.
     """
     M = v.shape[0]
     s = v.shape[1]
