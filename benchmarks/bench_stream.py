@@ -1,0 +1,162 @@
+"""`sinscli integrate` end to end on a 1-hour 2 kHz record (issue 11), beside pyins.
+
+Every figure is measured in this run, by child processes (wall time and the child's own
+peak RSS from ``wait4``), medians of repeats:
+
+- `sinscli integrate` Parquet in → attitude Parquet out with the default columns
+  (SAKS3h4, ``--initial truth``) on 7.2 M gyro increments made by `sinscli simulate
+  motion`: samples/s (target ≥ 6e6, goal 1e7) and the ratio to pyins 1.0.1 on the same
+  record (target ≥ 25×; pyins installed by ``peers/pyins_peer.py`` into its own venv,
+  skipped with the reason when it cannot be);
+- peak RSS on that record (target ≤ 500 MB) and on a record twice as long (growth < 10 %);
+- the first call of a fresh process against a warm one (target ≤ 0.5 s apart), also with
+  the compiled-kernel cache on a read-only file system (a bind mount in a private mount
+  namespace, where the machine allows one).
+
+Records live in ``build/bench/stream/`` (made once; delete the folder to remake them).
+``SINSCLI_BENCH_HOURS=0.1`` runs on a shorter record.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
+SINSCLI = Path(sys.executable).with_name("sinscli")
+DIR = REPO / "build" / "bench" / "stream"
+RATE_HZ = 2000
+
+
+def _child(cmd, env=None) -> tuple[float, float]:
+    """(wall s, peak RSS MB) of ``cmd`` run as a child; raises if it fails."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise RuntimeError(f"{' '.join(map(str, cmd))} failed: {proc.stderr.read().decode()[-500:]}")
+    return wall, usage.ru_maxrss / 1024
+
+
+def record(hours: float) -> Path:
+    """The thesis coning (fig4.yaml's motion) as 2 kHz increments with truth."""
+    DIR.mkdir(parents=True, exist_ok=True)
+    path = DIR / f"coning_{hours:g}h_{RATE_HZ}hz.parquet"
+    if not path.exists():
+        print(f"making {path.name} with sinscli simulate motion ...", flush=True)
+        _child([str(SINSCLI), "simulate", "motion", "-c", str(REPO / "configs/thesis/fig4.yaml"),
+                "--set", f"duration={hours * 3600:g}", "--set", f"sample_interval={1 / RATE_HZ}",
+                "--set", "gyro_kind=increment", "-o", str(path), "-q"])
+    return path
+
+
+def integrate_cmd(src: Path, out: Path) -> list[str]:
+    return [str(SINSCLI), "integrate", str(src), "-m", "SAKS3h4", "--initial", "truth", "-o",
+            str(out), "--force", "-q"]
+
+
+def end_to_end(src: Path, repeats: int = 3) -> tuple[float, float]:
+    out = DIR / "attitude.parquet"
+    runs = [_child(integrate_cmd(src, out)) for _ in range(repeats)]
+    return statistics.median(w for w, _ in runs), max(m for _, m in runs)
+
+
+_WARM = """
+import sys, time
+from sinscli.cli.main import cli
+argv = sys.argv[1:]
+times = []
+for _ in range(3):
+    t0 = time.perf_counter()
+    try:
+        cli.main(argv, standalone_mode=False)
+    except SystemExit:
+        pass
+    times.append(time.perf_counter() - t0)
+print(' '.join(f'{x:.6f}' for x in times))
+"""
+
+
+def first_call(src: Path, env=None) -> tuple[float, float]:
+    """(first call in a fresh process, the median of the next two in that process), s —
+    interpreter start-up and imports included in the first."""
+    out = Path(tempfile.mkdtemp()) / "a.parquet"
+    t0 = time.perf_counter()
+    res = subprocess.run([sys.executable, "-c", _WARM, *integrate_cmd(src, out)[1:]],
+                         capture_output=True, text=True, env=env, check=True)
+    total = time.perf_counter() - t0
+    inner = [float(x) for x in res.stdout.split()]
+    # the fresh call: the whole child's time less what its later two calls took
+    fresh = total - inner[1] - inner[2]
+    return fresh, statistics.median(inner[1:])
+
+
+def read_only_cache(src: Path) -> str:
+    """The fresh-process figure with the package folder (where numba keeps its cache) and
+    the user cache folder mounted read-only: the kernels must still work."""
+    pkg = REPO / "sinscli"
+    user = Path.home() / ".cache"
+    script = (f"mount --bind {pkg} {pkg} && mount -o remount,bind,ro {pkg} && "
+              + (f"mount --bind {user} {user} && mount -o remount,bind,ro {user} && "
+                 if user.is_dir() else "")
+              + f"{sys.executable} -c \"{_WARM}\" " + " ".join(integrate_cmd(src, DIR / "ro.parquet")[1:]))
+    lines = []
+    for attempt in ("first fresh process", "second fresh process"):
+        t0 = time.perf_counter()
+        res = subprocess.run(["unshare", "-m", "sh", "-c", script], capture_output=True, text=True)
+        total = time.perf_counter() - t0
+        if res.returncode != 0:
+            return f"read-only cache: not measured ({(res.stderr.strip().splitlines() or ['?'])[-1]})"
+        inner = [float(x) for x in res.stdout.split()]
+        lines.append(f"{attempt}: {total - inner[1] - inner[2]:.3f} s, warm "
+                      f"{statistics.median(inner[1:]):.3f} s")
+    return "read-only cache (package and ~/.cache read-only): " + "; ".join(lines)
+
+
+def main() -> None:
+    hours = float(os.environ.get("SINSCLI_BENCH_HOURS", "1"))
+    src = record(hours)
+    samples = int(round(hours * 3600 * RATE_HZ))
+    _child(integrate_cmd(src, DIR / "attitude.parquet"))       # compile and cache once
+    wall, peak = end_to_end(src)
+    rate = samples / wall
+    print(f"sinscli integrate, {hours:g} h at {RATE_HZ} Hz ({samples:.3g} increments), SAKS3h4, "
+          f"default columns: median {wall:.3f} s = {rate:.3g} samples/s "
+          f"(target 6e6: {'met' if rate >= 6e6 else 'NOT met'}; goal 1e7), "
+          f"peak RSS {peak:.0f} MB (target 500 MB: {'met' if peak <= 500 else 'NOT met'})")
+    src2 = record(2 * hours)
+    wall2, peak2 = end_to_end(src2, repeats=1)
+    growth = peak2 / peak - 1
+    print(f"twice as long ({2 * hours:g} h): {wall2:.3f} s, peak RSS {peak2:.0f} MB, growth "
+          f"{100 * growth:+.1f} % (target < 10 %: {'met' if growth < 0.10 else 'NOT met'})")
+    sys.path.insert(0, str(HERE))
+    from peers.pyins_peer import measure_pyins
+
+    got = measure_pyins(src, DIR / "pyins.parquet")
+    if isinstance(got, str):
+        print(f"pyins: skipped ({got})")
+    else:
+        own = got["seconds"] - got["phases"].get("prepare_s", 0.0)
+        print(f"pyins {got['version']} on the same record: {got['seconds']:.2f} s wall "
+              f"({own:.2f} s without the Earth-rate preparation the benchmark adds), peak RSS "
+              f"{got['peak_rss_mb']:.0f} MB, attitude check {got['attitude_check']}")
+        print(f"ratio sinscli/pyins: {own / wall:.1f}x faster (target 25x: "
+              f"{'met' if own / wall >= 25 else 'NOT met'}), {got['peak_rss_mb'] / peak:.1f}x "
+              "less memory")
+    short = record(0.01)
+    fresh, warm = first_call(short)
+    print(f"first call of a fresh process (36 s record, imports included) {fresh:.3f} s vs warm "
+          f"{warm:.3f} s: {fresh - warm:+.3f} s (target ≤ 0.5 s: "
+          f"{'met' if fresh - warm <= 0.5 else 'NOT met'})")
+    print(read_only_cache(short))
+
+
+if __name__ == "__main__":
+    main()
