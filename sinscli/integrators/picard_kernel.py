@@ -40,10 +40,11 @@ from sinscli.numba_cache import cache_setting
 
 _JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract", "arcp", "nsz"})
 
-#: lanes per block: a multiple of the widest vector (8 doubles); for SAKS3h4 the two degree
-#: buffers (2 × 90 rows × _B doubles) then about fill the L1 cache (48 KiB here); 16 is
-#: slower (more per-call overhead), 64 no faster
-_B = 32
+#: lanes per block: a multiple of the widest vector (8 doubles). Larger blocks spread each
+#: helper call's overhead over more lanes, smaller ones keep the degree buffers
+#: (2 × 90 rows × _B doubles for SAKS3h4) near the L1 cache: measured here, 64 is a few
+#: per cent faster than 32 and 128, 16 is 10 % slower
+_B = 64
 
 
 @nb.njit(**_JIT)
