@@ -62,12 +62,14 @@ class _Rows:
             self.data = {n: v[k:] for n, v in self.data.items()}
             self.start += k
 
-    def take(self, names, idx) -> np.ndarray:
-        """(len(idx), len(names)) rows ``idx`` (relative to ``start``) of columns ``names``."""
-        out = np.empty((len(idx), len(names)))
-        for i, n in enumerate(names):
-            np.take(self.data[n], idx, out=out[:, i])
-        return out
+
+
+def _take(data: dict, names, idx) -> np.ndarray:
+    """(len(idx), len(names)): rows ``idx`` of the columns ``names`` of ``data``."""
+    out = np.empty((len(idx), len(names)))
+    for i, n in enumerate(names):
+        out[:, i] = data[n][idx]
+    return out
 
 
 def run_streamed(stream, spec, output_tmp, columns=None, every: int = 1,
@@ -214,7 +216,7 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
     from sinscli.stream.engine import AttitudeStream
     from sinscli.stream.fused import attitude_outputs
     from sinscli.stream.prepare import gyro_samples
-    from sinscli.stream.threads import Prefetch
+    from sinscli.stream.threads import Background, Prefetch
 
     engine = AttitudeStream(m, h, kind, c0, frame_rate)
     timebase = TimeBaseCheck(h, stream.meta, first_row=a)
@@ -234,24 +236,39 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
              else engine.q[None], "next": 0, "written": 0, "t0": np.nan}
 
     def emit(final):
+        """Hand the updates whose stamp rows have been read to the output stage."""
         dcm, quat, j0 = state["dcm"], state["quat"], state["next"]
         n = len(dcm)
-        if not final:                 # only updates whose stamp row has been read
+        if not final:
             n = min(n, max(0, (rows.stop - 1 - base) // m.span - j0 + 1))
         if n == 0:
             return
-        j = j0 + np.arange(n)
-        sel = np.flatnonzero(j % every == 0)
-        r = base + j[sel] * m.span
-        inside = (r >= rows.start) & (r < rows.stop)
-        idx = np.where(inside, r - rows.start, 0)
-        t_row = rows.data[T][idx] if len(rows.data[T]) else np.zeros(len(r))
-        t_upd = np.where(inside, t_row, np.where(r < 0, state["t0"] - h,
-                                                 stream_last[0] + (r - n_all + 1) * h))
+        # the row arrays are never written in place (extend and drop make new ones), so
+        # the output stage may read them while this thread goes on
+        output.submit((dcm[:n], None if quat is None else quat[:n], j0, rows.start,
+                       dict(rows.data), stream_last[0]))
+        state["next"] = j0 + n
+        state["dcm"] = dcm[n:]
+        state["quat"] = None if quat is None else quat[n:]
+        rows.drop_before(base + state["next"] * m.span)
+
+    def write(item):
+        """The output stage: choose, gather, compute the columns (one compiled pass) and
+        hand them to the sink; runs beside the integration (the kernels release the GIL)."""
+        dcm, quat, j0, start, data, last_t = item
+        j = j0 + np.arange(len(dcm))
+        sel = np.flatnonzero(j % every == 0) if every > 1 else None
+        r = base + (j if sel is None else j[sel]) * m.span
+        stop = start + len(data[T])
+        inside = (r >= start) & (r < stop)
+        idx = np.where(inside, r - start, 0)
+        t_row = data[T][idx] if len(data[T]) else np.zeros(len(r))
+        t_upd = t_row if inside.all() else np.where(
+            inside, t_row, np.where(r < 0, state["t0"] - h, last_t + (r - n_all + 1) * h))
         tq = rq = None
         ok = None
         if truth:
-            tq = rows.take(TRUTH_Q, idx)
+            tq = _take(data, TRUTH_Q, idx)
             tq[~inside] = np.nan
             if r[0] < 0 and q_init is not None:
                 tq[r < 0] = np.asarray(q_init, dtype=float)
@@ -259,12 +276,14 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
             if ok.all():
                 ok = None
         if ref:
-            rq = rows.take(REF_Q, idx)
+            rq = _take(data, REF_Q, idx)
             rq[~inside] = np.nan
-        pick = sel if ok is None else sel[ok]
-        cols = attitude_outputs(dcm[pick], conv, out_cols,
-                                quat=None if quat is None or not use_quat else quat[pick],
-                                mount=given_mount,
+        pick = sel
+        if ok is not None:
+            pick = np.flatnonzero(ok) if sel is None else sel[ok]
+        c_k = dcm if pick is None else dcm[pick]
+        q_k = None if quat is None or not use_quat else (quat if pick is None else quat[pick])
+        cols = attitude_outputs(c_k, conv, out_cols, quat=q_k, mount=given_mount,
                                 truth_q=None if tq is None else (tq if ok is None else tq[ok]),
                                 ref_q=None if rq is None else (rq if ok is None else rq[ok]))
         cols["t"] = t_upd if ok is None else t_upd[ok]
@@ -274,10 +293,6 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
             out_meta["_t_end"] = float(cols["t"][-1])
             sink.write(cols)
         state["written"] += len(cols["t"])
-        state["next"] = j0 + n
-        state["dcm"] = dcm[n:]
-        state["quat"] = None if quat is None else quat[n:]
-        rows.drop_before(base + state["next"] * m.span)
 
     def add(step):
         if len(step.dcm):
@@ -296,6 +311,7 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
     # a rate method's last stamps may lie a few rows past the span: read them (not their gyros)
     stop = min(b + m.span, stream.rows)
     source = Prefetch(stream.batches(names, read_from, stop, batch_rows), depth=2)
+    output = Background(write, depth=2)
     try:
         for first, cols in source:
             t = cols[T]
@@ -328,6 +344,10 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
         if engine.updates == 0:
             raise SinsError(f"record too short for method {m.name!r} ({b - a} samples)")
         emit(final=True)
+        output.close()
+    except BaseException:
+        output.abandon()
+        raise
     finally:
         source.close()
     out_meta["time_base"] = timebase.result()

@@ -50,8 +50,10 @@ class TableSink:
         n = len(columns[self.names[0]])
         if n == 0:
             return
-        arrays = [self._pa.array(np.array(columns[k], dtype=np.float64, copy=True))
-                  for k in self.names]
+        pa = self._pa
+        # from the buffer itself: pa.array(ndarray) would import pandas (0.3 s, 150 MB)
+        arrays = [pa.Array.from_buffers(pa.float64(), n, [None, pa.py_buffer(
+                  np.array(columns[k], dtype=np.float64, copy=True))]) for k in self.names]
         self.rows += n
         self._stage.submit(arrays)
 

@@ -13,7 +13,7 @@ import numpy as np
 from sinscli.errors import ArtefactError
 
 #: rows per batch read (a row group of the file is decoded at most once per batch)
-BATCH_ROWS = 1 << 18
+BATCH_ROWS = 1 << 16
 
 
 class TableStream:
@@ -85,8 +85,7 @@ class TableStream:
                     for name, col in zip(batch.schema.names, batch.columns):
                         arr = col.slice(a - at, b - a)
                         if arr.type.id in _NUMERIC:
-                            x = arr.to_numpy(zero_copy_only=False)
-                            x = x.astype(np.float64, copy=False)
+                            x = _numbers(arr)
                             check_values(name, x, self.schema, where, first_row=a)
                         else:
                             x = np.asarray(arr.to_pylist(), dtype=object)
@@ -102,6 +101,17 @@ class TableStream:
             row0 += n_g
 
 
+def _numbers(arr) -> np.ndarray:
+    """A numeric Arrow array as float64 numpy: the data buffer itself when it has no nulls
+    (``to_numpy`` would import pandas, 0.3 s and 150 MB a process never needs here)."""
+    if arr.null_count == 0:
+        buf = arr.buffers()[1]
+        x = np.frombuffer(buf, dtype=_NUMERIC[arr.type.id],
+                          count=len(arr) + arr.offset)[arr.offset:]
+        return x.astype(np.float64, copy=False)
+    return arr.to_numpy(zero_copy_only=False).astype(np.float64)
+
+
 def _increasing(t: np.ndarray, last: float | None, first_row: int, name: str, where: str):
     bad = np.diff(t) <= 0
     if last is not None and t[0] <= last:
@@ -112,12 +122,14 @@ def _increasing(t: np.ndarray, last: float | None, first_row: int, name: str, wh
                             f"{first_row + int(np.argmax(bad)) + 1})")
 
 
-def _numeric_ids() -> frozenset:
+def _numeric_ids() -> dict:
+    """Arrow type id -> numpy dtype of the numeric types."""
     import pyarrow as pa
 
-    return frozenset(t.id for t in (pa.float64(), pa.float32(), pa.float16(), pa.int8(),
-                                    pa.int16(), pa.int32(), pa.int64(), pa.uint8(),
-                                    pa.uint16(), pa.uint32(), pa.uint64()))
+    return {t.id: np.dtype(d) for t, d in (
+        (pa.float64(), "f8"), (pa.float32(), "f4"), (pa.float16(), "f2"), (pa.int8(), "i1"),
+        (pa.int16(), "i2"), (pa.int32(), "i4"), (pa.int64(), "i8"), (pa.uint8(), "u1"),
+        (pa.uint16(), "u2"), (pa.uint32(), "u4"), (pa.uint64(), "u8"))}
 
 
 _NUMERIC = _numeric_ids()
