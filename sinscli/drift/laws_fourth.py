@@ -37,8 +37,15 @@ method's own polynomial in its data to degree 4 (its words,
 rule), exponentiated for rotation vectors and normalised for quaternions; means and
 shifts over 16 phases are exact for degree ≤ 4 (:mod:`sinscli.drift.jets`). The result is
 therefore exact in μ up to rounding (no series in μ is truncated); rounding sets a floor
-where the drift of a high-order method is below ~1e-16 relative to the data
-(μ^N ≲ 1e-13).
+where the drift of a high-order method is below ~1e-16 relative to the data (for the
+4-sample sets, whose δ₄ ∝ μ⁶, below μ ≈ 0.02, where their drift at 0.1 rad is of sixth
+order anyway).
+
+Resonances. Q_r carries the divisors e^{inκ} − 1 (n ≤ 3 enter the λ⁴ term): near
+nκ = 2πm the fourth-order term grows and a finite record samples the phases unevenly; at
+a resonance the orbit of phases is periodic and the drift depends on the initial phase —
+there is no phase-averaged law. Over the tests' range (μ ≤ 0.5, s ≤ 4: κ ≤ 2) the nearest
+are 3κ ≈ 2π for s = 4 and 4κ ≈ 2π for s = 3 at μ = 0.5.
 """
 
 from __future__ import annotations
