@@ -44,6 +44,8 @@ CASES = [
     ("quat-rk4", "rate", ()),
     ("poisson-rk4", "rate", ("--every", "4")),     # nodes 0, 1, 2: shares one per update
     ("poisson-rect", "rate", ()),                  # holds its last sample past the record
+    ("SAKS3h4", "rate", ("--rate-to-increment", "cubic", "--window", "0.5:17")),
+    ("SAKS3h4", "rate", ("--rate-to-increment", "trapezoid")),
 ]
 
 
@@ -73,7 +75,7 @@ def test_batch_size_does_not_change_a_bit(run, records, tmp_path, method, kind, 
                                   equal_nan=True), (batch, c)
 
 
-@pytest.mark.parametrize("method,kind,extra", CASES[:1] + CASES[2:3] + CASES[4:6],
+@pytest.mark.parametrize("method,kind,extra", CASES[:1] + CASES[2:3] + CASES[4:6] + CASES[8:],
                          ids=lambda v: str(v))
 def test_fused_columns_agree_with_the_whole_record_pipeline(records, method, kind, extra):
     """The streamed run against :func:`run_pipeline` on the whole table, whose columns come
@@ -91,7 +93,8 @@ def test_fused_columns_agree_with_the_whole_record_pipeline(records, method, kin
                         mounting_euler_deg=tuple(float(v) for v in extra[1:4])
                         if extra[:1] == ("--mounting-euler-deg",) else None,
                         window=tuple(map(float, opts["--window"].split(":")))
-                        if "--window" in opts else None)
+                        if "--window" in opts else None,
+                        rate_to_increment=opts.get("--rate-to-increment"))
     whole, _, meta_w, _ = run_pipeline(read(src, "imu"), spec, "record")
     import tempfile
 
@@ -149,3 +152,25 @@ def test_long_coning_records_stream_to_the_same_drift(method):
     finally:
         measure.CHUNK_SAMPLES = old
     assert batched == one
+
+
+@pytest.mark.parametrize("rule", ["cubic", "trapezoid"])
+def test_rate_to_increment_conversion_in_pieces_is_the_one_pass_result(rule):
+    """Jittered stamps cut at random places, at the last sample and the one before it: the
+    pieces' increments are the whole record's, bit for bit (end intervals included)."""
+    from sinscli.pipeline.conversion import StreamedConversion, rates_to_increments
+
+    rng = np.random.default_rng(3)
+    n = 3000
+    t = np.cumsum(0.01 + 0.001 * rng.uniform(-1, 1, n))
+    w = np.stack([np.sin(3 * t), np.cos(2 * t), 0.3 * np.sin(t) ** 2], axis=1)
+    one = rates_to_increments(w, t, rule)
+    cut_sets = [[n - 1], [n - 2, n - 1], [1, 2, 3]] + \
+        [np.sort(rng.choice(np.arange(1, n), rng.integers(1, 30), replace=False))
+         for _ in range(10)]
+    for cuts in cut_sets:
+        conv = StreamedConversion(rule, 0.01)
+        parts = np.split(np.arange(n), cuts)
+        out = np.concatenate([conv.push(w[p], t[p], final=i == len(parts) - 1)
+                              for i, p in enumerate(parts)])
+        assert np.array_equal(out, one), list(cuts)

@@ -126,9 +126,9 @@ def rates_to_increments(rate: np.ndarray, t: np.ndarray, rule: str = "cubic") ->
         wts = _lagrange_integral(t[idx], t[k], t[k + 1])
         out[k] = np.einsum("kj,kjc->kc", wts, w[idx])
     # end intervals: quadratic through the three nearest samples
-    for k, idx in ((0, np.array([0, 1, 2])), (n - 2, np.array([n - 3, n - 2, n - 1]))):
-        wts = _lagrange_integral(t[idx][None, :], t[k:k + 1], t[k + 1:k + 2])
-        out[k] = wts[0] @ w[idx]
+    wts = _lagrange_integral(t[:3][None, :], t[0:1], t[1:2])
+    out[0] = wts[0] @ w[:3]
+    out[n - 2] = _end_interval(w, t)
     return out
 
 
@@ -154,3 +154,86 @@ def leading_error_estimate(rate: np.ndarray, t: np.ndarray, rule: str) -> dict:
             "estimated_sum_rad": float(term.sum(axis=0).max()) if term.size else 0.0,
             "note": "from finite differences of the rate samples (on noisy data an upper "
                     "bound dominated by the noise)"}
+
+
+class StreamedConversion:
+    """:func:`rates_to_increments` over rate samples given in consecutive pieces: ``push``
+    returns the increments whose stencils are complete, ``push(..., final=True)`` the rest;
+    together they are the one-pass result bit for bit (each interval is computed from the
+    same samples by the same vectorised formula: a piece is passed with the samples its
+    first interval's stencil needs, and only the intervals of its interior are kept).
+
+    Also accumulates the leading-error estimate of :func:`leading_error_estimate` over the
+    pieces, with the record's nominal interval ``h`` for the finite differences.
+    """
+
+    #: samples carried from one piece to the next (the cubic's stencil is k−1 … k+2)
+    KEEP = 3
+
+    def __init__(self, rule: str, h: float):
+        if rule not in RULES:
+            raise SinsError(f"rate-to-increment rule {rule!r} is not known; choose one of "
+                            f"{', '.join(RULES)}")
+        self.rule, self.h = rule, float(h)
+        self.order = 2 if rule == "trapezoid" else 4
+        self._w = np.empty((0, 3))
+        self._t = np.empty(0)
+        self._g0 = 0                    # record index of the carried samples' first
+        self._first = True              # no interval returned yet
+        self._counted = 0               # finite differences counted (record index)
+        self._max = 0.0
+        self._sum = np.zeros(3)
+        self.samples = 0
+
+    def push(self, rate: np.ndarray, t: np.ndarray, final: bool = False) -> np.ndarray:
+        w = np.concatenate([self._w, np.asarray(rate, dtype=float)])
+        tt = np.concatenate([self._t, np.asarray(t, dtype=float)])
+        self.samples += len(rate)
+        self._estimate(w)
+        lo = 0 if self._first else 1
+        if final:
+            if self.samples < RULES[self.rule][2]:
+                raise SinsError(f"the {self.rule} rate-to-increment rule needs at least "
+                                f"{RULES[self.rule][2]} rate samples; the record has "
+                                f"{self.samples}")
+            if len(w) < 4 and self.rule == "cubic":     # only the record's last interval
+                return _end_interval(w, tt)[None]
+            return rates_to_increments(w, tt, self.rule)[lo:]
+        if len(w) < self.KEEP + 2:
+            self._w, self._t = w, tt
+            return np.empty((0, 3))
+        out = rates_to_increments(w, tt, self.rule)
+        hi = len(w) - 2          # the last interval may be the record's: kept for later
+        self._first = False
+        start = hi - 1           # the next piece's interval 1 is this one's interval hi
+        self._w, self._t, self._g0 = w[start:], tt[start:], self._g0 + start
+        return out[lo:hi]
+
+    def _estimate(self, w):
+        """Count the finite differences of the rule's order not counted yet."""
+        k = self.order
+        if len(w) <= k:
+            return
+        d = np.abs(np.diff(w, k, axis=0))[max(self._counted - self._g0, 0):]
+        self._counted = self._g0 + len(w) - k
+        h = self.h
+        term = d * h ** 3 / 12.0 / h ** 2 if k == 2 else d * 11.0 * h ** 5 / 720.0 / h ** 4
+        if term.size:
+            self._max = max(self._max, float(term.max()))
+            self._sum += term.sum(axis=0)
+
+    def estimate(self) -> dict:
+        """:func:`leading_error_estimate`'s figures over every piece."""
+        return {"rule": self.rule, "leading_error": RULES[self.rule][1],
+                "estimated_max_per_interval_rad": self._max,
+                "estimated_sum_rad": float(self._sum.max()),
+                "note": "from finite differences of the rate samples over the nominal "
+                        "interval (on noisy data an upper bound dominated by the noise)"}
+
+
+def _end_interval(w: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The cubic rule's last interval: the quadratic through the last three samples."""
+    n = len(t)
+    idx = np.array([n - 3, n - 2, n - 1])
+    k = n - 2
+    return _lagrange_integral(t[idx][None, :], t[k:k + 1], t[k + 1:k + 2])[0] @ w[idx]

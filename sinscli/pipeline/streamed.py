@@ -11,7 +11,7 @@ record at once (:func:`whole_record_reason`) run on the whole record instead.
 
 Update instants, their stamps and truth rows follow :func:`run_pipeline` exactly: update
 ``j`` ends at row ``a + j·span − 1`` of increments (``a − 1``: the instant before the first
-interval) or at row ``a + j·span`` of rates; ``--every K`` keeps updates ``j ≡ 0 (mod K)``.
+interval) or at row ``a + j·span`` of rates (also of rates turned into increments); ``--every K`` keeps updates ``j ≡ 0 (mod K)``.
 """
 
 from __future__ import annotations
@@ -30,8 +30,6 @@ def whole_record_reason(spec) -> str | None:
         return "--initial reference refits the attitude to the reference after integrating"
     if spec.coning_compensation is not None:
         return "--coning-compensation estimates the coning over the whole record"
-    if spec.rate_to_increment is not None:
-        return "--rate-to-increment interpolates across the record's samples"
     if spec.bias_window is not None and spec.earth_rate:
         return "--bias-window with --earth-rate integrates the window's attitude first"
     return None
@@ -122,10 +120,14 @@ def run_streamed(stream, spec, output_tmp, columns=None, every: int = 1,
                         "(--calibration FILE)")
     increments = kind == "increment"
     if m.input == "increment" and kind == "rate":
-        raise SinsError(f"method {m.name!r} takes gyro increments, the data are rates: "
-                        "give --rate-to-increment cubic (or trapezoid) to integrate the "
-                        "rate samples over the actual intervals, or choose a method for "
-                        "rates (`sinscli methods`)")
+        if spec.rate_to_increment is None:
+            raise SinsError(f"method {m.name!r} takes gyro increments, the data are rates: "
+                            "give --rate-to-increment cubic (or trapezoid) to integrate the "
+                            "rate samples over the actual intervals, or choose a method for "
+                            "rates (`sinscli methods`)")
+    elif spec.rate_to_increment is not None:
+        raise SinsError(f"--rate-to-increment: the data are {kind}s and method {m.name!r} "
+                        f"takes {m.input}s: nothing to convert")
     truth = stream.has(*TRUTH_Q)
     ref = stream.has(*REF_Q)
     head = read_rows(stream, [T, *(TRUTH_Q if truth else ())], max(a - 1, 0), a + 1)
@@ -218,7 +220,12 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
     from sinscli.stream.prepare import gyro_samples
     from sinscli.stream.threads import Background, Prefetch
 
-    engine = AttitudeStream(m, h, kind, c0, frame_rate)
+    convert = None
+    if spec.rate_to_increment is not None:
+        from sinscli.pipeline.conversion import StreamedConversion
+
+        convert = StreamedConversion(spec.rate_to_increment, h)
+    engine = AttitudeStream(m, h, "increment" if convert is not None else kind, c0, frame_rate)
     timebase = TimeBaseCheck(h, stream.meta, first_row=a)
     rows = _Rows((T, *(TRUTH_Q if truth else ()), *(REF_Q if ref else ())))
     out_cols = [c for c in want if c != "t"]
@@ -336,11 +343,15 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
                 g = [g3[:, 0], g3[:, 1], g3[:, 2]]
             v = gyro_samples(*g, t, t_before, bias, increments)
             t_before = float(t[-1])
+            if convert is not None:       # N rates to N − 1 increments, over the actual stamps
+                v = convert.push(v, t)
             add(engine.push(v, final=False))
             emit(final=False)
             if tick is not None:
                 tick(first + len(cols[T]) - read_from)
-        add(engine.push(np.empty((0, 3)), final=True))
+        last = np.empty((0, 3)) if convert is None else \
+            convert.push(np.empty((0, 3)), np.empty(0), final=True)
+        add(engine.push(last, final=True))
         if engine.updates == 0:
             raise SinsError(f"record too short for method {m.name!r} ({b - a} samples)")
         emit(final=True)
@@ -351,4 +362,6 @@ def _run(stream, spec, m, sink, want, every, batch_rows, a, b, h, kind, incremen
     finally:
         source.close()
     out_meta["time_base"] = timebase.result()
+    if convert is not None:
+        out_meta["rate_to_increment"] = convert.estimate()
     return state["written"], ref_stats
