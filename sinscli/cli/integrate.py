@@ -89,8 +89,8 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
 
     The record is read, integrated and written in batches (memory bounded by --batch-rows,
     the results bit for bit those of one pass), except with --estimate-mounting,
-    --initial reference, --coning-compensation, --rate-to-increment or --bias-window with
-    --earth-rate, which need the whole record in memory.
+    --initial reference, --coning-compensation or --bias-window with --earth-rate, which
+    need the whole record in memory.
 
     \b
     Example:
