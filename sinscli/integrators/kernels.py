@@ -39,7 +39,9 @@ def poisson_picard(v, L, n):
     v: (M, s, 3) rad, the updates' gyro data; L: (p, s), the rate-polynomial fit;
     n: approximations. The compiled kernel is :mod:`sinscli.integrators.picard_kernel`;
     the result is allocated here by numpy (large arrays get transparent huge pages,
-    which numba's allocator does not ask for).
+    which numba's allocator does not ask for), so this and :func:`poisson_picard_chain`
+    are plain Python functions: compiled code calls ``picard_kernel.poisson_picard_blocks``
+    (same results), and a caller with a buffer to reuse ``poisson_picard_into``.
     """
     out = np.empty((v.shape[0], 3, 3))
     poisson_picard_into(v, L, n, _EYE, _EYE, False, out)
