@@ -313,3 +313,67 @@ def test_two_term_law_with_unequal_amplitudes(name, cases):
             r = coning_drift(m, th, ph, 1.0, math.radians(e), mu, periods=PERIODS)
             assert r.delta == pytest.approx(float(delta_law(m, mu, math.radians(e), th, ph)),
                                             rel=TOL), (th, ph, e, mu)
+
+
+def _sympy_words(sp, letters, terms):
+    """{word: Fraction} of an expanded sympy expression in noncommutative letters at x = 1."""
+    from fractions import Fraction
+
+    out = {}
+    for term in sp.Add.make_args(sp.expand(terms)):
+        c, nc = term.args_cnc()
+        coef = sp.Mul(*c).subs("x", 1)
+        word = []
+        for f in nc:
+            base, exp = f.as_base_exp()
+            word += [letters.index(base)] * int(exp)
+        out[tuple(word)] = out.get(tuple(word), 0) + Fraction(str(coef))
+    return out
+
+
+def _integral(sp, expr, x):
+    """∫₀ˣ of a polynomial in x with noncommutative coefficients, term by term."""
+    total = 0
+    for term in sp.Add.make_args(sp.expand(expr)):
+        c, nc = term.args_cnc()
+        cpart = sp.Mul(*c)
+        k = sp.degree(cpart, x) if cpart.has(x) else 0
+        total += cpart / x ** k * x ** (k + 1) / (k + 1) * sp.Mul(*nc)
+    return total
+
+
+@pytest.mark.parametrize("s", [2, 3])
+def test_sympy_words_of_picard_and_bortz(s):
+    """The words the registry declares, against Picard's iterations carried out by sympy
+    on noncommutative letters: X' = X W (Poisson, quaternion) and the Bortz equation
+    φ' = W + ½[φ, W] + (1/12)[φ, [φ, W]] graded as the kernel grades it."""
+    sp = pytest.importorskip("sympy")
+    from sinscli.integrators import polynomial as poly
+    from sinscli.integrators.picard import bortz_picard_words, picard_words
+
+    x = sp.Symbol("x")
+    V = sp.symbols(f"V0:{s}", commutative=False)
+    fit = poly.increment_fit(s)
+    W = sum(x ** m * sum(sp.Rational(fit[m][i].numerator, fit[m][i].denominator) * V[i]
+                         for i in range(s)) for m in range(s))
+    # linear equation: P_j = ∫ P_{j−1} W
+    P, linear = sp.Integer(1), []
+    for _ in range(4):
+        P = _integral(sp, P * W, x)
+        linear.append(_sympy_words(sp, list(V), P))
+    ours = picard_words(fit, 4)
+    for r in range(4):
+        for word, value in linear[r].items():
+            assert ours[r][word] == pytest.approx(float(value), rel=1e-15, abs=1e-16), word
+
+    def c(a, b):
+        return sp.expand(a * b - b * a)
+    p1 = _integral(sp, W, x)
+    p2 = _integral(sp, c(p1, W) / 2, x)
+    p3 = _integral(sp, c(p2, W) / 2 + c(p1, c(p1, W)) / 12, x)
+    p4 = _integral(sp, c(p3, W) / 2 + (c(p1, c(p2, W)) + c(p2, c(p1, W))) / 12, x)
+    lie = bortz_picard_words(fit, 4)
+    for r, p in enumerate((p1, p2, p3, p4)):
+        words = _sympy_words(sp, list(V), p)
+        for idx in np.ndindex(*lie[r].shape):
+            assert lie[r][idx] == pytest.approx(float(words.get(idx, 0)), rel=1e-15, abs=1e-16), idx

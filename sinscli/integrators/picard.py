@@ -95,21 +95,29 @@ def g_mul(a, b) -> list[np.ndarray]:
             for r in range(DEGREE + 1)]
 
 
+def _long(fit) -> np.ndarray:
+    """The fit's exact fractions in extended precision: the words are sums of products of
+    its large alternating entries, which lose ~4 digits in double precision."""
+    return np.array([[np.longdouble(x.numerator) / np.longdouble(x.denominator) for x in row]
+                     for row in fit])
+
+
 def picard_words(fit, n: int) -> list[np.ndarray]:
     """Words of degree 1..4 of Picard's n approximations for X' = X W(x), W = Σ_m c_m x^m,
     c = L v, over x ∈ [0, 1]: the r-fold ordered integral (x1 < … < xr, earlier factors on
     the left) gives w[i1..ir] = Σ_m Π_k L[m_k, i_k] / Π_k (m_1 + … + m_k + k); degrees
-    above n are absent. Returns [w1 (s,), w2 (s, s), w3, w4]."""
-    L = poly.as_array(fit)
+    above n are absent. Returns [w1 (s,), w2 (s, s), w3, w4] (float64, summed in
+    extended precision)."""
+    L = _long(fit)
     p, s = L.shape
-    out, integ, msum = [], np.ones(()), np.zeros(())
+    out, integ, msum = [], np.ones((), dtype=np.longdouble), np.zeros((), dtype=np.longdouble)
     for r in range(1, DEGREE + 1):
         msum = msum[..., None] + np.arange(p)
         integ = integ[..., None] / (msum + r)
         w = integ
         for _ in range(r):  # contract each power index m_k with L[m_k, i_k]
             w = np.tensordot(w, L, axes=([0], [0]))
-        out.append(w if r <= n else np.zeros((s,) * r))
+        out.append(w.astype(float) if r <= n else np.zeros((s,) * r))
     return out
 
 
@@ -121,7 +129,7 @@ def _x_mul(a, b):
         acc = 0.0
         for i in range(r + 1):
             x, y = a[i], b[r - i]
-            term = np.zeros(x.shape[:-1] + y.shape[:-1] + (D,))
+            term = np.zeros(x.shape[:-1] + y.shape[:-1] + (D,), dtype=x.dtype)
             for d in range(D):
                 if np.any(x[..., d]):
                     term[..., d:] += np.multiply.outer(x[..., d], y[..., :D - d])
@@ -135,10 +143,10 @@ def bortz_picard_words(fit, n: int = 4) -> list[np.ndarray]:
     the Bortz equation as the kernel grades it (:func:`kernels.bortz_picard`):
     φ₁ = ∫W, φ₂ = ½∫[φ₁, W], φ₃ = ½∫[φ₂, W] + (1/12)∫[φ₁, [φ₁, W]],
     φ₄ = ½∫[φ₃, W] + (1/12)∫([φ₁, [φ₂, W]] + [φ₂, [φ₁, W]]), evaluated at x = 1."""
-    L = poly.as_array(fit)
+    L = _long(fit)
     p, s = L.shape
     D = DEGREE * p + 2
-    zero = [np.zeros((s,) * r + (D,)) for r in range(DEGREE + 1)]
+    zero = [np.zeros((s,) * r + (D,), dtype=np.longdouble) for r in range(DEGREE + 1)]
     W = [z.copy() for z in zero]
     W[1][:, :p] = L.T                                  # W[1][i, m] = L[m, i]
 
@@ -161,7 +169,7 @@ def bortz_picard_words(fit, n: int = 4) -> list[np.ndarray]:
     phi.append(integral(lin((0.5, comm(phi[2], W)),
                             (1 / 12, comm(phi[0], comm(phi[1], W))),
                             (1 / 12, comm(phi[1], comm(phi[0], W))))))
-    return [phi[r - 1][r].sum(axis=-1) if r <= n else np.zeros((s,) * r)
+    return [phi[r - 1][r].sum(axis=-1).astype(float) if r <= n else np.zeros((s,) * r)
             for r in range(1, DEGREE + 1)]
 
 
