@@ -97,7 +97,7 @@ def compensation_reduction(src: Sources) -> Output:
             measured.append(f"{title}: at ε = 0°/180° nothing is subtracted at "
                             f"{int(np.sum(off[~coned]))}/{int((~coned).sum())} points (the "
                             "law predicts no drift there — what drift there is lies beyond its "
-                            "second order in the amplitudes — so no drift is resolved against "
+                            "second + fourth order in the amplitudes — so no drift is resolved against "
                             "the phase error): factor 1, no harm")
         if off[coned].any():
             measured.append(f"{title}: nothing subtracted at {int(np.sum(off[coned]))} points "
@@ -109,7 +109,7 @@ def compensation_reduction(src: Sources) -> Output:
                             f"θ_m = φ_m = {np.degrees(x['amplitude']):.2g}°, ε = "
                             f"{np.degrees(x['epsilon']):.0f}° (drift there "
                             f"{x['drift']:.3g} rad/s, law's prediction {x['drift_predicted']:.3g}: "
-                            "the law is of second order in the amplitudes)")
+                            "the law is of second + fourth order in the amplitudes)")
     fig.colorbar(im, ax=list(axes), shrink=0.6, label="log10 reduction factor")
     caption = ("Each cell: |drift| / |drift after compensation| of the yaw of SAKS3h4 at "
                "h = 0.005 s, the coning estimated over the whole record (20 periods) and the "
