@@ -43,6 +43,7 @@ def poisson_picard(v, L, n):
     are plain Python functions: compiled code calls ``picard_kernel.poisson_picard_blocks``
     (same results), and a caller with a buffer to reuse ``poisson_picard_into``.
     """
+    v = np.ascontiguousarray(v)         # the kernel reads the data flat
     out = np.empty((v.shape[0], 3, 3))
     poisson_picard_into(v, L, n, _EYE, _EYE, False, out)
     return out
@@ -53,6 +54,7 @@ def poisson_picard_chain(v, L, n, c0, left):
     C_{k+1} = left (C_k A_k), the chain fused into the compiled pass (see
     :func:`poisson_picard`). Bit for bit the same however the record is cut into calls,
     when each call's c0 is the previous call's last attitude."""
+    v = np.ascontiguousarray(v)
     out = np.empty((v.shape[0] + 1, 3, 3))
     poisson_picard_into(v, L, n, c0, left, True, out)
     return out

@@ -236,15 +236,22 @@ def _block(vt, L, n, rec, cf, P, N, acc, A):
 
 
 @nb.njit(**_JIT)
-def _load(v, start, nb_, vt):
-    """vt[3i + q, b] = v[start + b, i, q] for b < nb_, zero beyond (an exact copy)."""
-    s = v.shape[1]
+def _load(vf, w, start, nb_, vt):
+    """Row k = 3i + q of vt, lane b = datum k of update start + b, for b < nb_, zero
+    beyond (an exact copy: how it is done cannot change a bit). vf: the data flat, w = 3s
+    per update."""
     if nb_ < _B:
         vt[:] = 0.0
-    for b in range(nb_):
-        for i in range(s):
-            for q in range(3):
-                vt[(3 * i + q) * _B + b] = v[start + b, i, q]
+    base = start * w
+    for k in range(w):
+        X = vt[k * _B:]
+        src = vf[base + k:]
+        if nb_ == _B:
+            for b in range(_B):
+                X[b] = src[b * w]
+        else:
+            for b in range(nb_):
+                X[b] = src[b * w]
 
 
 @nb.njit(**_JIT)
@@ -261,7 +268,7 @@ def poisson_picard_into(v, L, n, c0, left, chain, out):
 
     Parameters
     ----------
-    v : (M, s, 3) rad, the updates' gyro data (C-contiguous).
+    v : (M, s, 3) rad, the updates' gyro data, C-contiguous (read flat).
     L : (p, s), the rate-polynomial fit, c = L v (:mod:`sinscli.integrators.polynomial`).
     n : int ≥ 1, number of Picard approximations.
     c0 : (3, 3), initial attitude (used with ``chain``).
@@ -286,6 +293,7 @@ def poisson_picard_into(v, L, n, c0, left, chain, out):
     acc = np.empty(9 * _B)
     A = np.empty(9 * _B)
     use_left = not _is_identity(left)
+    vf = v.reshape(M * s * 3)
     # the attitude is carried in scalars (registers) from update to update
     k00, k01, k02 = c0[0, 0], c0[0, 1], c0[0, 2]
     k10, k11, k12 = c0[1, 0], c0[1, 1], c0[1, 2]
@@ -297,7 +305,7 @@ def poisson_picard_into(v, L, n, c0, left, chain, out):
         out[0] = c0
     for start in range(0, M, _B):
         nb_ = min(_B, M - start)
-        _load(v, start, nb_, vt)
+        _load(vf, 3 * s, start, nb_, vt)
         _block(vt, L, n, rec, cf, P, N, acc, A)
         if not chain:
             for b in range(nb_):
