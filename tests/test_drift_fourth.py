@@ -24,35 +24,36 @@ TOL = 0.01
 
 #: (ε in degrees, μ) where the two-term law misses the simulation by more than 1 % at
 #: 0.1 rad, by reason, found by sweeping every method over EPS_DEG × MUS. "sixth": a term
-#: of sixth order in the amplitudes (the residual δ − δ_law scales as A⁴, shown by
-#: test_excluded_points_are_explained); these are where the method's second- and
-#: fourth-order terms are small — ε = 0 for even-n Poisson Picard and SAKS4h4 at every μ,
-#: the optimal 3- and 4-sample sets and the 4-sample Picard/polynomial sets at small μ.
-#: "record": first-order methods whose yaw error over the 20-period record is not small
+#: of sixth order in the amplitudes (test_excluded_points_are_explained: the residual
+#: δ − δ_law scales as a⁴, and the sixth-order term, laws_fourth to λ⁶, removes most of
+#: it); these are where the method's second- and fourth-order terms are small — ε = 0 for
+#: even-n Poisson Picard and SAKS4h4 at every μ, the optimal 3- and 4-sample sets and the
+#: 4-sample Picard/polynomial sets at small μ, points near a zero of δ. "record":
+#: first-order methods whose yaw error over the 20-period record is not small
 #: (δ θ_m φ_m ω·20 periods ≳ 0.1 rad), so the measured slope depends on the record's
-#: length (it moves by more than 0.5 % between 20 and 80 periods): not a property of the
-#: law.
+#: length (it moves by more than 0.5 % between 20 and 80 periods; the error's square, ∝ a⁴
+#: in δ, mimics a sixth-order term, which does not remove it): not a property of the law.
 EXCLUDED = {
-    "poisson-rect": {"sixth": ((0, 0.5),)},
+    "poisson-rect": {"record": ((0, 0.5),)},
     "poisson-rk4-hold": {"sixth": ((0, 0.5),)},
-    "poisson-picard-s1n1": {"sixth": ((0, 0.5),)},
+    "poisson-picard-s1n1": {"record": ((0, 0.5),)},
     "poisson-picard-s1n4": {"sixth": ((0, 0.5),)},
-    "poisson-picard-s2n1": {"sixth": ((45, 0.5),), "record": ((0, 0.3), (0, 0.5))},
+    "poisson-picard-s2n1": {"record": ((0, 0.3), (0, 0.5), (45, 0.5))},
     "poisson-picard-s2n4": {"sixth": ((0, 0.05), (0, 0.1), (0, 0.2), (0, 0.3), (0, 0.5))},
-    "poisson-picard-s3n1": {"sixth": ((45, 0.3),), "record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.5))},
+    "poisson-picard-s3n1": {"record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.3), (45, 0.5))},
     "poisson-picard-s3n3": {"sixth": ((45, 0.2), (45, 0.3), (45, 0.5))},
     "poisson-picard-s3n4": {"sixth": ((0, 0.05), (0, 0.1), (0, 0.2), (0, 0.3), (0, 0.5))},
-    "poisson-picard-s4n1": {"sixth": ((45, 0.2),), "record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.3), (45, 0.5))},
+    "poisson-picard-s4n1": {"record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.2), (45, 0.3), (45, 0.5))},
     "poisson-picard-s4n2": {"record": ((90, 0.5),)},
     "poisson-picard-s4n3": {"sixth": ((0, 0.5), (45, 0.2), (45, 0.3), (45, 0.5))},
     "poisson-picard-s4n4": {"sixth": ((0, 0.02), (0, 0.05), (0, 0.1), (0, 0.2), (0, 0.3), (0, 0.5), (45, 0.02), (45, 0.05), (45, 0.1), (45, 0.2), (45, 0.3), (45, 0.5), (90, 0.01), (90, 0.02), (90, 0.05), (90, 0.1), (90, 0.2), (90, 0.3), (90, 0.5))},
-    "poisson-picard-rate-s1n1": {"sixth": ((0, 0.5),)},
-    "poisson-picard-rate-s2n1": {"sixth": ((45, 0.5),), "record": ((0, 0.3), (0, 0.5))},
+    "poisson-picard-rate-s1n1": {"record": ((0, 0.5),)},
+    "poisson-picard-rate-s2n1": {"record": ((0, 0.3), (0, 0.5), (45, 0.5))},
     "poisson-picard-rate-s2n4": {"sixth": ((0, 0.05), (0, 0.1), (0, 0.2), (0, 0.3), (0, 0.5))},
-    "poisson-picard-rate-s3n1": {"sixth": ((45, 0.3),), "record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.5))},
+    "poisson-picard-rate-s3n1": {"record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.3), (45, 0.5))},
     "poisson-picard-rate-s3n3": {"sixth": ((45, 0.2), (45, 0.3), (45, 0.5))},
     "poisson-picard-rate-s3n4": {"sixth": ((0, 0.05), (0, 0.1), (0, 0.2), (0, 0.3))},
-    "poisson-picard-rate-s4n1": {"sixth": ((45, 0.2),), "record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.3), (45, 0.5))},
+    "poisson-picard-rate-s4n1": {"record": ((0, 0.2), (0, 0.3), (0, 0.5), (45, 0.2), (45, 0.3), (45, 0.5))},
     "poisson-picard-rate-s4n2": {"record": ((90, 0.5),)},
     "poisson-picard-rate-s4n3": {"sixth": ((0, 0.5), (45, 0.2), (45, 0.3), (45, 0.5))},
     "poisson-picard-rate-s4n4": {"sixth": ((0, 0.02), (0, 0.05), (0, 0.1), (0, 0.2), (0, 0.3), (0, 0.5), (45, 0.02), (45, 0.05), (45, 0.1), (45, 0.2), (45, 0.3), (45, 0.5), (90, 0.01), (90, 0.02), (90, 0.05), (90, 0.1), (90, 0.2), (90, 0.3), (90, 0.5))},
@@ -132,10 +133,11 @@ def test_two_term_law_within_one_percent_at_a_tenth_of_a_radian(name):
 
 @pytest.mark.parametrize("name", list(EXCLUDED))
 def test_excluded_points_are_explained(name):
-    """Each excluded point: "sixth" — the residual δ − δ_law at A = 0.1 over that at 0.05
-    is 2⁴ = 16 (within 12…21; records of 80 periods at μ ≥ 0.3, where κ = sμ is near a
-    resonance 3κ or 4κ ≈ 2π and a short record does not sample the phases evenly);
-    "record" — the ratio δ/δ_law moves by more than 0.5 % between 20 and 80 periods."""
+    """Each excluded point: "sixth" — the residual δ − δ_law at a = 0.1 over that at 0.05
+    is 2⁴ = 16 (within 12…21), and adding the sixth-order term (laws_fourth.thesis_terms
+    with order 6) cuts the miss at least threefold (records of 80 periods at μ ≥ 0.3, where
+    κ = sμ is near a resonance 3κ or 4κ ≈ 2π and a short record does not sample the phases
+    evenly); "record" — δ/δ_law moves by more than 0.5 % between 20 and 80 periods."""
     m = get_method(name)
     bad = []
     for reason, points in EXCLUDED[name].items():
@@ -143,16 +145,33 @@ def test_excluded_points_are_explained(name):
             eps = math.radians(e)
             if reason == "sixth":
                 periods = 80 if mu >= 0.3 else PERIODS
-                res = [_sim(m, a, e, mu, periods)[0].delta - float(delta_law(m, mu, eps, a, a))
-                       for a in (A, A / 2)]
+                sims = [_sim(m, a, e, mu, periods)[0].delta for a in (A, A / 2)]
+                res = [d - float(delta_law(m, mu, eps, a, a)) for d, a in zip(sims, (A, A / 2))]
+                d2, d4, d6 = (x[0] for x in L4.thesis_terms(m, [mu], eps, A, A, order=6))
+                miss4, miss6 = abs(sims[0] / (d2 + d4) - 1), abs(sims[0] / (d2 + d4 + d6) - 1)
                 if not 12 <= res[0] / res[1] <= 21:
                     bad.append(f"{e}° μ={mu}: residual ratio {res[0] / res[1]:.3g}")
+                if not miss6 <= miss4 / 3:
+                    bad.append(f"{e}° μ={mu}: sixth-order term leaves {miss6:.3g} of {miss4:.3g}")
             else:
                 law = float(delta_law(m, mu, eps, A, A))
                 r20, r80 = (_sim(m, A, e, mu, p)[0].delta / law for p in (20, 80))
                 if abs(r20 - r80) <= 0.005:
                     bad.append(f"{e}° μ={mu}: record-length change {r20 - r80:.3g}")
     assert not bad, "\n".join(bad)
+
+
+def test_the_sixth_order_term_resolves_saks4h4():
+    """SAKS4h4 at 0.1 rad, ε = 90°, where the two-term law fails (a sixth-order term
+    dominates): with the sixth-order term the law holds to 0.2 % at μ = 0.01, 0.05, 0.2
+    (at μ = 0.1, next to the zero of δ, to 1.8 %: the eighth order)."""
+    m = get_method("SAKS4h4")
+    mus = (0.01, 0.05, 0.2)
+    terms = L4.thesis_terms(m, np.array(mus), math.pi / 2, A, A, order=6)
+    for i, mu in enumerate(mus):
+        r, ok = _sim(m, A, 90, mu)
+        assert ok
+        assert r.delta == pytest.approx(sum(t[i] for t in terms), rel=2e-3)
 
 
 CONE_METHODS = ("bortz-1sample", "bortz-2sample", "bortz-poly-s3", "bortz-opt-s3",

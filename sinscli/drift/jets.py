@@ -1,9 +1,10 @@
 """Truncated power series ("jets") in an amplitude scale λ, vectorised over phases, for
 the fourth-order drift laws (:mod:`sinscli.drift.laws_fourth`).
 
-A jet is an array whose first axis holds the coefficients of λ⁰ … λ⁴ (``ORDER`` + 1 of
-them); the other axes are the caller's (grid of μ, phases, vector or matrix axes).
-Products are Cauchy products truncated above λ⁴. The motions' amplitudes carry one power
+A jet is an array whose first axis holds the coefficients of λ⁰ … λ^K (K + 1 of them, K =
+``ORDER`` = 4 unless a caller asks for more: the order is the first axis's length − 1);
+the other axes are the caller's (grid of μ, phases, vector or matrix axes). Products are
+Cauchy products truncated above λ^K. The motions' amplitudes carry one power
 of λ each, so at λ = 1 the coefficient of λ^r is the term of order r in the amplitudes.
 
 The phase functions met here are trigonometric polynomials whose λ^r coefficient has
@@ -13,42 +14,46 @@ highest degree) their mean and shifts are exact (:func:`phase_mean`, :func:`phas
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 ORDER = 4
 J = ORDER + 1
-#: phases per period: harmonics up to ORDER (and products of them up to ORDER) are exact
+#: phases per period: harmonics up to 7 (and products of them up to that) are exact, so
+#: jets to λ⁶ are too
 N_PHASE = 16
 
 
-def zeros(shape) -> np.ndarray:
-    return np.zeros((J, *shape))
+def zeros(shape, order: int = ORDER) -> np.ndarray:
+    return np.zeros((order + 1, *shape))
 
 
-def const(x) -> np.ndarray:
+def const(x, order: int = ORDER) -> np.ndarray:
     """The jet whose λ⁰ coefficient is ``x`` (broadcast array)."""
     x = np.asarray(x, dtype=float)
-    out = np.zeros((J, *x.shape))
+    out = np.zeros((order + 1, *x.shape))
     out[0] = x
     return out
 
 
-def lin(x) -> np.ndarray:
+def lin(x, order: int = ORDER) -> np.ndarray:
     """The jet λ·x."""
     x = np.asarray(x, dtype=float)
-    out = np.zeros((J, *x.shape))
+    out = np.zeros((order + 1, *x.shape))
     out[1] = x
     return out
 
 
 def mul(a, b, op=np.multiply) -> np.ndarray:
     """Truncated Cauchy product Σ_{i+j=r} op(a_i, b_j) (``op`` e.g. np.matmul, np.cross)."""
+    n = len(a)
     first = op(a[0], b[0])
-    out = np.zeros((J, *first.shape), dtype=np.result_type(a, b))
+    out = np.zeros((n, *first.shape), dtype=np.result_type(a, b))
     # skip the products of zero coefficients (most jets here start at λ¹ or λ²)
-    na = np.asarray(a).reshape(J, -1).any(axis=1)
-    nb = np.asarray(b).reshape(J, -1).any(axis=1)
-    for r in range(J):
+    na = np.asarray(a).reshape(n, -1).any(axis=1)
+    nb = np.asarray(b).reshape(n, -1).any(axis=1)
+    for r in range(n):
         for i in range(r + 1):
             if na[i] and nb[r - i]:
                 out[r] += op(a[i], b[r - i])
@@ -60,22 +65,31 @@ def matmul(a, b) -> np.ndarray:
 
 
 def series(x, coeffs) -> np.ndarray:
-    """Σ_k coeffs[k] x^k for a jet x without λ⁰ term (x^k = O(λ^k): k ≤ 4 suffice)."""
+    """Σ_k coeffs[k] x^k for a jet x without λ⁰ term (x^k = O(λ^k): k ≤ K suffice);
+    ``coeffs`` a function of k."""
     out = np.zeros_like(x)
-    out[0] = coeffs[0]
+    out[0] = coeffs(0)
     power = None
-    for k in range(1, min(len(coeffs), J)):
+    for k in range(1, len(x)):
         power = x if power is None else mul(power, x)
-        out = out + coeffs[k] * power
+        out = out + coeffs(k) * power
     return out
 
 
+def _sin_coef(k):
+    return 0.0 if k % 2 == 0 else (-1) ** (k // 2) / math.factorial(k)
+
+
+def _cos_coef(k):
+    return 0.0 if k % 2 else (-1) ** (k // 2) / math.factorial(k)
+
+
 def sin(x):
-    return series(x, [0.0, 1.0, 0.0, -1 / 6, 0.0])
+    return series(x, _sin_coef)
 
 
 def cos(x):
-    return series(x, [1.0, 0.0, -0.5, 0.0, 1 / 24])
+    return series(x, _cos_coef)
 
 
 def reciprocal(x) -> np.ndarray:
@@ -83,32 +97,32 @@ def reciprocal(x) -> np.ndarray:
     c = x[0]
     u = x / c
     u[0] = 0.0
-    return series(u, [1.0, -1.0, 1.0, -1.0, 1.0]) / c
+    return series(u, lambda k: (-1.0) ** k) / c
 
 
 def _eye_like(x):
     n = x.shape[-1]
-    return const(np.broadcast_to(np.eye(n), x.shape[1:]).copy())
+    return const(np.broadcast_to(np.eye(n), x.shape[1:]).copy(), len(x) - 1)
 
 
 def mat_series(x, coeffs) -> np.ndarray:
-    """Σ_k coeffs[k] X^k (matrix powers) for a matrix jet X without λ⁰ term."""
-    out = coeffs[0] * _eye_like(x)
+    """Σ_k coeffs(k) X^k (matrix powers) for a matrix jet X without λ⁰ term."""
+    out = coeffs(0) * _eye_like(x)
     power = None
-    for k in range(1, min(len(coeffs), J)):
+    for k in range(1, len(x)):
         power = x if power is None else matmul(power, x)
-        out = out + coeffs[k] * power
+        out = out + coeffs(k) * power
     return out
 
 
 def expm(x):
     """exp(X), X a matrix jet with no λ⁰ term."""
-    return mat_series(x, [1.0, 1.0, 0.5, 1 / 6, 1 / 24])
+    return mat_series(x, lambda k: 1.0 / math.factorial(k))
 
 
 def logm(x):
     """log(X) for a matrix jet X = I + O(λ)."""
-    return mat_series(x - _eye_like(x), [0.0, 1.0, -0.5, 1 / 3, -0.25])
+    return mat_series(x - _eye_like(x), lambda k: 0.0 if k == 0 else (-1.0) ** (k + 1) / k)
 
 
 def skew(v) -> np.ndarray:

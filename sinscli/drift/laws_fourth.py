@@ -68,24 +68,26 @@ class ThesisMotionJet:
     phi_m: float
     epsilon: float
     readout: str = "yaw"
+    order: int = jets.ORDER
 
     def angles(self, phase):
-        th = jets.lin(self.theta_m * np.sin(phase + self.epsilon))
-        ga = jets.lin(self.phi_m * np.sin(phase))
+        th = jets.lin(self.theta_m * np.sin(phase + self.epsilon), self.order)
+        ga = jets.lin(self.phi_m * np.sin(phase), self.order)
         return th, ga
 
     def rate(self, phase):
         """Body rate / ω, (J, *phase.shape, 3): (θ' cos γ, γ', θ' sin γ)."""
         _, ga = self.angles(phase)
-        dth = jets.lin(self.theta_m * np.cos(phase + self.epsilon))
-        dga = jets.lin(self.phi_m * np.cos(phase))
+        dth = jets.lin(self.theta_m * np.cos(phase + self.epsilon), self.order)
+        dga = jets.lin(self.phi_m * np.cos(phase), self.order)
         return np.stack([jets.mul(dth, jets.cos(ga)), dga, jets.mul(dth, jets.sin(ga))], -1)
 
     def dcm(self, phase):
         """C = R_x(θ) R_y(γ) (enu-rfu, ψ = 0), (J, *phase.shape, 3, 3)."""
         th, ga = self.angles(phase)
         ct, st, cg, sg = jets.cos(th), jets.sin(th), jets.cos(ga), jets.sin(ga)
-        one, zero = jets.const(np.ones(phase.shape)), jets.zeros(phase.shape)
+        one = jets.const(np.ones(phase.shape), self.order)
+        zero = jets.zeros(phase.shape, self.order)
         rx = np.stack([np.stack([one, zero, zero], -1), np.stack([zero, ct, -st], -1),
                        np.stack([zero, st, ct], -1)], -2)
         ry = np.stack([np.stack([cg, zero, sg], -1), np.stack([zero, one, zero], -1),
@@ -101,9 +103,10 @@ class ConeMotionJet:
 
     half_angle: float
     readout: str = "z"
+    order: int = jets.ORDER
 
     def _trig(self, shape):
-        a = jets.const(np.zeros(shape))
+        a = jets.const(np.zeros(shape), self.order)
         a[1] = self.half_angle
         one_minus_cos = -jets.cos(a)
         one_minus_cos[0] += 1.0          # only the λ⁰ term of 1
@@ -118,7 +121,7 @@ class ConeMotionJet:
         n = np.stack([np.cos(phase), np.sin(phase), np.zeros_like(phase)], -1)
         k = jets.skew(n)
         eye = np.broadcast_to(np.eye(3), k.shape)
-        return eye[None] * jets.const(np.ones(phase.shape))[..., None, None] \
+        return eye[None] * jets.const(np.ones(phase.shape), self.order)[..., None, None] \
             + s[..., None, None] * k[None] + c1[..., None, None] * (k @ k)[None]
 
 
@@ -170,7 +173,7 @@ def _word_sum(words, G):
     tail = None                          # Σ over the last letters, indexed by the prefix
     for r in range(4, 0, -1):
         w = words[r - 1].reshape((p,) * r + (1,) * (G.ndim - 4) + (1, 1))
-        term = jets.const(w * eye)                                    # (J, p^r, …)
+        term = jets.const(w * eye, len(G) - 1)                        # (J, p^r, …)
         if tail is not None:
             term = term + tail
         # G_{i_r} @ term[..., i_r], summed over i_r: G broadcast over the prefix
@@ -197,7 +200,7 @@ def transition(method, v):
     if method.output == "rotvec":
         return jets.expm(total)
     n = total.shape[-1]
-    one = jets.const(np.broadcast_to(np.eye(n), total.shape[1:]).copy())
+    one = jets.const(np.broadcast_to(np.eye(n), total.shape[1:]).copy(), len(total) - 1)
     if method.output == "quat":
         return _quat_dcm((one + total)[..., :, 0])
     return one + total
@@ -207,7 +210,7 @@ def floquet(H, kappa):
     """(L (J, nμ, n, n), Q (J, nμ, nφ, n, n)) of H(φ) = e^{−Q(φ)} e^L e^{Q(φ+κ)}."""
     Q = np.zeros_like(H)
     L = np.zeros_like(H[:, :, 0])
-    for r in range(1, jets.J):
+    for r in range(1, len(H)):
         M = jets.logm(jets.matmul(jets.matmul(jets.expm(Q), H),
                                   jets.expm(-jets.phase_shift(Q, kappa, axis=2))))
         L[r] = jets.phase_mean(M[r], axis=1)
@@ -239,13 +242,16 @@ def drift_per_update(method, motion, mu):
     return jets.phase_mean(jets.mul(num, jets.reciprocal(den)), axis=2)
 
 
-def thesis_terms(method, mu, epsilon, theta_m, phi_m):
-    """(δ₂, δ₄): the second- and fourth-order terms of δ = (dψ/dt)/(θ_m φ_m ω) for the
-    thesis motion (arrays over ``mu``; δ₂ + δ₄ is the two-term law)."""
+def thesis_terms(method, mu, epsilon, theta_m, phi_m, order: int = jets.ORDER):
+    """The terms of δ = (dψ/dt)/(θ_m φ_m ω) of second, fourth, … order in the amplitudes
+    for the thesis motion (arrays over ``mu``): (δ₂, δ₄) by default, the two-term law
+    δ₂ + δ₄. With ``order`` = 6, also δ₆ — a diagnostic, complete only for methods whose
+    transition is a polynomial of degree ≤ 4 in the data (all registered ones except the
+    trapezoidal rule's inverse, whose words stop at degree 4)."""
     mu = np.atleast_1d(np.asarray(mu, dtype=float))
-    d = drift_per_update(method, ThesisMotionJet(theta_m, phi_m, epsilon), mu)
+    d = drift_per_update(method, ThesisMotionJet(theta_m, phi_m, epsilon, order=order), mu)
     scale = method.span * mu * theta_m * phi_m
-    return d[2] / scale, d[4] / scale
+    return tuple(d[r] / scale for r in range(2, order + 1, 2))
 
 
 def cone_terms(method, half_angle, coning_rate, h):
