@@ -41,6 +41,12 @@ where the drift of a high-order method is below ~1e-16 relative to the data (for
 4-sample sets, whose δ₄ ∝ μ⁶, below μ ≈ 0.02, where their drift at 0.1 rad is of sixth
 order anyway).
 
+Higher orders. The same evaluation with jets to λ⁶ (``order=6``) gives the sixth-order
+term too, complete for every method whose transition is a polynomial of degree ≤ 4 in its
+data (all registered ones but the trapezoidal rule, whose declared words stop at degree
+4). It is not part of the law (``delta_law`` is δ₂ + δ₄); it explains the points where
+the two-term law fails at 0.1 rad (tests/test_drift_fourth.py).
+
 Resonances. Q_r carries the divisors e^{inκ} − 1 (n ≤ 3 enter the λ⁴ term): near
 nκ = 2πm the fourth-order term grows and a finite record samples the phases unevenly; at
 a resonance the orbit of phases is periodic and the drift depends on the initial phase —
