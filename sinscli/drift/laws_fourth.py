@@ -47,11 +47,25 @@ data (all registered ones but the trapezoidal rule, whose declared words stop at
 4). It is not part of the law (``delta_law`` is δ₂ + δ₄); it explains the points where
 the two-term law fails at 0.1 rad (tests/test_drift_fourth.py).
 
+Classical cone. The same, with C(t) the cone's attitude and the error read as F's
+rotation about z, ½(F₁₀ − F₀₁) (:func:`cone_terms`).
+
 Resonances. Q_r carries the divisors e^{inκ} − 1 (n ≤ 3 enter the λ⁴ term): near
 nκ = 2πm the fourth-order term grows and a finite record samples the phases unevenly; at
 a resonance the orbit of phases is periodic and the drift depends on the initial phase —
 there is no phase-averaged law. Over the tests' range (μ ≤ 0.5, s ≤ 4: κ ≤ 2) the nearest
 are 3κ ≈ 2π for s = 4 and 4κ ≈ 2π for s = 3 at μ = 0.5.
+
+References
+----------
+J. E. Bortz, "A new mathematical formulation for strapdown inertial navigation", IEEE
+Trans. Aerosp. Electron. Syst. AES-7(1), 1971 (the rotation-vector equation).
+R. B. Miller, "A new strapdown attitude algorithm", J. Guidance 6(4), 1983; M. B. Ignagni,
+"Optimal strapdown attitude integration algorithms", J. Guidance 13(2), 1990 (coning
+algorithms and their classical-cone drift).
+W. Magnus, "On the exponential solution of differential equations for a linear operator",
+Comm. Pure Appl. Math. 7, 1954 (the exponential of ordered products, behind the BCH terms
+that the normal form sums).
 """
 
 from __future__ import annotations
