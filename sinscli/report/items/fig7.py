@@ -69,6 +69,10 @@ def fig7_drift_vs_frequency(src: Sources) -> Output:
                 color="#2ca02c", ls="-", lw=1.4,
                 label=f"model (13): N = {m13e['N']}, k of (11), g = {m13e['g']:.4g} "
                       f"(thesis g = {thesis.THESIS_G_SAKS3H4:.4e})")
+    law = g["delta_law"].to_numpy(float) if "delta_law" in g.columns else np.full(len(g), np.nan)
+    if np.isfinite(law).any():
+        ax.plot(f, np.abs(_deg_h(law, amp, w)), color="k", lw=0.7, ls="-.",
+                label="closed-form law, second + fourth order in amplitude")
     ax.axhline(L, color="#d62728", ls=":", lw=1.3,
                label=f"precision laser gyro accuracy (assumed {L:g} °/h)")
     ax.set_yscale("log")
