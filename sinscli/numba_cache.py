@@ -87,3 +87,28 @@ def cache_setting(source_file: str | os.PathLike) -> bool:
         _use(fallback)
         return True
     return False            # numba then compiles without looking for a cache folder
+
+
+class _NoBlasProbe:
+    """Refuse ``scipy.linalg`` to numba's start-up probe for a BLAS (``_check_blas`` in
+    ``numba/np/arraymath.py``), which imports the whole of ``scipy.linalg`` — 0.22 s of
+    every process's first kernel call, measured (bench_stream) — to decide whether
+    ``np.correlate``-like code may call BLAS. sinscli's kernels use no BLAS; numba then
+    takes its own loop there, and ``np.dot``/``np.linalg`` in a kernel still import scipy
+    when they are compiled (their ``ensure_blas`` is not the probe)."""
+
+    def find_spec(self, name, path=None, target=None):
+        if not name.startswith("scipy.linalg"):
+            return None
+        frame = sys._getframe(1)
+        while frame is not None:
+            code = frame.f_code
+            if code.co_name == "_check_blas" and code.co_filename.endswith(
+                    os.path.join("numba", "np", "arraymath.py")):
+                raise ImportError(f"{name}: not for numba's start-up BLAS probe (sinscli)")
+            frame = frame.f_back
+        return None
+
+
+if not any(isinstance(f, _NoBlasProbe) for f in sys.meta_path):
+    sys.meta_path.insert(0, _NoBlasProbe())

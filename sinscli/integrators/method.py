@@ -55,6 +55,8 @@ class SecondOrderForm:
         accumulates in the DCM; rotations and quaternions have none.
     cubic, quartic : (p, p, p), (p, p, p, p) word weights of degree 3 and 4; None (the
         default) for a transition with no such terms.
+    higher : or a function giving (cubic, quartic), called the first time they are needed
+        (the Picard words take ~2 ms a method to derive: not at every start-up).
     """
 
     tau: np.ndarray
@@ -64,6 +66,7 @@ class SecondOrderForm:
     symmetric_defect: bool
     cubic: np.ndarray | None = None
     quartic: np.ndarray | None = None
+    higher: Callable[[], tuple] | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         for key in ("tau", "alpha", "gamma"):
@@ -72,18 +75,24 @@ class SecondOrderForm:
         if self.alpha.shape != (p,) or self.gamma.shape != (p, p):
             raise ValueError(f"second-order form: tau {self.tau.shape}, alpha "
                              f"{self.alpha.shape} and gamma {self.gamma.shape} do not match")
-        for key, r in (("cubic", 3), ("quartic", 4)):
-            w = getattr(self, key)
+        if self.higher is None:
+            self._set_higher(self.cubic, self.quartic)
+        if self.data not in ("rate", "increment"):
+            raise ValueError(f"second-order form: data {self.data!r} is not 'rate' or 'increment'")
+
+    def _set_higher(self, cubic, quartic):
+        p = len(self.tau)
+        for key, r, w in (("cubic", 3, cubic), ("quartic", 4, quartic)):
             w = np.zeros((p,) * r) if w is None else np.asarray(w, dtype=float)
             if w.shape != (p,) * r:
                 raise ValueError(f"second-order form: {key} {w.shape} does not match {p} data")
             object.__setattr__(self, key, w)
-        if self.data not in ("rate", "increment"):
-            raise ValueError(f"second-order form: data {self.data!r} is not 'rate' or 'increment'")
 
     def words(self, output: str) -> list[np.ndarray]:
         """The word weights of degree 1..4 of the transition (``output`` dcm or quat) or
         of [φ×] (rotvec): the second-order weights written as words."""
+        if self.higher is not None and self.cubic is None:
+            self._set_higher(*self.higher())
         second = 0.5 * (self.gamma - self.gamma.T) if output == "rotvec" else self.gamma
         return [self.alpha, second, self.cubic, self.quartic]
 

@@ -56,9 +56,12 @@ def fit_form(fit, n: int, tau, data: str, symmetric_defect: bool,
     L = poly.as_array(fit)
     alpha = np.array([sum(L[m, j] / (m + 1) for m in range(L.shape[0])) for j in range(L.shape[1])])
     gamma = poly.as_array(poly.second_order_weights(fit)) if n >= 2 else np.zeros((L.shape[1],) * 2)
-    words = bortz_picard_words(fit, n) if rotvec else picard_words(fit, n)
+
+    def higher():
+        words = bortz_picard_words(fit, n) if rotvec else picard_words(fit, n)
+        return words[2], words[3]
     return SecondOrderForm(tau=tau, alpha=alpha, gamma=gamma, data=data,
-                           symmetric_defect=symmetric_defect, cubic=words[2], quartic=words[3])
+                           symmetric_defect=symmetric_defect, higher=higher)
 
 
 def form_from_words(A, tau, data: str, symmetric_defect: bool) -> SecondOrderForm:

@@ -184,8 +184,11 @@ def write_table(path: Path | str, data: pd.DataFrame, schema: Schema | str, unit
     table = pa.Table.from_pandas(data, preserve_index=False)
     table = table.replace_schema_metadata({**(table.schema.metadata or {}),
                                            META_KEY: json.dumps(full).encode()})
+    # dictionary encoding only where values repeat (text): on float series it finds no
+    # repeats and costs 4-5x the writing time and slows reading (measured, bench_stream)
+    text = [f.name for f in table.schema if arrow_kind(f.type)[0] == "str"]
     with atomic_path(path, force) as tmp:
-        pq.write_table(table, tmp)
+        pq.write_table(table, tmp, use_dictionary=text)
     return Path(path)
 
 

@@ -73,33 +73,36 @@ class TimeBaseCheck:
         self.max_offset = 0.0
 
     def add(self, t: np.ndarray) -> None:
+        from sinscli.stream.prepare import step_figures
+
         t = np.asarray(t, dtype=float)
         if not len(t):
             return
         h = self.h
         first = self.row
-        dt = np.diff(t) if self.last is None else np.diff(np.concatenate([[self.last], t]))
-        base = first if self.last is None else first - 1      # row before dt[0]'s step
-        err = dt - h
-        if len(err):
-            self.steps += len(err)
-            self.sum_sq += float(np.sum(err ** 2))
-            self.max_step = max(self.max_step, float(np.max(np.abs(err))))
+        before = np.nan if self.last is None else self.last
+        intercept = float(self.tb["fit_intercept_s"]) if self.grid else 0.0
+        sum_sq, max_step, k_step, max_off, k_off = step_figures(t, before, h, intercept,
+                                                                first, self.grid)
+        steps = len(t) - (1 if self.last is None else 0)
+        if steps > 0:
+            self.steps += steps
+            self.sum_sq += sum_sq
+            self.max_step = max(self.max_step, max_step)
         if self.grid:
-            r = t - (float(self.tb["fit_intercept_s"]) + h * (first + np.arange(len(t))))
-            k = int(np.argmax(np.abs(r)))
-            self.max_offset = max(self.max_offset, float(abs(r[k])))
-            if abs(r[k]) > self.tol:
+            self.max_offset = max(self.max_offset, max_off)
+            if max_off > self.tol:
+                r = t[k_off] - (intercept + h * (first + k_off))
                 raise SinsError(f"column 't' is off the import's fitted time grid at row "
-                                f"{first + k} (t = {t[k]:.9g} s, {r[k]:.3g} s from "
+                                f"{first + k_off} (t = {t[k_off]:.9g} s, {r:.3g} s from "
                                 f"fit_intercept_s + k h with sample_interval_s = {h:.9g} s; "
                                 f"tolerance time_base.jitter_tolerance_s {self.tol:.3g} s): "
                                 "re-import the record")
-        elif len(err) and np.max(np.abs(err)) > self.tol:
-            k = int(np.argmax(np.abs(err)))
+        elif steps > 0 and max_step > self.tol:
+            step = t[k_step] - (t[k_step - 1] if k_step > 0 else before)
             raise SinsError(f"column 't' is not uniformly sampled at sample_interval_s = "
-                            f"{h:.9g} s (row {base + k + 1}: step {dt[k]:.9g} s, off by "
-                            f"{err[k]:.3g} s; tolerance {self.tol:.3g} s, and no import time "
+                            f"{h:.9g} s (row {first + k_step}: step {step:.9g} s, off by "
+                            f"{step - h:.3g} s; tolerance {self.tol:.3g} s, and no import time "
                             "base in the metadata): import the recording with `sinscli "
                             "import`, which fits its time base")
         self.row += len(t)

@@ -15,10 +15,11 @@ import numpy as np
 from sinscli.stream.threads import Background
 
 #: Parquet options of streamed tables. Dictionary encoding of float columns costs 4–5× the
-#: time of plain encoding on attitude series and gains nothing (measured, bench_stream);
-#: no Arrow schema is stored, so the footer's key–value metadata is the schema's
-#: metadata on reading (the only way to add it after the rows).
-WRITE_OPTIONS = dict(compression="snappy", use_dictionary=False, write_statistics=False,
+#: time of plain encoding on attitude series and gains nothing, snappy 30 % more time for
+#: 4 % less size (measured on the 1-hour record); no Arrow schema is stored, so the
+#: footer's key–value metadata is the schema's metadata on reading (the only way to add
+#: it after the rows).
+WRITE_OPTIONS = dict(compression="none", use_dictionary=False, write_statistics=False,
                      store_schema=False)
 
 
