@@ -208,6 +208,13 @@ def compensated_drift(method, motion, h: float, data, comp) -> dict:
         return {"drift_compensated": nan, "drift_compensated_stderr": nan,
                 "delta_compensated": nan, "epsilon_estimated": nan, "drift_predicted": nan}
     model = resolve_model(comp.model, method.name, "key 'compensation.model'")
+    if data is None:
+        from sinscli.drift.measure import LONG_SAMPLES
+
+        raise SinsError(f"key 'compensation': method {method.name!r} at μ = "
+                        f"{motion.omega * h:.3g} needs more than {LONG_SAMPLES} gyro samples, "
+                        "which the drift streams but the compensation needs in memory at "
+                        "once: raise key 'mu.min' or lower key 'periods'")
     n = len(data)
     seen = data
     if comp.arw_deg_rth > 0 or comp.quantization_arcsec > 0:
