@@ -4,8 +4,9 @@ Prints, for each registered method, gyro samples per second on one long coning r
 (median of repeats, JIT compilation excluded by a warm-up), next to a plain
 one-sample-per-step Python loop of the simplest method (rectangles on the Poisson
 equation with numpy 3×3 products) measured in the same run; then the wall time of the
-Fig. 5 sweep over every method (61 μ points). Targets (issue 3): SAKS3h4 ≥ 5e6
-samples/s on one core; full sweep < 20 s.
+Fig. 5 sweep over every method (61 μ points). Targets: SAKS3h4 ≥ 5e6 samples/s on one
+core (issue 3; the kernel alone is benchmarked against 3e7 in bench_kernel); the full
+sweep < 5 s (issue 11).
 """
 
 from __future__ import annotations
@@ -80,4 +81,5 @@ def main() -> None:
     wall = time.perf_counter() - t0
     n_methods = df["method"].nunique()
     print(f"Fig. 5 sweep: {cfg.mu.points} mu points x {n_methods} methods = {len(df)} drifts "
-          f"in {wall:.1f} s -> target 20 s: {'met' if wall < 20 else 'NOT met'}")
+          f"in {wall:.1f} s -> target 5 s (issue 11; 20 s before): "
+          f"{'met' if wall < 5 else 'NOT met'}")
