@@ -140,7 +140,6 @@ def sweep_tasks(cfg: SweepConfig):
 
 def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> list[dict]:
     """One task of the sweep: a row of drift results per method at one point."""
-    from sinscli.drift.laws import fourth_order_delta, has_law, small_amplitude_delta
     from sinscli.drift.measure import coning_drift, gyro_for, updates_for
     from sinscli.motion import ThesisConing
 
@@ -150,16 +149,13 @@ def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> l
     for m in cfg.method_list():
         data = gyro_for(m, motion, h, updates_for(m, motion.period_s, h, cfg.periods), cache)
         r = coning_drift(m, a, a, w, eps, h, cfg.periods, gyro=data)
-        # the two-term law (second + fourth order in the amplitudes) and its second-order
-        # part alone, so that the sweep shows what the fourth-order terms do
-        law2 = float(small_amplitude_delta(m, r.mu, eps)) if has_law(m) else float("nan")
-        law = law2 + float(fourth_order_delta(m, r.mu, eps, a, a)) if has_law(m) \
-            else float("nan")
+        # delta_law, delta_law2: placeholders (keeping the columns' order), filled by
+        # run_sweep over all the points of a (method, amplitude, ε) at once (add_laws)
         rows.append({"method": m.name, "equation": m.equation, "amplitude": a,
                      "epsilon": eps, "omega": w, "frequency_hz": w / (2 * np.pi), "h": h,
                      "mu": r.mu, "drift": r.drift, "drift_deg_h": np.degrees(r.drift) * 3600,
                      "drift_stderr": r.drift_stderr, "delta": r.delta,
-                     "delta_law": law, "delta_law2": law2,
+                     "delta_law": float("nan"), "delta_law2": float("nan"),
                      "orthonormality": r.orthonormality,
                      "updates": r.updates})
         if cfg.compensation is not None:
@@ -205,7 +201,46 @@ def run_sweep(cfg: SweepConfig, progress=None, scheduler=None, parts=None):
 
     results = execute(sweep_tasks(cfg), sweep_point, cfg, Rows, scheduler=scheduler,
                       parts=parts, progress=progress)
-    return pd.DataFrame([row for rows in results for row in rows])
+    df = pd.DataFrame([row for rows in results for row in rows])
+    add_laws(df, cfg)
+    return df
+
+
+#: μ values per evaluation of the fourth-order law (bounds its arrays' size)
+LAW_BLOCK = 64
+
+
+def add_laws(df, cfg: SweepConfig) -> None:
+    """Fill the columns ``delta_law`` (the two-term law, second + fourth order in the
+    amplitudes: :func:`sinscli.drift.laws.delta_law`) and ``delta_law2`` (its second-order
+    part alone, so that the sweep shows what the fourth-order terms do) of a sweep table,
+    in place: NaN for a method without a law.
+
+    The law is evaluated once per (method, amplitude, ε) over all the μ of the sweep (in
+    blocks of :data:`LAW_BLOCK`), not per point: the fourth-order term's cost is mostly
+    per call. Each μ's value is the same, bit for bit, as a call at that μ alone (the
+    evaluation is elementwise over μ), so the table does not depend on how the points
+    were split into tasks, run or resumed."""
+    from sinscli.drift.laws import fourth_order_delta, has_law, small_amplitude_delta
+
+    if df.empty:
+        return
+    methods = {m.name: m for m in cfg.method_list()}
+    mus = df["mu"].to_numpy(float)
+    law = np.full(len(df), np.nan)
+    law2 = np.full(len(df), np.nan)
+    for (name, a, eps), idx in df.groupby(["method", "amplitude", "epsilon"],
+                                          sort=False).indices.items():
+        m = methods[name]
+        if not has_law(m):
+            continue
+        for block in np.array_split(idx, -(-len(idx) // LAW_BLOCK)):
+            mu = mus[block]
+            d2 = small_amplitude_delta(m, mu, eps)
+            law2[block] = d2
+            law[block] = d2 + fourth_order_delta(m, mu, eps, a, a)
+    df["delta_law"] = law
+    df["delta_law2"] = law2
 
 
 #: rows of a coning-drift sweep (`sinscli sweep-coning`), one per method and grid point.
