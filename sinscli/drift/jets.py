@@ -45,18 +45,42 @@ def lin(x, order: int = ORDER) -> np.ndarray:
     return out
 
 
-def mul(a, b, op=np.multiply) -> np.ndarray:
-    """Truncated Cauchy product Σ_{i+j=r} op(a_i, b_j) (``op`` e.g. np.matmul, np.cross)."""
+def _nonzero(x) -> np.ndarray:
+    """Indices of the coefficients of the jet ``x`` that are not all zero."""
+    return np.flatnonzero(x.reshape(len(x), -1).any(axis=1))
+
+
+def mul(a, b, op=np.multiply, order: int | None = None) -> np.ndarray:
+    """Truncated Cauchy product Σ_{i+j=r} op(a_i, b_j) (``op`` e.g. np.matmul, np.cross,
+    broadcasting over a leading axis); with ``order``, the terms above λ^order are left
+    zero (a caller that multiplies by more O(λ) factors does not need them).
+
+    The products of zero coefficients are skipped (most jets here start at λ¹ or λ²);
+    for each nonzero a_i, one call of ``op`` takes all b_j that reach order ≤ K at once
+    (the stacked coefficients b_lo … b_hi). Each out_r is still summed in the order of
+    ascending i, from zero, so the result is that of the pair-by-pair loop, bit for bit.
+    """
+    a, b = np.asarray(a), np.asarray(b)
     n = len(a)
-    first = op(a[0], b[0])
-    out = np.zeros((n, *first.shape), dtype=np.result_type(a, b))
-    # skip the products of zero coefficients (most jets here start at λ¹ or λ²)
-    na = np.asarray(a).reshape(n, -1).any(axis=1)
-    nb = np.asarray(b).reshape(n, -1).any(axis=1)
-    for r in range(n):
-        for i in range(r + 1):
-            if na[i] and nb[r - i]:
-                out[r] += op(a[i], b[r - i])
+    last = n - 1 if order is None else min(order, n - 1)
+    na, nb = _nonzero(a), _nonzero(b)
+    if not len(na) or not len(nb) or na[0] + nb[0] > last:
+        return np.zeros((n, *op(a[0], b[0]).shape), dtype=np.result_type(a, b))
+    # both operands with as many axes, so that a_i (one coefficient) broadcasts against
+    # the stack of b's
+    d = max(a.ndim, b.ndim)
+    a = a.reshape(a.shape[:1] + (1,) * (d - a.ndim) + a.shape[1:])
+    b = b.reshape(b.shape[:1] + (1,) * (d - b.ndim) + b.shape[1:])
+    lo, top = nb[0], nb[-1] + 1
+    out = None
+    for i in na:
+        hi = min(top, last + 1 - i)
+        if hi <= lo:
+            break
+        prod = op(a[i:i + 1], b[lo:hi])
+        if out is None:
+            out = np.zeros((n, *prod.shape[1:]), dtype=np.result_type(a, b))
+        out[i + lo:i + hi] += prod
     return out
 
 

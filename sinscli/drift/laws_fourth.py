@@ -187,18 +187,34 @@ def _generators(v, output):
 
 def _word_sum(words, G):
     """Σ over words of degree 1..4 of w[i1..ir] G_i1 ⋯ G_ir (Horner from the right).
-    G: (J, p, …, n, n) jets; returns (J, …, n, n)."""
+    G: (J, p, …, n, n) jets; returns (J, …, n, n).
+
+    Step r forms, for each prefix i1..i_{r−1}, Σ_{i_r} G_{i_r} (w[i1..i_r] I + tail[i1..i_r]),
+    letter by letter (i_r ascending): G_{i_r} times w I is w G_{i_r}, exactly, and only
+    the terms to λ^(K−r+1) are formed (the r − 1 letters still to come, each O(λ), push
+    the rest beyond λ^K). The sums are those of the full products, in the same order."""
+    K = len(G) - 1
     p = G.shape[1]
-    eye = np.eye(G.shape[-1])
+    rest = G.ndim - 4                    # axes between the letter and the matrix axes
+    nonzero_g = [k for k in range(1, K + 1) if G[k].any()]
     tail = None                          # Σ over the last letters, indexed by the prefix
     for r in range(4, 0, -1):
-        w = words[r - 1].reshape((p,) * r + (1,) * (G.ndim - 4) + (1, 1))
-        term = jets.const(w * eye, len(G) - 1)                        # (J, p^r, …)
-        if tail is not None:
-            term = term + tail
-        # G_{i_r} @ term[..., i_r], summed over i_r: G broadcast over the prefix
-        g = G.reshape((G.shape[0],) + (1,) * (r - 1) + G.shape[1:])
-        tail = jets.matmul(g, term).sum(axis=r)
+        top = K - (r - 1)
+        w = words[r - 1].reshape((p,) * r + (1,) * rest + (1, 1))
+        acc = None
+        for i in range(p):
+            g = G[:, i]
+            w_i = w[(slice(None),) * (r - 1) + (i,)]
+            if tail is None:
+                s = np.zeros((K + 1,) + np.broadcast_shapes(w_i.shape, g.shape[1:]))
+            else:
+                s = jets.mul(g, tail[(slice(None),) * r + (i,)], np.matmul, order=top)
+            if w_i.any():
+                for k in nonzero_g:
+                    if k <= top:
+                        s[k] += w_i * g[k]
+            acc = s if acc is None else acc + s
+        tail = acc
     return tail
 
 
