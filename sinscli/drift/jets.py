@@ -52,8 +52,9 @@ def _nonzero(x) -> np.ndarray:
 
 def mul(a, b, op=np.multiply, order: int | None = None) -> np.ndarray:
     """Truncated Cauchy product Σ_{i+j=r} op(a_i, b_j) (``op`` e.g. np.matmul, np.cross,
-    broadcasting over a leading axis); with ``order``, the terms above λ^order are left
-    zero (a caller that multiplies by more O(λ) factors does not need them).
+    broadcasting over a leading axis); with ``order``, the product truncated above
+    λ^order instead (``order`` + 1 coefficients: a caller that multiplies by more O(λ)
+    factors does not need the rest). ``b`` may have fewer coefficients than ``a``.
 
     The products of zero coefficients are skipped (most jets here start at λ¹ or λ²);
     for each nonzero a_i, one call of ``op`` takes all b_j that reach order ≤ K at once
@@ -65,7 +66,7 @@ def mul(a, b, op=np.multiply, order: int | None = None) -> np.ndarray:
     last = n - 1 if order is None else min(order, n - 1)
     na, nb = _nonzero(a), _nonzero(b)
     if not len(na) or not len(nb) or na[0] + nb[0] > last:
-        return np.zeros((n, *op(a[0], b[0]).shape), dtype=np.result_type(a, b))
+        return np.zeros((last + 1, *op(a[0], b[0]).shape), dtype=np.result_type(a, b))
     # both operands with as many axes, so that a_i (one coefficient) broadcasts against
     # the stack of b's
     d = max(a.ndim, b.ndim)
@@ -79,7 +80,7 @@ def mul(a, b, op=np.multiply, order: int | None = None) -> np.ndarray:
             break
         prod = op(a[i:i + 1], b[lo:hi])
         if out is None:
-            out = np.zeros((n, *prod.shape[1:]), dtype=np.result_type(a, b))
+            out = np.zeros((last + 1, *prod.shape[1:]), dtype=np.result_type(a, b))
         out[i + lo:i + hi] += prod
     return out
 

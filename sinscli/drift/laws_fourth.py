@@ -206,15 +206,18 @@ def _word_sum(words, G):
             g = G[:, i]
             w_i = w[(slice(None),) * (r - 1) + (i,)]
             if tail is None:
-                s = np.zeros((K + 1,) + np.broadcast_shapes(w_i.shape, g.shape[1:]))
+                s = np.zeros((top + 1,) + np.broadcast_shapes(w_i.shape, g.shape[1:]))
             else:
                 s = jets.mul(g, tail[(slice(None),) * r + (i,)], np.matmul, order=top)
             if w_i.any():
                 for k in nonzero_g:
                     if k <= top:
                         s[k] += w_i * g[k]
-            acc = s if acc is None else acc + s
-        tail = acc
+            if acc is None:
+                acc = s
+            else:
+                acc += s
+        tail = acc                       # its terms to λ^top
     return tail
 
 
@@ -247,8 +250,10 @@ def floquet(H, kappa):
     Q = np.zeros_like(H)
     L = np.zeros_like(H[:, :, 0])
     for r in range(1, len(H)):
-        M = jets.logm(jets.matmul(jets.matmul(jets.expm(Q), H),
-                                  jets.expm(-jets.phase_shift(Q, kappa, axis=2))))
+        # R_r needs the jets to λ^r only (their lower terms do not depend on the higher)
+        q, h = Q[:r + 1], H[:r + 1]
+        M = jets.logm(jets.matmul(jets.matmul(jets.expm(q), h),
+                                  jets.expm(-jets.phase_shift(q, kappa, axis=2))))
         L[r] = jets.phase_mean(M[r], axis=1)
         Q[r] = jets.solve_shift(M[r], kappa, axis=1)
     return L, Q
