@@ -159,17 +159,40 @@ def _increments(motion, start, stop):
     return np.einsum("jnc,...n->j...c", spec, basis).real
 
 
+#: arrays that depend on the motion and μ but not on the method's words (the motion's
+#: DCM, the data at a set of node times), shared by the methods of a sweep; read-only
+_SHARED: dict = {}
+_SHARED_MAX = 64
+
+
+def _shared(key, make):
+    out = _SHARED.get(key)
+    if out is None:
+        out = make()
+        out.setflags(write=False)
+        if len(_SHARED) >= _SHARED_MAX:
+            _SHARED.pop(next(iter(_SHARED)))
+        _SHARED[key] = out
+    return out
+
+
 def method_data(method, motion, mu, phase):
-    """The method's data v_j per update, (J, p, nμ, nφ, 3) rad, at update-start phases."""
+    """The method's data v_j per update, (J, p, nμ, nφ, 3) rad, at update-start phases
+    (read-only)."""
     form = method.law
     mu = np.asarray(mu, dtype=float)[:, None]
-    out = []
-    for tau in form.tau:
-        if form.data == "rate":
-            out.append(motion.rate(phase[None, :] + tau * mu) * mu[None, ..., None])
-        else:
-            out.append(_increments(motion, phase + (tau - 0.5) * mu, phase + (tau + 0.5) * mu))
-    return np.stack(out, axis=1)
+
+    def make():
+        out = []
+        for tau in form.tau:
+            if form.data == "rate":
+                out.append(motion.rate(phase[None, :] + tau * mu) * mu[None, ..., None])
+            else:
+                out.append(_increments(motion, phase + (tau - 0.5) * mu,
+                                       phase + (tau + 0.5) * mu))
+        return np.stack(out, axis=1)
+    return _shared(("data", motion, form.data, tuple(map(float, form.tau)), mu.tobytes(),
+                    phase.tobytes()), make)
 
 
 def _generators(v, output):
@@ -205,10 +228,15 @@ def _word_sum(words, G):
         for i in range(p):
             g = G[:, i]
             w_i = w[(slice(None),) * (r - 1) + (i,)]
-            if tail is None:
-                s = np.zeros((top + 1,) + np.broadcast_shapes(w_i.shape, g.shape[1:]))
-            else:
-                s = jets.mul(g, tail[(slice(None),) * r + (i,)], np.matmul, order=top)
+            if tail is None:             # the first step: Σ w G, summed in place
+                if acc is None:
+                    acc = np.zeros((top + 1,) + np.broadcast_shapes(w_i.shape, g.shape[1:]))
+                if w_i.any():
+                    for k in nonzero_g:
+                        if k <= top:
+                            acc[k] += w_i * g[k]
+                continue
+            s = jets.mul(g, tail[(slice(None),) * r + (i,)], np.matmul, order=top)
             if w_i.any():
                 for k in nonzero_g:
                     if k <= top:
@@ -264,8 +292,10 @@ def drift_per_update(method, motion, mu):
     mu = np.atleast_1d(np.asarray(mu, dtype=float))
     phase = jets.phase_grid()
     kappa = method.span * mu
-    c_now = motion.dcm(phase)[:, None]                                # (J, 1, nφ, 3, 3)
-    c_next = motion.dcm(phase[None, :] + kappa[:, None])               # (J, nμ, nφ, 3, 3)
+    c_now = _shared(("dcm", motion, phase.tobytes()),
+                    lambda: motion.dcm(phase)[:, None])                # (J, 1, nφ, 3, 3)
+    c_next = _shared(("dcm", motion, phase.tobytes(), kappa.tobytes()),
+                     lambda: motion.dcm(phase[None, :] + kappa[:, None]))   # (J, nμ, nφ, 3, 3)
     A = transition(method, method_data(method, motion, mu, phase))
     H = jets.matmul(jets.matmul(c_now, A), jets.transpose(c_next))
     L, Q = floquet(H, kappa)
