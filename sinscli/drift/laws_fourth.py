@@ -70,6 +70,7 @@ that the normal form sums).
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -163,6 +164,7 @@ def _increments(motion, start, stop):
 #: DCM, the data at a set of node times), shared by the methods of a sweep; read-only
 _SHARED: dict = {}
 _SHARED_MAX = 64
+_SHARED_LOCK = threading.Lock()          # tasks may evaluate laws in threads
 
 
 def _shared(key, make):
@@ -170,9 +172,10 @@ def _shared(key, make):
     if out is None:
         out = make()
         out.setflags(write=False)
-        if len(_SHARED) >= _SHARED_MAX:
-            _SHARED.pop(next(iter(_SHARED)))
-        _SHARED[key] = out
+        with _SHARED_LOCK:
+            while len(_SHARED) >= _SHARED_MAX:
+                _SHARED.pop(next(iter(_SHARED)))
+            _SHARED[key] = out
     return out
 
 
