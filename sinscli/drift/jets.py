@@ -47,7 +47,7 @@ def lin(x, order: int = ORDER) -> np.ndarray:
 
 def _nonzero(x) -> np.ndarray:
     """Indices of the coefficients of the jet ``x`` that are not all zero."""
-    return np.flatnonzero(x.reshape(len(x), -1).any(axis=1))
+    return np.flatnonzero(x.any(axis=tuple(range(1, x.ndim))))
 
 
 def mul(a, b, op=np.multiply, order: int | None = None) -> np.ndarray:
