@@ -47,7 +47,7 @@ def lin(x, order: int = ORDER) -> np.ndarray:
 
 def _nonzero(x) -> np.ndarray:
     """Indices of the coefficients of the jet ``x`` that are not all zero."""
-    return np.flatnonzero(x.any(axis=tuple(range(1, x.ndim))))
+    return x.any(axis=tuple(range(1, x.ndim))).nonzero()[0]
 
 
 def mul(a, b, op=np.multiply, order: int | None = None) -> np.ndarray:
@@ -91,13 +91,17 @@ def matmul(a, b) -> np.ndarray:
 
 def series(x, coeffs) -> np.ndarray:
     """Σ_k coeffs[k] x^k for a jet x without λ⁰ term (x^k = O(λ^k): k ≤ K suffice);
-    ``coeffs`` a function of k."""
+    ``coeffs`` a function of k. The terms of zero coefficients (sin, cos) are skipped,
+    and the powers past the last nonzero one not formed."""
     out = np.zeros_like(x)
     out[0] = coeffs(0)
+    c = [coeffs(k) for k in range(len(x))]
+    last = max([k for k in range(1, len(x)) if c[k] != 0], default=0)
     power = None
-    for k in range(1, len(x)):
+    for k in range(1, last + 1):
         power = x if power is None else mul(power, x)
-        out = out + coeffs(k) * power
+        if c[k] != 0:
+            out = out + c[k] * power
     return out
 
 
