@@ -1,6 +1,7 @@
 """The sweep's closed-form law, evaluated once per (method, amplitude, ε) over all μ
-(:func:`sinscli.drift.sweep.add_laws`), equals the law evaluated point by point; the
-jets' products equal the pair-by-pair Cauchy product."""
+(:func:`sinscli.drift.sweep.add_laws`, :func:`~sinscli.drift.sweep.law_table`), equals
+the law evaluated point by point; the jets' products equal the pair-by-pair Cauchy
+product."""
 
 import math
 
@@ -10,7 +11,7 @@ import pytest
 
 from sinscli.drift import jets, sweep
 from sinscli.drift.laws import fourth_order_delta, small_amplitude_delta
-from sinscli.drift.sweep import MuGrid, SweepConfig, add_laws
+from sinscli.drift.sweep import MuGrid, SweepConfig, add_laws, law_table
 
 METHODS = ("poisson-rect", "poisson-rk4", "poisson-picard-s4n4", "poisson-picard-rate-s3n2",
            "bortz-opt-s4", "bortz-picard-s2n4", "quat-rk4", "quat-picard-s3n4")
@@ -53,6 +54,21 @@ def test_law_blocks_do_not_change_the_values(cfg, monkeypatch):
     split = _table(cfg)
     add_laws(split, cfg)
     pd.testing.assert_frame_equal(whole, split, check_exact=True)
+
+
+def test_the_laws_computed_beforehand_are_those_of_the_rows(cfg):
+    direct = _table(cfg)
+    add_laws(direct, cfg)
+    table = law_table(cfg)
+    assert len(table) == len(METHODS) * 4
+    ahead = _table(cfg)
+    add_laws(ahead, cfg, table)
+    pd.testing.assert_frame_equal(direct, ahead, check_exact=True)
+    # a table made for other μ is not used
+    wrong = {k: (mu * 1.5, law, law2) for k, (mu, law, law2) in table.items()}
+    other = _table(cfg)
+    add_laws(other, cfg, wrong)
+    pd.testing.assert_frame_equal(direct, other, check_exact=True)
 
 
 def _pairwise(a, b, op, order=None):

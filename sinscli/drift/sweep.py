@@ -194,15 +194,28 @@ def run_sweep(cfg: SweepConfig, progress=None, scheduler=None, parts=None):
 
     The table is the same, bit for bit, wherever and in whatever order the points ran.
     """
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
     import pandas as pd
 
     from sinscli.distributed import execute
     from sinscli.distributed.codecs import Rows
 
-    results = execute(sweep_tasks(cfg), sweep_point, cfg, Rows, scheduler=scheduler,
-                      parts=parts, progress=progress)
+    # the laws depend on the grid alone (μ = ω h): evaluated in a thread while the points
+    # are simulated (most of their time is spent in numpy, which lets the other run)
+    stop = threading.Event()
+    with ThreadPoolExecutor(1, thread_name_prefix="sweep-laws") as pool:
+        laws = pool.submit(law_table, cfg, stop)
+        try:
+            results = execute(sweep_tasks(cfg), sweep_point, cfg, Rows, scheduler=scheduler,
+                              parts=parts, progress=progress)
+        except BaseException:
+            stop.set()
+            raise
+        table = laws.result()
     df = pd.DataFrame([row for rows in results for row in rows])
-    add_laws(df, cfg)
+    add_laws(df, cfg, table)
     return df
 
 
@@ -210,7 +223,42 @@ def run_sweep(cfg: SweepConfig, progress=None, scheduler=None, parts=None):
 LAW_BLOCK = 64
 
 
-def add_laws(df, cfg: SweepConfig) -> None:
+def _laws(m, mu, eps, a, stop=None):
+    """(δ₂ + δ₄, δ₂) of method ``m`` over the array ``mu``, in blocks of
+    :data:`LAW_BLOCK`; None if ``stop`` is set on the way."""
+    from sinscli.drift.laws import fourth_order_delta, small_amplitude_delta
+
+    law, law2 = np.empty(len(mu)), np.empty(len(mu))
+    for block in np.array_split(np.arange(len(mu)), -(-len(mu) // LAW_BLOCK)):
+        if stop is not None and stop.is_set():
+            return None
+        d2 = small_amplitude_delta(m, mu[block], eps)
+        law2[block] = d2
+        law[block] = d2 + fourth_order_delta(m, mu[block], eps, a, a)
+    return law, law2
+
+
+def law_table(cfg: SweepConfig, stop=None) -> dict | None:
+    """{(method, amplitude, ε): (μ, two-term law, second-order law)} over the sweep's grid
+    (μ = ω h as :func:`sinscli.drift.measure.coning_drift` forms it), for the methods
+    with a law; None if ``stop`` (a threading.Event) is set before it is done."""
+    from sinscli.drift.laws import has_law
+
+    mu = np.array([float(w) * float(h) for w, h in cfg.points()])
+    out = {}
+    for a in cfg.amplitude:
+        for e in cfg.epsilon:
+            for m in cfg.method_list():
+                if not has_law(m) or (m.name, float(a), float(e)) in out:
+                    continue
+                laws = _laws(m, mu, float(e), float(a), stop)
+                if laws is None:
+                    return None
+                out[m.name, float(a), float(e)] = (mu, *laws)
+    return out
+
+
+def add_laws(df, cfg: SweepConfig, table: dict | None = None) -> None:
     """Fill the columns ``delta_law`` (the two-term law, second + fourth order in the
     amplitudes: :func:`sinscli.drift.laws.delta_law`) and ``delta_law2`` (its second-order
     part alone, so that the sweep shows what the fourth-order terms do) of a sweep table,
@@ -218,13 +266,15 @@ def add_laws(df, cfg: SweepConfig) -> None:
 
     The law is evaluated once per (method, amplitude, ε) over all the μ of the sweep (in
     blocks of :data:`LAW_BLOCK`), not per point: the fourth-order term's cost is mostly
-    per call. Each μ's value is the same, bit for bit, as a call at that μ alone (the
-    evaluation is elementwise over μ), so the table does not depend on how the points
-    were split into tasks, run or resumed."""
-    from sinscli.drift.laws import fourth_order_delta, has_law, small_amplitude_delta
+    per call; ``table`` (:func:`law_table`) holds them computed beforehand, used where
+    its μ are the rows'. Each μ's value is the same, bit for bit, as a call at that μ
+    alone (the evaluation is elementwise over μ), so the table does not depend on how
+    the points were split into tasks, run or resumed."""
+    from sinscli.drift.laws import has_law
 
     if df.empty:
         return
+    table = table or {}
     methods = {m.name: m for m in cfg.method_list()}
     mus = df["mu"].to_numpy(float)
     law = np.full(len(df), np.nan)
@@ -234,11 +284,11 @@ def add_laws(df, cfg: SweepConfig) -> None:
         m = methods[name]
         if not has_law(m):
             continue
-        for block in np.array_split(idx, -(-len(idx) // LAW_BLOCK)):
-            mu = mus[block]
-            d2 = small_amplitude_delta(m, mu, eps)
-            law2[block] = d2
-            law[block] = d2 + fourth_order_delta(m, mu, eps, a, a)
+        known = table.get((name, float(a), float(eps)))
+        if known is not None and np.array_equal(known[0], mus[idx]):
+            law[idx], law2[idx] = known[1], known[2]
+        else:
+            law[idx], law2[idx] = _laws(m, mus[idx], float(eps), float(a))
     df["delta_law"] = law
     df["delta_law2"] = law2
 
