@@ -156,7 +156,7 @@ def coning_drift(method, theta_m: float, phi_m: float, omega: float, epsilon: fl
     in bounded memory.
     """
     from sinscli.attitude import orthonormality_error, yaw_from_elements
-    from sinscli.integrators import get_method, integrate
+    from sinscli.integrators import get_method
     from sinscli.motion import ThesisConing
 
     m = get_method(method) if isinstance(method, str) else method
@@ -168,15 +168,41 @@ def coning_drift(method, theta_m: float, phi_m: float, omega: float, epsilon: fl
         t, dcm, sample = _streamed_history(m, motion, h, n_updates)
     else:
         data = gyro_for(m, motion, h, n_updates) if gyro is None else gyro
-        hist = integrate(data, h, m, m.input, initial_dcm=motion.dcm(0.0))
-        keep = slope_rows(len(hist.t), T, motion.period_s)
-        t, dcm = hist.t[keep], hist.dcm[keep]
-        # orthonormality is lost steadily, so a sparse sample and the last DCM show its max
-        sample = np.concatenate([hist.dcm[::64], hist.dcm[-1:]])
+        t_all, dcm_all, quat = _history(m, data, h, motion.dcm(0.0))
+        keep = slope_rows(len(t_all), T, motion.period_s)
+        t = t_all[keep]
+        if dcm_all is None:       # a quaternion method: only the rows read are converted
+            from sinscli.attitude import dcm_from_quat
+
+            dcm = dcm_from_quat(quat[keep])
+            sample = dcm_from_quat(np.concatenate([quat[::64], quat[-1:]]))
+        else:
+            dcm = dcm_all[keep]
+            # orthonormality is lost steadily: a sparse sample and the last DCM show its max
+            sample = np.concatenate([dcm_all[::64], dcm_all[-1:]])
     slope, se = fit_slope(t, yaw_from_elements(dcm), motion.period_s)
     scale = theta_m * phi_m * omega
     return DriftResult(m.name, omega * h, h, omega, theta_m, phi_m, epsilon, slope, se,
                        slope / scale, float(orthonormality_error(sample).max()), n_updates)
+
+
+def _history(m, data, h: float, c0: np.ndarray):
+    """(t, DCMs or None, quaternions or None) of :func:`sinscli.integrators.integrate` on
+    ``data``, a quaternion method's DCMs left unformed."""
+    from sinscli.attitude import quat_from_dcm
+    from sinscli.integrators.integrate import advance, check_input, frame_step, windows
+
+    check_input(m, m.input)
+    v = np.asarray(data, dtype=float) * h if m.input == "analytic" else windows(data, m)
+    if m.input == "rate":
+        v = v * h
+    if len(v) == 0:
+        raise SinsError(f"record too short for method {m.name!r} ({len(data)} samples)")
+    T = m.span * h
+    q0 = None if m.output == "dcm" else quat_from_dcm(c0)
+    dcm, quat = advance(m, v, h, c0, q0, frame_step(None, T, "dcm"), frame_step(None, T, "quat"),
+                        dcm=False)
+    return 0.0 + T * np.arange(len(v) + 1), dcm, quat
 
 
 def _streamed_history(m, motion, h: float, n_updates: int):

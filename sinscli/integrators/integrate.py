@@ -70,7 +70,8 @@ def check_input(m: Method, kind: str) -> None:
 
 
 def advance(m: Method, v: np.ndarray, h: float, c0: np.ndarray, q0: np.ndarray | None,
-            left_dcm: np.ndarray, left_quat: np.ndarray, previous: np.ndarray | None = None):
+            left_dcm: np.ndarray, left_quat: np.ndarray, previous: np.ndarray | None = None,
+            dcm: bool = True):
     """The attitudes over windows ``v`` (M, nodes, 3) rad (sample interval ``h`` s).
 
     From ``c0`` (3, 3), or from ``q0`` (4,) for a method that keeps a quaternion; returns
@@ -78,7 +79,8 @@ def advance(m: Method, v: np.ndarray, h: float, c0: np.ndarray, q0: np.ndarray |
     the window before its own (``bortz-1sample-prev`` does): ``previous`` (nodes, 3) is the
     window before ``v[0]`` when ``v`` continues a record (None at its start). So consecutive
     calls, carrying the last attitude and window, give what one call gives
-    (:mod:`sinscli.stream.engine`).
+    (:mod:`sinscli.stream.engine`). With ``dcm=False`` a quaternion method's DCMs are
+    not formed (None): a caller reading a few rows converts those.
     """
     from sinscli.attitude import dcm_from_quat, quat_from_rotvec
     from sinscli.integrators import kernels
@@ -94,7 +96,7 @@ def advance(m: Method, v: np.ndarray, h: float, c0: np.ndarray, q0: np.ndarray |
     if m.output == "rotvec":
         trans = quat_from_rotvec(trans)
     q = kernels.chain_quat(q0, np.ascontiguousarray(trans), left_quat)
-    return dcm_from_quat(q), q
+    return (dcm_from_quat(q) if dcm else None), q
 
 
 def integrate(gyro: np.ndarray, h: float, method: str | Method, kind: str,
@@ -121,7 +123,9 @@ def integrate(gyro: np.ndarray, h: float, method: str | Method, kind: str,
     if m.input == "analytic":
         v = np.asarray(gyro, dtype=float) * h
     else:
-        v = windows(gyro, m) * (h if kind == "rate" else 1.0)
+        v = windows(gyro, m)
+        if kind == "rate":           # increments are used as they are (no copy)
+            v = v * h
     if len(v) == 0:
         raise SinsError(f"record too short for method {m.name!r} ({len(gyro)} samples)")
     c0 = np.eye(3) if initial_dcm is None else np.asarray(initial_dcm, dtype=float)
