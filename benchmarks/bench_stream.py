@@ -131,6 +131,9 @@ def main() -> None:
           f"default columns: median {wall:.3f} s = {rate:.3g} samples/s "
           f"(target 6e6: {'met' if rate >= 6e6 else 'NOT met'}; goal 1e7), "
           f"peak RSS {peak:.0f} MB (target 500 MB: {'met' if peak <= 500 else 'NOT met'})")
+    _, warm = first_call(src)
+    print(f"  the same in a warm process (imports done, kernels loaded; three calls, the "
+          f"median of the last two): {warm:.3f} s = {samples / warm:.3g} samples/s")
     src2 = record(2 * hours)
     wall2, peak2 = end_to_end(src2, repeats=1)
     growth = peak2 / peak - 1
