@@ -167,3 +167,17 @@ def calibrate_outputs(doc: dict, triad: str, values: np.ndarray, kind: str,
     if kind == "raw":
         kind = "rate" if triad == "gyro" else "specific_force"
     return out, kind
+
+
+def applied_line(path, info: dict) -> str:
+    """The summary line of a calibration applied (``info`` of :func:`check_compatible`)."""
+    triads = ", ".join(t for t in ("gyro", "accel") if t in info)
+    layout = "checked" if info["layout_checked"] else f"not checked: {info['layout_from']}"
+    return f"calibration {path} applied ({triads}; layout {layout})"
+
+
+def refuse_raw(kind: str) -> None:
+    """Raw gyro outputs cannot be integrated: SinsError saying what to do."""
+    if kind == "raw":
+        raise SinsError("gyro outputs are raw (uncalibrated): calibrate the record first "
+                        "(--calibration FILE)")

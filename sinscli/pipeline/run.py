@@ -138,11 +138,8 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
         if accel is not None and isinstance(doc.get("accel"), dict):
             accel, akind = cal.calibrate_outputs(doc, "accel", accel, akind, step)
         out_meta["calibration"] = info
-        lines.append(f"calibration {spec.calibration} applied ({', '.join(t for t in ('gyro', 'accel') if t in info)}; layout "
-                     + ("checked" if info["layout_checked"] else f"not checked: {info['layout_from']}") + ")")
-    if kind == "raw":
-        raise SinsError("gyro outputs are raw (uncalibrated): calibrate the record first "
-                        "(--calibration FILE)")
+        lines.append(cal.applied_line(spec.calibration, info))
+    cal.refuse_raw(kind)
     increments = kind == "increment"
     rate_all = gyro / step[:, None] if increments else gyro
     if accel is not None and akind == "increment":

@@ -113,11 +113,8 @@ def run_streamed(stream, spec, output_tmp, columns=None, every: int = 1,
         if isinstance(doc.get("gyro"), dict):
             kind = "rate" if kind == "raw" else kind
         out_meta["calibration"] = info
-        lines.append(f"calibration {spec.calibration} applied ({', '.join(t for t in ('gyro', 'accel') if t in info)}; layout "
-                     + ("checked" if info["layout_checked"] else f"not checked: {info['layout_from']}") + ")")
-    if kind == "raw":
-        raise SinsError("gyro outputs are raw (uncalibrated): calibrate the record first "
-                        "(--calibration FILE)")
+        lines.append(cal.applied_line(spec.calibration, info))
+    cal.refuse_raw(kind)
     increments = kind == "increment"
     if m.input == "increment" and kind == "rate":
         if spec.rate_to_increment is None:
