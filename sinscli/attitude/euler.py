@@ -105,8 +105,9 @@ def yaw_from_elements(c: np.ndarray, convention: str = "enu-rfu") -> np.ndarray:
     """
     conv = get_convention(convention)
     i, _, k = conv.sequence
-    col = c[..., :, k]
-    e_i = np.eye(3)[i]
-    e_k = np.eye(3)[k]
-    num = np.einsum("j,...j->...", e_i, np.cross(e_k, col))
-    return np.arctan2(num, col[..., k])
+    c = np.asarray(c)
+    # e_i·(e_k × C e_k) = ±C[j, k] with j the third axis, the sign that of the
+    # permutation (k, j, i) (read off the cross product of the basis vectors)
+    j = 3 - i - k
+    sign = np.cross(np.eye(3)[k], np.eye(3)[j])[i]
+    return np.arctan2(sign * c[..., j, k], c[..., k, k])

@@ -55,7 +55,9 @@ def frame_step(frame_rate: np.ndarray | None, T: float, output: str) -> np.ndarr
     """
     from sinscli.attitude import dcm_from_rotvec, quat_from_rotvec
 
-    rv = np.zeros(3) if frame_rate is None else -np.asarray(frame_rate, dtype=float) * T
+    if frame_rate is None:           # the identity, exactly as the formulas give it for 0
+        return np.eye(3) if output == "dcm" else np.array([1.0, 0.0, 0.0, 0.0])
+    rv = -np.asarray(frame_rate, dtype=float) * T
     return dcm_from_rotvec(rv) if output == "dcm" else quat_from_rotvec(rv)
 
 
