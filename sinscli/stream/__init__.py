@@ -1,2 +1,15 @@
-"""Streaming output of an integration: compiled passes that turn a method's raw attitude
-history into the attitude table's columns, chunk by chunk, without (K, …) temporaries."""
+"""A record integrated in batches, memory bounded by the batch (issue 11).
+
+- :mod:`~sinscli.stream.source`: a sinscli Parquet table read in batches, checked as the
+  whole-table reader checks it;
+- :mod:`~sinscli.stream.prepare`: the per-sample steps compiled (gyro samples with a bias
+  removed, finiteness and time-base figures in one pass);
+- :mod:`~sinscli.stream.engine`: :class:`~sinscli.stream.engine.AttitudeStream`, the
+  integration carried across batches, bit for bit one pass;
+- :mod:`~sinscli.stream.fused`: the attitude table's columns from the raw DCMs in one
+  compiled pass;
+- :mod:`~sinscli.stream.sink`: the table written batch by batch in a background thread;
+- :mod:`~sinscli.stream.threads`: the reading and writing stages beside the computation.
+
+The pipeline that strings them together is :mod:`sinscli.pipeline.streamed`.
+"""
