@@ -365,6 +365,13 @@ MEMORY_CASES = [
 COMMAND_CASES = [
     Case("unknown-method", ("integrate", "{in}/imu.parquet", "-m", "nope", "-o", OUT), 1,
          "-m/--method: unknown method 'nope'"),
+    Case("columns-unknown", ("integrate", "{in}/imu.parquet", "--columns", "time,nope", "-o",
+                             OUT), 2, "'nope' is not an attitude column or group"),
+    Case("columns-errors-without-reference", ("integrate", "{in}/imu.parquet", "--columns",
+                                              "time,ref_errors", "-o", OUT), 1,
+         "--columns ref_err_yaw: {in}/imu.parquet has no reference attitude columns"),
+    Case("batch-rows-too-small", ("integrate", "{in}/imu.parquet", "--batch-rows", "10", "-o",
+                                  OUT), 2, "Invalid value for '--batch-rows'"),
     Case("method-wrong-input", ("integrate", "{in}/rate.parquet", "-m", "SAKS3h4", "-o", OUT),
          1, "takes gyro increments, the data are rates"),
     Case("initial-truth-absent", ("integrate", "{in}/frame.parquet", "--initial", "truth",
