@@ -114,7 +114,7 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     from sinscli.pipeline import calibration as cal
     from sinscli.pipeline.bias import window_rows
     from sinscli.pipeline.initial import truth_at
-    from sinscli.pipeline.steps import frame_of, gyro_bias, initial_attitude
+    from sinscli.pipeline.steps import converts, frame_of, gyro_bias, initial_attitude
     from sinscli.pipeline.timebase import check_time_base
 
     m = get_method(spec.method)
@@ -155,18 +155,7 @@ def run_pipeline(table, spec: PipelineSpec, where: str = "record"):
     lat, frame_rate = frame_of(spec, alignment, conv)
     out_meta["latitude_deg"] = lat
     # --- the data the method integrates (before the bias) -------------------------------
-    if m.input == "increment" and kind == "rate":
-        if spec.rate_to_increment is None:
-            raise SinsError(f"method {m.name!r} takes gyro increments, the data are rates: "
-                            "give --rate-to-increment cubic (or trapezoid) to integrate the "
-                            "rate samples over the actual intervals, or choose a method for "
-                            "rates (`sinscli methods`)")
-        converted = True
-    else:
-        if spec.rate_to_increment is not None:
-            raise SinsError(f"--rate-to-increment: the data are {kind}s and method {m.name!r} "
-                            f"takes {m.input}s: nothing to convert")
-        converted = False
+    converted = converts(spec, m, kind)
     def window_data(option, span):
         s = window_rows(t_all, span, option, where)
         return rate_all[s], None if accel is None else accel[s], t_all[s], s

@@ -91,3 +91,20 @@ def gyro_bias(spec, alignment, window_data: Callable, h: float):
     return b, {"source": f"--bias-window {spec.bias_window[0]:g}:{spec.bias_window[1]:g} s",
                "note": note, "bias_rad_s": b.tolist(), "window_rows": [s.start, s.stop],
                "static_figures": figures, "needs_attitude": bool(spec.earth_rate)}
+
+
+def converts(spec, m, kind: str) -> bool:
+    """Whether rate samples are turned into increments for method ``m`` (gyro data of
+    ``kind``); SinsError when they must be and no rule is given, or a rule is given with
+    nothing to convert."""
+    if m.input == "increment" and kind == "rate":
+        if spec.rate_to_increment is None:
+            raise SinsError(f"method {m.name!r} takes gyro increments, the data are rates: "
+                            "give --rate-to-increment cubic (or trapezoid) to integrate the "
+                            "rate samples over the actual intervals, or choose a method for "
+                            "rates (`sinscli methods`)")
+        return True
+    if spec.rate_to_increment is not None:
+        raise SinsError(f"--rate-to-increment: the data are {kind}s and method {m.name!r} "
+                        f"takes {m.input}s: nothing to convert")
+    return False

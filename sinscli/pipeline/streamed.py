@@ -93,7 +93,7 @@ def run_streamed(stream, spec, output_tmp, columns=None, every: int = 1,
     from sinscli.io.schemas import REF_Q, T, TRUTH_Q
     from sinscli.pipeline import calibration as cal
     from sinscli.pipeline.stream_rows import read_rows, span_rows, window_reader
-    from sinscli.pipeline.steps import frame_of, gyro_bias, initial_attitude
+    from sinscli.pipeline.steps import converts, frame_of, gyro_bias, initial_attitude
     from sinscli.stream.sink import TableSink
 
     m = get_method(spec.method)
@@ -116,15 +116,7 @@ def run_streamed(stream, spec, output_tmp, columns=None, every: int = 1,
         lines.append(cal.applied_line(spec.calibration, info))
     cal.refuse_raw(kind)
     increments = kind == "increment"
-    if m.input == "increment" and kind == "rate":
-        if spec.rate_to_increment is None:
-            raise SinsError(f"method {m.name!r} takes gyro increments, the data are rates: "
-                            "give --rate-to-increment cubic (or trapezoid) to integrate the "
-                            "rate samples over the actual intervals, or choose a method for "
-                            "rates (`sinscli methods`)")
-    elif spec.rate_to_increment is not None:
-        raise SinsError(f"--rate-to-increment: the data are {kind}s and method {m.name!r} "
-                        f"takes {m.input}s: nothing to convert")
+    converts(spec, m, kind)
     truth = stream.has(*TRUTH_Q)
     ref = stream.has(*REF_Q)
     head = read_rows(stream, [T, *(TRUTH_Q if truth else ())], max(a - 1, 0), a + 1)
