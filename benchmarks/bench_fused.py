@@ -11,23 +11,17 @@ between the two. Target (issue): well above 2e7 updates/s. Never asserts timings
 
 from __future__ import annotations
 
-import statistics
-import time
+import sys
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # benchmarks/ is no package
+from timing import median_seconds  # noqa: E402
 
 K = 2_400_000
 DEFAULT = ("q0", "q1", "q2", "q3", "yaw", "pitch", "roll", "err_yaw", "err_pitch", "err_roll",
            "err_angle")
-
-
-def _median(fn, repeats):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def history(k: int, seed: int = 0):
@@ -53,7 +47,7 @@ def main() -> None:
     conv = "enu-rfu"
     out = np.empty((len(DEFAULT), K))
     attitude_outputs(c[:8], conv, DEFAULT, truth_q=tq[:8])          # compile / load cache
-    fused = _median(lambda: attitude_outputs(c, conv, DEFAULT, truth_q=tq, out=out), 5)
+    fused = median_seconds(lambda: attitude_outputs(c, conv, DEFAULT, truth_q=tq, out=out), 5)
     got = attitude_outputs(c, conv, DEFAULT, truth_q=tq, out=out)
 
     c_true = dcm_from_quat(tq)
@@ -65,7 +59,7 @@ def main() -> None:
         cols.update(error_columns(cols, c_true, conv))
         ref.update(cols)
 
-    base = _median(numpy_path, 3)
+    base = median_seconds(numpy_path, 3)
     dev = max(float(np.max(np.abs(np.angle(np.exp(1j * (got[n] - ref[n])))))) for n in DEFAULT)
     print(f"K = {K:.2e} updates, columns: {', '.join(DEFAULT)}")
     print(f"{'numpy (attitude_columns + error_columns)':<44} {K / base:12.3e} updates/s  "
@@ -82,6 +76,6 @@ def main() -> None:
     tq_rand = (Rotation.from_matrix(turn) * Rotation.from_quat(tq_rand[:, [1, 2, 3, 0]]))
     tq_rand = tq_rand.as_quat()[:, [3, 0, 1, 2]]
     out = np.empty((len(DEFAULT), K // 4))
-    rand = _median(lambda: attitude_outputs(c_rand, conv, DEFAULT, truth_q=tq_rand, out=out), 5)
+    rand = median_seconds(lambda: attitude_outputs(c_rand, conv, DEFAULT, truth_q=tq_rand, out=out), 5)
     print(f"{'fused, random attitudes (branches unpredictable)':<44} {K // 4 / rand:12.3e} "
           "updates/s")

@@ -11,21 +11,18 @@ sweep < 5 s (issue 11).
 
 from __future__ import annotations
 
-import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # benchmarks/ is no package
+from timing import median_seconds  # noqa: E402
 
 N_SAMPLES = 1_200_000
 
 
-def _median(fn, repeats=5):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def python_loop_baseline(inc: np.ndarray) -> np.ndarray:
@@ -55,7 +52,7 @@ def main() -> None:
     rate = gyro_samples(motion, h, N_SAMPLES + 1, "rate")
 
     n_base = 100_000
-    base = _median(lambda: python_loop_baseline(inc[:n_base]), repeats=3)
+    base = median_seconds(lambda: python_loop_baseline(inc[:n_base]), repeats=3)
     base_rate = n_base / base
     print(f"{'python loop (rectangles, 1 sample/step)':<44} {base_rate:12.3e} samples/s  (baseline)")
     results = {}
@@ -66,7 +63,7 @@ def main() -> None:
         else:
             data = inc if m.input == "increment" else rate
         integrate(data[:1000] if m.input != "analytic" else data[:300], h, m, m.input)  # JIT warm-up
-        dt = _median(lambda: integrate(data, h, m, m.input), repeats=3)
+        dt = median_seconds(lambda: integrate(data, h, m, m.input), repeats=3)
         results[name] = N_SAMPLES / dt
         alias = f" ({m.aliases[0]})" if m.aliases else ""
         print(f"{name + alias:<44} {results[name]:12.3e} samples/s  {results[name] / base_rate:8.1f}x")
