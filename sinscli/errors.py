@@ -1,8 +1,21 @@
 """Domain errors: bad input a user can fix. The CLI turns them into one line and exit 1.
 
+A :class:`SinsError` carries *what* is at fault as fields — the parameter (``option``, the
+library's own name for it, e.g. ``bias_window``), the config or artefact ``key``, the
+``file``, the ``column`` and the offending ``value`` — beside a message that says *why*
+in the library's words. A caller maps the fields to its own words: the command line maps
+``option`` to its flag (:func:`SinsError.render`), a notebook user reads the fields.
+A function that does not know the file it works on raises without one; the caller that
+does adds it on the way out (:meth:`SinsError.located`), so no ``where`` string is
+threaded through the library.
+
 Anything else that escapes a command is a bug of ours: the CLI shows it as one line asking
 for a report and exits with :data:`EXIT_INTERNAL`.
 """
+
+from __future__ import annotations
+
+from typing import Callable
 
 #: exit code of a domain error (bad input, an output that may not be written, too little memory)
 EXIT_DOMAIN = 1
@@ -17,7 +30,59 @@ EXIT_TERMINATED = 143
 
 
 class SinsError(Exception):
-    """A domain failure with a message that names the file, column, key or option at fault."""
+    """A domain failure: a message and the fields that say what is at fault.
+
+    Parameters
+    ----------
+    message : str, why (without the file or the option: :meth:`render` puts them first).
+    option : str, the library's name of the parameter at fault (``"bias_window"``).
+    key : str, a config or artefact key (dotted path).
+    file : str or path-like, the file at fault.
+    column : str, a column of a table.
+    value : the offending value, as the user gave it (rendered with ``str``).
+    """
+
+    def __init__(self, message: str = "", *, option: str | None = None,
+                 key: str | None = None, file=None, column: str | None = None,
+                 value=None):
+        super().__init__(message)
+        self.message = message
+        self.option = option
+        self.key = key
+        self.file = None if file is None else str(file)
+        self.column = column
+        self.value = value
+
+    def located(self, file) -> "SinsError":
+        """This error with ``file`` set, unless it names one already (returns itself)."""
+        if self.file is None and file is not None:
+            self.file = str(file)
+        return self
+
+    def render(self, flag: Callable[[str], str] | None = None) -> str:
+        """The one-line text: ``file: option value: message``, each part only when known.
+        ``flag`` maps an option name to the caller's word for it (the CLI's ``--flag``);
+        without it the option is shown by its library name."""
+        head = []
+        if self.file is not None and not self.message.startswith(self.file):
+            head.append(f"{self.file}:")
+        if self.option is not None:
+            name = flag(self.option) if flag is not None else self.option
+            head.append(name if self.value is None else f"{name} {_show(self.value)}")
+            head[-1] += ":"
+        return " ".join(head + [self.message]) if head else self.message
+
+    def __str__(self) -> str:
+        return self.render()
+
+
+def _show(value) -> str:
+    if isinstance(value, (tuple, list)) and len(value) == 2 and all(
+            isinstance(v, (int, float)) for v in value):
+        return f"{value[0]:g}:{value[1]:g} s"          # a time span, as the CLI takes it
+    if isinstance(value, (tuple, list)):
+        return " ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in value)
+    return str(value)
 
 
 class ArtefactError(SinsError):

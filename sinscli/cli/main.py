@@ -107,7 +107,7 @@ class LazyGroup(click.Group):
         except SinsError as exc:
             if debug:
                 raise
-            raise DomainFailure(_one_line(str(exc))) from exc
+            raise DomainFailure(_one_line(exc.render(flag_of))) from exc
         except OSError as exc:
             if debug:
                 raise
@@ -118,6 +118,12 @@ class LazyGroup(click.Group):
             if debug:
                 raise
             raise _internal(exc) from exc
+
+
+def flag_of(option: str) -> str:
+    """The command-line flag of a library parameter name: click derives every parameter's
+    name from its long flag (``--bias-window`` -> ``bias_window``), so this inverts it."""
+    return "--" + option.replace("_", "-")
 
 
 def _one_line(text: str) -> str:
