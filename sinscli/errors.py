@@ -93,6 +93,11 @@ class ConfigError(SinsError):
     """A config file or option value is invalid."""
 
 
+class UsageError(ConfigError):
+    """Options that do not go together, one that needs another, or a value outside its
+    domain, found before any input is read: the CLI reports it as a usage error (exit 2)."""
+
+
 class OutputError(ArtefactError):
     """An output cannot be written (folder missing or not writable, disk full, ...)."""
 

@@ -28,8 +28,9 @@ MOTION_BYTES_PER_SAMPLE = 450
 MOTION_BYTES_PER_NODE = 45
 #: `simulate calibration`: bytes per sample of the session
 SESSION_BYTES_PER_SAMPLE = 400
-#: `integrate`: bytes per gyro sample of the record (record, DCM history, attitude table)
-INTEGRATION_BYTES_PER_SAMPLE = 900
+#: a coning estimate over one window holding the whole span: its stamps and rates, and
+#: the least-squares fit's work arrays (the streamed integration needs no per-sample estimate)
+CONING_BYTES_PER_SAMPLE = 200
 #: `sweep-coning`: bytes per gyro sample of the largest case (data of every method kept)
 SWEEP_BYTES_PER_SAMPLE = 800
 #: `calibrate --study`: bytes per row of the per-run table (runs x methods x cases)
@@ -118,11 +119,6 @@ def motion_bytes(samples: int, quadrature_nodes: int = 0) -> float:
 def session_bytes(samples: int) -> float:
     """Peak memory of `simulate calibration` for a session of ``samples`` samples."""
     return samples * SESSION_BYTES_PER_SAMPLE
-
-
-def integration_bytes(samples: int) -> float:
-    """Peak memory of `integrate` for a record of ``samples`` gyro samples."""
-    return samples * INTEGRATION_BYTES_PER_SAMPLE
 
 
 def sweep_bytes(samples_per_case: float) -> float:

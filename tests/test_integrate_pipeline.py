@@ -325,7 +325,7 @@ def test_bias_window_removes_a_gyro_bias(run, stand, tmp_path):
     # a window that moves is refused (the alignment detector's figures and thresholds)
     r = run("integrate", stand / "turns.parquet", "--bias-window", "4:7", "-o",
             tmp_path / "moving.parquet")
-    assert r.exit_code == 1 and "--bias-window 4:7 s is not static: gyro rate" in r.output
+    assert r.exit_code == 1 and "--bias-window 4:7 s: the window is not static: gyro rate" in r.output
     assert not (tmp_path / "moving.parquet").exists()
 
 
@@ -342,7 +342,7 @@ def test_section_and_window_integrate_part_of_the_record(run, stand, tmp_path):
     r = run("integrate", imu, "--section", "x_rot", "-o", tmp_path / "s.parquet")
     assert r.exit_code == 1 and "--section x_rot" in r.output and "no 'section' column" in r.output
     r = run("integrate", imu, "--window", "50:60", "-o", tmp_path / "s.parquet")
-    assert r.exit_code == 1 and "--window 50:60 s lies outside the record" in r.output
+    assert r.exit_code == 1 and "--window 50:60 s: lies outside the record" in r.output
 
 
 def test_millisecond_stamps_of_a_102_4_hz_recording_are_integrated(run, tmp_path):

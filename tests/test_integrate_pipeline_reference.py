@@ -127,7 +127,7 @@ def test_a_single_axis_window_or_one_outside_the_record_is_refused(run, recordin
     assert r.exit_code == 1 and "turns about one axis only there" in r.output
     r = run("integrate", recording / "ref.parquet", "--initial", "reference",
             "--estimate-mounting", "20:40", "-o", out)
-    assert r.exit_code == 1 and "--estimate-mounting 20:40 s lies outside the record" in r.output
+    assert r.exit_code == 1 and "--estimate-mounting 20:40 s: lies outside the record" in r.output
     assert not out.exists()
 
 

@@ -77,15 +77,16 @@ def test_batch_size_does_not_change_a_bit(run, records, tmp_path, method, kind, 
 
 @pytest.mark.parametrize("method,kind,extra", CASES[:1] + CASES[2:3] + CASES[4:6] + CASES[8:],
                          ids=lambda v: str(v))
-def test_fused_columns_agree_with_the_whole_record_pipeline(records, method, kind, extra):
-    """The streamed run against :func:`run_pipeline` on the whole table, whose columns come
-    from numpy (SVD, euler_from_dcm, quat_from_dcm): same rows, same stamps, the same
-    attitude to rounding — a few 1e-16 rad for angles accumulated over thousands of updates
-    is the floor set by two different orthonormalisations of the same DCM."""
+def test_the_two_drivers_give_the_same_table(records, method, kind, extra):
+    """The pipeline's two drivers — a Parquet record streamed to a Parquet attitude
+    (:func:`integrate_file`) and a table in memory integrated as one batch
+    (:func:`run_pipeline`) — are one loop: the same rows, bit for bit, and the same
+    metadata."""
+    import tempfile
+
     from sinscli.io import read_table as read
     from sinscli.pipeline import PipelineSpec, run_pipeline
-    from sinscli.pipeline.streamed import run_streamed
-    from sinscli.stream.source import TableStream
+    from sinscli.pipeline.run import integrate_file
 
     src = records / f"{kind}.parquet"
     opts = dict(zip(extra[::2], extra[1:][::2]))
@@ -96,27 +97,17 @@ def test_fused_columns_agree_with_the_whole_record_pipeline(records, method, kin
                         if "--window" in opts else None,
                         rate_to_increment=opts.get("--rate-to-increment"))
     whole, _, meta_w, _ = run_pipeline(read(src, "imu"), spec, "record")
-    import tempfile
-
     with tempfile.TemporaryDirectory() as d:
         out = f"{d}/a.parquet"
-        stream = TableStream(src, "imu")
-        want = tuple(c for c in whole.columns)
-        meta_s, _, sink, n = run_streamed(stream, spec, out, want, 1, 2048, "record")
-        sink.close(meta_s)
+        meta_s, _, n = integrate_file(src, PipelineSpec(**{**spec.__dict__,
+                                                           "batch_rows": 2048}), out)
         streamed = read(out).data
     assert n == len(whole) and list(streamed.columns) == list(whole.columns)
-    np.testing.assert_array_equal(streamed["t"], whole["t"])
     for c in whole.columns:
-        if c.startswith("c") and c != "t":
-            # the raw DCM: the same kernels, the same data; the whole-record path forms
-            # increments as (Δθ/h_k − b)·h_k, the streamed one as Δθ − b·h_k
-            np.testing.assert_allclose(streamed[c], whole[c], rtol=0, atol=1e-14, err_msg=c)
-        else:
-            np.testing.assert_allclose(streamed[c], whole[c], rtol=0, atol=2e-13, err_msg=c)
-    for key in ("method", "frame", "update_interval_s", "initial_attitude", "span"):
+        assert np.array_equal(streamed[c].to_numpy(), whole[c].to_numpy(), equal_nan=True), c
+    for key in ("method", "frame", "update_interval_s", "initial_attitude", "span",
+                "time_base", "columns"):
         assert meta_s[key] == meta_w[key], key
-    assert meta_s["time_base"]["criterion"] == meta_w["time_base"]["criterion"]
 
 
 def test_columns_and_every_choose_what_is_written(run, records, tmp_path):

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from sinscli.cli.options import (force_option, input_argument, output_option, progress,
-                                 quiet_option, steps, time_span)
+                                 quiet_option, time_span)
 
 _FILE = click.Path(dir_okay=False, path_type=Path)
 
@@ -88,9 +88,10 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
     the body's, truth, alignment and reference the IMU's.
 
     The record is read, integrated and written in batches (memory bounded by --batch-rows,
-    the results bit for bit those of one pass), except with --estimate-mounting,
-    --initial reference, --coning-compensation or --bias-window with --earth-rate, which
-    need the whole record in memory.
+    the results bit for bit those of one pass). --estimate-mounting, --initial reference,
+    --coning-compensation and --bias-window with --earth-rate each add a pass over the
+    record before the one that writes (a window's attitude, the reference's first fix, the
+    mounting fit, the coning estimates and the cone axis).
 
     \b
     Example:
@@ -101,49 +102,13 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
       sinscli integrate runs/ch5_rotation_z_rate.parquet --rate-to-increment cubic \\
           --initial truth --bias-window 0:50 -o runs/ch5_rotation_z_rate_attitude.parquet
     """
-    import numpy as np
-
+    from sinscli.cli.main import flag_of
     from sinscli.cli.options import summary
     from sinscli.cli.outputs import prepare_outputs
-    from sinscli.errors import SinsError
-    from sinscli.integrators import get_method
-    from sinscli.pipeline.run import PipelineSpec
+    from sinscli.errors import UsageError
+    from sinscli.io.atomic import atomic_path
+    from sinscli.pipeline.run import PipelineSpec, integrate_file
 
-    try:
-        get_method(method)  # an unknown method fails before any reading
-    except SinsError as exc:
-        raise SinsError(f"-m/--method: {exc}") from None
-    given = [n for n, v in (("--initial", initial), ("--initial-euler-deg", initial_euler_deg),
-                            ("--initial-quaternion", initial_quaternion),
-                            ("--initial-dcm", initial_dcm), ("--alignment", alignment))
-             if v is not None]
-    if len(given) > 1:
-        raise click.UsageError(f"give {given[0]} or {given[1]}, not both")
-    if initial_euler_deg is not None and not np.all(np.isfinite(initial_euler_deg)):
-        raise click.BadParameter("angles must be finite", param_hint="'--initial-euler-deg'")
-    if alignment_bias and alignment is None:
-        raise click.UsageError("--alignment-bias needs --alignment")
-    if alignment_bias and bias_window is not None:
-        raise click.UsageError("give --alignment-bias or --bias-window, not both")
-    if mounting_euler_deg is not None and estimate_mounting is not None:
-        raise click.UsageError("give --mounting-euler-deg or --estimate-mounting, not both")
-    if section is not None and window is not None:
-        raise click.UsageError("give --section or --window, not both")
-    if earth_rate and latitude_deg is None and alignment is None:
-        raise click.BadParameter("--earth-rate needs --latitude-deg", param_hint="'--latitude-deg'")
-    if latitude_deg is not None and not earth_rate:
-        raise click.BadParameter("used only with --earth-rate", param_hint="'--latitude-deg'")
-    if latitude_deg is not None and not np.isfinite(latitude_deg):
-        raise click.BadParameter("must be finite", param_hint="'--latitude-deg'")
-    if initial == "reference" and earth_rate and bias_window is not None:
-        raise click.UsageError("--bias-window with --earth-rate needs the attitude on the "
-                               "window before integrating: not with --initial reference")
-    if not (np.isfinite(coning_window) and coning_window > 0):
-        raise click.BadParameter("must be a positive number of seconds",
-                                 param_hint="'--coning-window'")
-    if coning_compensation not in (None, "law") and not Path(coning_compensation).is_file():
-        raise click.BadParameter(f"{coning_compensation}: no such file",
-                                 param_hint="'--coning-compensation'")
     want = _columns(columns)
     spec = PipelineSpec(method=method, initial=initial, initial_euler_deg=initial_euler_deg,
                         initial_quaternion=initial_quaternion, initial_dcm=initial_dcm,
@@ -152,19 +117,26 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
                         mounting_euler_deg=mounting_euler_deg,
                         estimate_mounting=estimate_mounting, earth_rate=earth_rate,
                         latitude_deg=latitude_deg, rate_to_increment=rate_to_increment,
-                        section=section, window=window,
-                        dcm=want is not None and any(c.startswith("c") for c in want),
-                        coning_compensation=coning_compensation,
-                        coning_window_s=coning_window)
+                        section=section, window=window, coning_compensation=coning_compensation,
+                        coning_window_s=coning_window, columns=want, every=every,
+                        batch_rows=batch_rows)
+    try:
+        spec.validate()           # every rule between options, before any reading
+    except UsageError as exc:
+        raise click.UsageError(exc.render(flag_of)) from None
     prepare_outputs([output], [record, alignment, calibration], force)
-    from sinscli.pipeline.streamed import whole_record_reason
+    with progress(None, quiet, "integrate", length=1) as bar:
+        done = [0]
 
-    if whole_record_reason(spec) is None:
-        lines, written, meta = _streamed(record, spec, output, want, every, batch_rows, force,
-                                         quiet, earth_rate)
-    else:
-        lines, written, meta = _whole(record, spec, output, want, every, force, quiet,
-                                      earth_rate)
+        def tick(rows, of):
+            if hasattr(bar, "update"):
+                bar.length = of
+                bar.update(rows - done[0])
+            done[0] = rows
+        with atomic_path(output, force) as tmp:
+            meta, lines, written = integrate_file(
+                record, spec, tmp, tick, {"command": "integrate", "source": str(record),
+                                          "earth_rate": earth_rate})
     for line in lines:
         summary(quiet, line, err=True)
     summary(quiet, f"wrote {output} ({written} attitudes, method {meta['method']})", err=True)
@@ -183,70 +155,3 @@ def _columns(text):
         except ValueError as exc:
             raise click.BadParameter(str(exc), param_hint="'--columns'") from None
     return tuple(names) if "t" in names else ("t", *names)
-
-
-def _streamed(record, spec, output, want, every, batch_rows, force, quiet, earth_rate):
-    from sinscli.io.atomic import atomic_path
-    from sinscli.pipeline.streamed import run_streamed
-    from sinscli.stream.source import BATCH_ROWS, TableStream
-
-    stream = TableStream(record, "imu")
-    with progress(range(stream.rows), quiet, "integrate", length=stream.rows) as bar:
-        done = [0]
-
-        def tick(rows):
-            if hasattr(bar, "update"):
-                bar.update(rows - done[0])
-            done[0] = rows
-        with atomic_path(output, force) as tmp:
-            meta, lines, sink, written = _about(
-                record, run_streamed, stream, spec, tmp, want, every,
-                batch_rows or BATCH_ROWS, str(record), tick)
-            meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate})
-            sink.close(meta)
-    return lines, written, meta
-
-
-def _whole(record, spec, output, want, every, force, quiet, earth_rate):
-    from sinscli.errors import SinsError
-    from sinscli.io import read_table, write_table
-    from sinscli.memory import integration_bytes, require_memory
-    from sinscli.pipeline import run_pipeline
-
-    with steps(quiet, "integrate", 3) as advance:
-        table = read_table(record, "imu")
-        advance("read")
-        require_memory(integration_bytes(len(table.data)),
-                       f"{record}: {len(table.data):.3g} gyro samples",
-                       "integrate a shorter record")
-        df, units, meta, lines = _about(record, run_pipeline, table, spec, str(record))
-        advance("integrated")
-        if want is not None:
-            missing = [c for c in want if c not in df.columns]
-            if missing:
-                raise SinsError(f"--columns {missing[0]}: not available for {record} (it has "
-                                f"{', '.join(df.columns)})")
-            df = df[list(want)]
-        if every > 1:
-            df = df.iloc[::every].reset_index(drop=True)
-        meta.update({"command": "integrate", "source": str(record), "earth_rate": earth_rate,
-                     "columns": list(df.columns), "every": int(every)})
-        write_table(output, df, "attitude", units, meta, force=force)
-        advance("written")
-    return lines, len(df), meta
-
-
-def _about(record, func, *args):
-    """``func(*args)``; a domain error that does not name the record or an option is
-    prefixed with the record."""
-    from sinscli.errors import ArtefactError, ResourceError, SinsError
-
-    try:
-        return func(*args)
-    except (ArtefactError, ResourceError):
-        raise
-    except SinsError as exc:
-        text = str(exc)
-        if text.startswith((str(record), "-")) or text.split(" ")[0].endswith(":"):
-            raise
-        raise SinsError(f"{record}: {exc}") from None

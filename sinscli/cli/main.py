@@ -81,7 +81,7 @@ class LazyGroup(click.Group):
         # environment's: a file we may not read, a full disk) become one line and exit 1;
         # Ctrl-C exits 130 (SIGTERM 143); anything else is a bug, one line and exit 70
         # unless --debug.
-        from sinscli.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, SinsError
+        from sinscli.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, SinsError, UsageError
 
         debug = (ctx.obj or {}).get("debug")
         try:
@@ -104,6 +104,10 @@ class LazyGroup(click.Group):
 
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             ctx.exit(0)
+        except UsageError as exc:
+            if debug:
+                raise
+            raise click.UsageError(_one_line(exc.render(flag_of)), ctx=ctx) from exc
         except SinsError as exc:
             if debug:
                 raise

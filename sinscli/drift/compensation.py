@@ -126,42 +126,115 @@ def compensate(t_upd, dcm, t_gyro, rate, kind: str, h: float, method,
 
     t_upd = np.asarray(t_upd, float)
     dcm = np.asarray(dcm, float)
-    ests = estimate_sliding(t_gyro, rate, window_s, hop_s, kind, h, **decision)
+    plan = plan_drift(estimate_sliding(t_gyro, rate, window_s, hop_s, kind, h, **decision),
+                      method, h, model)
+    axis = ConeAxis(plan.n_body)
+    axis.add(dcm)
+    correction = Correction(plan, axis.reference())
+    dcm_c = correction(dcm, t_upd)
+    return dcm_c, compensation_info(plan, correction, method, model, window_s, hop_s), \
+        correction.phi
+
+
+class DriftPlan:
+    """The drift predicted per window: ``ests`` the estimates, ``pred`` (drift rad/s,
+    resolved) of each, ``drifts`` (n,), ``ends`` (n,) s where each starts to hold, ``used``
+    the resolved estimates, ``n_body`` (3,) the cone axis in body axes."""
+
+    def __init__(self, ests, pred, n_body):
+        self.ests = ests
+        self.pred = pred
+        self.drifts = np.array([p[0] for p in pred])
+        self.ends = np.array([e.t_end for e in ests])
+        self.used = [e for e, p in zip(ests, pred) if p[1]]
+        self.n_body = n_body
+
+
+def plan_drift(ests, method, h: float, model: dict | None = None) -> DriftPlan:
+    """The drift of ``method`` predicted for each coning estimate, and the cone axis."""
     pred = [predict_drift(method, e, h, model) for e in ests]
-    drifts = np.array([p[0] for p in pred])
-    ends = np.array([e.t_end for e in ests])
-    # D(t): estimate j holds on [end_j, end_{j+1}); the first also before its end
-    idx = np.clip(np.searchsorted(ends, t_upd, side="right") - 1, 0, len(ests) - 1)
-    d_at = drifts[idx]
-    dt = np.diff(t_upd, prepend=t_upd[0])
-    phi = np.cumsum(np.concatenate([[0.0], d_at[:-1]]) * dt)  # left-point: D of the step
     used = [e for e, p in zip(ests, pred) if p[1]]
     if used:
         n_body = np.mean([np.asarray(e.axis) for e in used], axis=0)
     else:
         n_body = np.asarray(ests[0].axis)
-    n_ref = np.mean(dcm @ n_body, axis=0)
-    n_ref = n_ref / np.linalg.norm(n_ref)
-    # the drift is the yaw error's slope, yaw right-handed about n (ψ = atan2(−C01, C11)
-    # grows under a left rotation about +up): subtract by rotating back
-    dcm_c = _rotation(n_ref, -phi) @ dcm
-    info = {
+    return DriftPlan(ests, pred, n_body)
+
+
+class ConeAxis:
+    """The cone axis in reference axes, the mean of ``C n_body`` over the attitudes given in
+    consecutive pieces (``add``): the sum is kept in the order of one ``np.mean`` over them
+    all, so pieces give the same bits."""
+
+    def __init__(self, n_body):
+        self.n_body = np.asarray(n_body, float)
+        self.sum = np.zeros(3)
+        self.count = 0
+
+    def add(self, dcm) -> None:
+        v = dcm @ self.n_body
+        self.sum = np.concatenate([self.sum[None], v]).sum(axis=0)
+        self.count += len(v)
+
+    def reference(self) -> np.ndarray:
+        n_ref = self.sum / self.count
+        return n_ref / np.linalg.norm(n_ref)
+
+
+class Correction:
+    """The accumulated correction Φ(t) = ∫ D dt (left point: the drift of each step's
+    start) subtracted by a rotation about the cone axis ``n_ref``, over attitude stamps
+    given in consecutive pieces (``__call__``); ``phi`` holds Φ at every stamp so far."""
+
+    def __init__(self, plan: DriftPlan, n_ref):
+        self.plan = plan
+        self.n_ref = n_ref
+        self._last = None                  # (t, drift, Φ) of the last stamp seen
+        self._phi: list[np.ndarray] = []
+
+    @property
+    def phi(self) -> np.ndarray:
+        return np.concatenate(self._phi) if self._phi else np.empty(0)
+
+    @property
+    def subtracted(self) -> float:
+        return float(self._last[2])
+
+    def __call__(self, dcm, t_upd) -> np.ndarray:
+        p = self.plan
+        # D(t): estimate j holds on [end_j, end_{j+1}); the first also before its end
+        idx = np.clip(np.searchsorted(p.ends, t_upd, side="right") - 1, 0, len(p.ests) - 1)
+        d_at = p.drifts[idx]
+        t_prev, d_prev, phi_prev = (t_upd[0], 0.0, 0.0) if self._last is None else self._last
+        dt = np.diff(t_upd, prepend=t_prev)
+        phi = np.cumsum(np.concatenate([[phi_prev], np.concatenate([[d_prev], d_at[:-1]]) * dt]))[1:]
+        self._last = (t_upd[-1], d_at[-1], phi[-1])
+        self._phi.append(phi)
+        # the drift is the yaw error's slope, yaw right-handed about n (ψ = atan2(−C01, C11)
+        # grows under a left rotation about +up): subtract by rotating back
+        return _rotation(self.n_ref, -phi) @ dcm
+
+
+def compensation_info(plan: DriftPlan, correction: Correction, method, model, window_s,
+                      hop_s) -> dict:
+    """What was estimated and subtracted, for the attitude's metadata."""
+    ests, pred, drifts = plan.ests, plan.pred, plan.drifts
+    return {
         "source": model["source"] if model else f"closed-form law of {method.name}",
         "model13": ({k: model[k] for k in ("N", "k", "g", "epsilon", "amplitude")}
                     if model else None),
         "window_s": window_s, "hop_s": hop_s if hop_s is not None
         else (None if window_s is None else window_s / 2),
         "windows": len(ests), "windows_with_coning": sum(e.coning for e in ests),
-        "windows_compensated": len(used),
-        "cone_axis_reference": [float(v) for v in n_ref],
-        "cone_axis_body": [float(v) for v in n_body],
+        "windows_compensated": len(plan.used),
+        "cone_axis_reference": [float(v) for v in correction.n_ref],
+        "cone_axis_body": [float(v) for v in plan.n_body],
         "drift_rad_s": {"mean": float(np.mean(drifts)), "min": float(np.min(drifts)),
                         "max": float(np.max(drifts))},
-        "subtracted_rad": float(phi[-1]),
+        "subtracted_rad": correction.subtracted,
         "estimates": [dict(e.as_dict(), drift_rad_s=float(p[0]), drift_resolved=p[1])
                       for e, p in zip(ests, pred)],
     }
-    return dcm_c, info, phi
 
 
 def summary_line(info: dict) -> str:

@@ -173,19 +173,74 @@ def estimate_sliding(t, rate, window_s: float | None, hop_s: float | None = None
     """Estimates over windows of ``window_s`` s every ``hop_s`` s (default window/2);
     ``window_s`` None: one estimate over the whole record. List of :class:`ConingEstimate`."""
     t = np.asarray(t, float)
-    if window_s is None or window_s >= t[-1] - t[0]:
-        return [estimate_window(t, rate, kind, h, **decision)]
-    if not window_s > 0:
-        raise SinsError("the coning window must be positive (s)")
-    hop = window_s / 2 if hop_s is None else float(hop_s)
-    if not hop > 0:
-        raise SinsError("the coning window hop must be positive (s)")
-    out = []
     dt = float(np.median(np.diff(t))) if h is None else float(h)
-    t0 = t - dt if kind == "increment" else t       # where each sample's interval starts
-    start = t0[0]
-    while start + window_s <= t0[-1] + dt * (1 + 1e-6):
-        sel = (t0 >= start - 1e-6 * dt) & (t0 < start + window_s - 1e-6 * dt)
-        out.append(estimate_window(t[sel], np.asarray(rate)[sel], kind, h, **decision))
-        start += hop
-    return out
+    sliding = SlidingConing(t[0], t[-1], window_s, hop_s, kind, dt, h, **decision)
+    sliding.push(t, np.asarray(rate))
+    return sliding.finish()
+
+
+class SlidingConing:
+    """:func:`estimate_sliding` over a record given in consecutive pieces (``push``), the
+    same windows and estimates; memory bounded by a window, unless the window covers the
+    record (then it is the record).
+
+    ``t_first``, ``t_last``: the record's first and last stamps (s); ``dt``: its sample
+    interval (s); ``h`` as :func:`estimate_window` takes it.
+    """
+
+    def __init__(self, t_first: float, t_last: float, window_s: float | None,
+                 hop_s: float | None = None, kind: str = "rate", dt: float = 1.0,
+                 h: float | None = None, **decision):
+        self.whole = window_s is None or window_s >= t_last - t_first
+        if not self.whole:
+            if not window_s > 0:
+                raise SinsError("the coning window must be positive (s)")
+            hop = window_s / 2 if hop_s is None else float(hop_s)
+            if not hop > 0:
+                raise SinsError("the coning window hop must be positive (s)")
+            self.hop = hop
+        self.window_s, self.kind, self.dt, self.h = window_s, kind, dt, h
+        self.decision = decision
+        self.start = None
+        self._t = []
+        self._rate = []
+        self.out: list[ConingEstimate] = []
+
+    def _t0(self, t):
+        return t - self.dt if self.kind == "increment" else t   # each interval's start
+
+    def push(self, t, rate) -> None:
+        if not len(t):
+            return
+        self._t.append(np.asarray(t, float))
+        self._rate.append(np.asarray(rate))
+        if self.whole:
+            return
+        if self.start is None:
+            self.start = self._t0(self._t[0][:1])[0]
+        t0_last = self._t0(self._t[-1][-1:])[0]
+        # a window is complete once a sample starts at or after its end
+        while t0_last >= self.start + self.window_s - 1e-6 * self.dt:
+            self._window()
+
+    def _window(self) -> None:
+        t = np.concatenate(self._t) if len(self._t) > 1 else self._t[0]
+        rate = np.concatenate(self._rate) if len(self._rate) > 1 else self._rate[0]
+        t0, w, dt = self._t0(t), self.window_s, self.dt
+        sel = (t0 >= self.start - 1e-6 * dt) & (t0 < self.start + w - 1e-6 * dt)
+        self.out.append(estimate_window(t[sel], rate[sel], self.kind, self.h, **self.decision))
+        self.start += self.hop
+        keep = t0 >= self.start - 1e-6 * dt
+        self._t, self._rate = [t[keep]], [rate[keep]]
+
+    def finish(self) -> list[ConingEstimate]:
+        """The estimates of every window (the record's last ones included)."""
+        t = np.concatenate(self._t) if self._t else np.empty(0)
+        if self.whole:
+            rate = np.concatenate(self._rate)
+            return [estimate_window(t, rate, self.kind, self.h, **self.decision)]
+        if len(t):
+            t0_end = self._t0(t[-1:])[0]
+            while self.start + self.window_s <= t0_end + self.dt * (1 + 1e-6):
+                self._window()
+        return self.out

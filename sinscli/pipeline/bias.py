@@ -24,24 +24,11 @@ import numpy as np
 from sinscli.errors import SinsError
 
 
-def window_rows(t: np.ndarray, window, option: str, where: str) -> slice:
-    """Rows whose stamps lie in ``window = (t0, t1)`` (s); SinsError naming the option when
-    the window lies outside the record or holds fewer than two samples."""
-    t0, t1 = window
-    tol = 1e-9 * max(1.0, abs(t0), abs(t1))
-    if t0 < t[0] - tol - (t[1] - t[0] if len(t) > 1 else 0.0) or t1 > t[-1] + tol:
-        raise SinsError(f"{option} {t0:g}:{t1:g} s lies outside the record ({where}: time "
-                        f"stamps {t[0]:g} to {t[-1]:g} s)")
-    idx = np.flatnonzero((t >= t0 - tol) & (t <= t1 + tol))
-    if len(idx) < 2:
-        raise SinsError(f"{option} {t0:g}:{t1:g} s holds {len(idx)} sample(s) of {where}")
-    return slice(int(idx[0]), int(idx[-1]) + 1)
-
-
 def check_window_static(rate: np.ndarray, accel: np.ndarray | None, t: np.ndarray, fs: float,
-                        option: str, gravity: float) -> dict:
+                        option: str, gravity: float, window=None) -> dict:
     """The static figures of a window (rates rad/s, specific force m/s² or None); refuses
-    one that moves. Without accelerometers only the gyro figures are checked."""
+    one that moves (SinsError naming ``option`` and ``window``). Without accelerometers only
+    the gyro figures are checked."""
     from sinscli.alignment import DetectorConfig
     from sinscli.alignment.detector import check_static, window_figures
 
@@ -52,10 +39,11 @@ def check_window_static(rate: np.ndarray, accel: np.ndarray | None, t: np.ndarra
     else:
         figures = window_figures(rate, accel, t, fs, det, gravity)
     try:
-        check_static(figures, det, f"{option} {t[0]:g}:{t[-1]:g} s")
+        check_static(figures, det, "the window")
     except SinsError as exc:
         raise SinsError(f"{exc}; the thresholds are the defaults of `sinscli align`'s static "
-                        "detector: choose a window at rest") from None
+                        "detector: choose a window at rest", option=option,
+                        value=window if window is not None else (t[0], t[-1])) from None
     return {k: v for k, v in figures.items() if accel is not None or k != "gravity"}
 
 

@@ -54,35 +54,18 @@ def given_attitude(conv: str, euler_deg=None, quaternion=None, dcm=None) -> tupl
     return orthonormalize(c), "--initial-dcm"
 
 
-def truth_at(table, row: int, increments: bool) -> np.ndarray:
-    """The true attitude at the start of an integration from ``row`` of a simulated record:
-    for increments the instant before the row's interval (metadata ``truth_initial_q`` for
-    the first row, else the truth of the previous row), for rates the row's own instant."""
-    from sinscli.attitude import dcm_from_quat
-    from sinscli.integrators.record import initial_from_truth
-    from sinscli.io.schemas import TRUTH_Q
-
-    data = table.data
-    r = row - 1 if increments else row
-    if all(c in data.columns for c in TRUTH_Q) and r >= 0:
-        return dcm_from_quat(data[list(TRUTH_Q)].to_numpy(dtype=float)[r])
-    if row > 0:
-        raise SinsError("the record has no truth columns for a start after its first row; "
-                        "give --initial-euler-deg instead of --initial truth")
-    return initial_from_truth(table)
-
-
-def alignment_attitude(path, conv: str, t_start: float, h: float, where: str):
+def alignment_attitude(path, conv: str, t_start: float, h: float):
     """The alignment artefact at ``path`` (read and checked), refused when its frame is not
     the record's or when the integration does not start on its window."""
     from sinscli.alignment import read_alignment
 
     a = read_alignment(path)
     if a.frame != conv:
-        raise SinsError(f"{path}: the alignment is in frame {a.frame!r}, {where} in {conv!r}")
+        raise SinsError(f"the alignment is in frame {a.frame!r}, the record in {conv!r}",
+                        file=path)
     w = a.window
     if not (w.t_start_s - 2 * h <= t_start <= w.t_end_s + 2 * h):
-        raise SinsError(f"{path}: the alignment holds on its static window {w.t_start_s:g}–"
+        raise SinsError(f"the alignment holds on its static window {w.t_start_s:g}–"
                         f"{w.t_end_s:g} s, but the integration starts at {t_start:g} s "
-                        "(integrate from a start on that window, or align there)")
+                        "(integrate from a start on that window, or align there)", file=path)
     return a

@@ -1,6 +1,6 @@
-"""Steps of the integration pipeline that the whole-record run (:mod:`sinscli.pipeline.run`)
-and the streamed run (:mod:`sinscli.pipeline.streamed`) share: the initial attitude, the
-reference frame's rate, and the gyro bias to remove.
+"""Steps of the integration pipeline resolved before the first pass
+(:mod:`sinscli.pipeline.run`): the initial attitude, the reference frame's rate, the gyro
+bias to remove, and whether rates are converted for the method.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from sinscli.errors import SinsError
 
 
 def initial_attitude(spec, conv: str, mount: np.ndarray, t_start: float, h: float,
-                     truth: Callable[[], np.ndarray], row: int, where: str):
+                     truth: Callable[[], np.ndarray], row: int):
     """(IMU initial DCM or None for the reference, source label, alignment or None).
 
     ``truth()`` gives the record's true attitude at the start (asked only for
@@ -22,7 +22,7 @@ def initial_attitude(spec, conv: str, mount: np.ndarray, t_start: float, h: floa
     from sinscli.pipeline.initial import alignment_attitude, given_attitude
 
     if spec.alignment is not None:
-        a = alignment_attitude(spec.alignment, conv, t_start, h, where)
+        a = alignment_attitude(spec.alignment, conv, t_start, h)
         return a.dcm, (f"alignment {spec.alignment} (window {a.window.t_start_s:g}–"
                        f"{a.window.t_end_s:g} s, heading {a.heading})"), a
     if any(v is not None for v in (spec.initial_euler_deg, spec.initial_quaternion,
@@ -49,8 +49,9 @@ def frame_of(spec, alignment, conv: str):
     if alignment is not None:
         al_lat = float(np.degrees(alignment.latitude))
         if lat is not None and abs(lat - al_lat) > 1e-6:
-            raise SinsError(f"--latitude-deg {lat:g} but {spec.alignment} was made at latitude "
-                            f"{al_lat:.9g}°: give one latitude (or none: the alignment's)")
+            raise SinsError(f"but {spec.alignment} was made at latitude {al_lat:.9g}°: give "
+                            "one latitude (or none: the alignment's)", option="latitude_deg",
+                            value=f"{lat:g}")
         if spec.earth_rate and lat is None:
             lat = al_lat
     frame_rate = None
@@ -58,10 +59,10 @@ def frame_of(spec, alignment, conv: str):
         from sinscli.earth import earth_rate_reference
 
         if alignment is not None and not alignment.heading_known:
-            raise SinsError(f"{spec.alignment}: the alignment's heading is unknown, so the "
-                            "direction of the Earth's horizontal rate is too: integrate "
-                            "relative to inertial space (no --earth-rate), or align with "
-                            "--heading-deg")
+            raise SinsError("the alignment's heading is unknown, so the direction of the "
+                            "Earth's horizontal rate is too: integrate relative to inertial "
+                            "space (no --earth-rate), or align with --heading-deg",
+                            file=spec.alignment)
         frame_rate = earth_rate_reference(np.radians(lat), conv)
     return lat, frame_rate
 
@@ -86,7 +87,8 @@ def gyro_bias(spec, alignment, window_data: Callable, h: float):
     from sinscli.earth import normal_gravity
 
     g = float(normal_gravity(np.radians(spec.latitude_deg or 45.0)))
-    figures = check_window_static(rate, accel, t, 1.0 / h, "--bias-window", g)
+    figures = check_window_static(rate, accel, t, 1.0 / h, "bias_window", g,
+                                  spec.bias_window)
     b, note = window_bias(rate, None, None)
     return b, {"source": f"--bias-window {spec.bias_window[0]:g}:{spec.bias_window[1]:g} s",
                "note": note, "bias_rad_s": b.tolist(), "window_rows": [s.start, s.stop],
@@ -105,6 +107,6 @@ def converts(spec, m, kind: str) -> bool:
                             "rates (`sinscli methods`)")
         return True
     if spec.rate_to_increment is not None:
-        raise SinsError(f"--rate-to-increment: the data are {kind}s and method {m.name!r} "
-                        f"takes {m.input}s: nothing to convert")
+        raise SinsError(f"the data are {kind}s and method {m.name!r} takes {m.input}s: "
+                        "nothing to convert", option="rate_to_increment")
     return False

@@ -74,3 +74,36 @@ class TableSink:
             self._writer.close()
         except Exception:       # the temporary is removed by the caller either way
             pass
+
+
+class FrameSink:
+    """The same table gathered in memory (a whole record integrated for a caller in Python):
+    ``write`` as :class:`TableSink`, ``close(meta)`` keeps the metadata, :meth:`frame`
+    gives the pandas DataFrame."""
+
+    def __init__(self, schema, names, units: dict):
+        self.schema = schema
+        self.names = tuple(names)
+        self.units = {n: units[n] for n in self.names}
+        self._parts: list[dict] = []
+        self.rows = 0
+        self.meta = None
+
+    def write(self, columns: dict) -> None:
+        n = len(columns[self.names[0]])
+        if n:
+            self._parts.append({k: np.array(columns[k], dtype=np.float64, copy=True)
+                                for k in self.names})
+            self.rows += n
+
+    def close(self, meta: dict) -> None:
+        self.meta = meta
+
+    def abandon(self) -> None:
+        self._parts = []
+
+    def frame(self):
+        import pandas as pd
+
+        return pd.DataFrame({k: np.concatenate([p[k] for p in self._parts]) if self._parts
+                             else np.empty(0) for k in self.names})

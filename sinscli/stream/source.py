@@ -140,3 +140,52 @@ def _numeric_ids() -> dict:
 
 
 _NUMERIC = _numeric_ids()
+
+
+class MemorySource:
+    """A table already in memory (a :class:`sinscli.io.parquet.Table`: DataFrame and
+    metadata) read like a :class:`TableStream`: a whole record is a source whose batches
+    are slices of its columns, checked the same way.
+
+    ``name`` is what errors call it (the file it came from, or "record").
+    """
+
+    def __init__(self, table, schema: str = "imu", name: str = "record"):
+        from sinscli.io.schemas import get_schema
+
+        self.path = name
+        self.meta = table.meta
+        self.schema = get_schema(schema)
+        data = table.data
+        self.columns = tuple(str(c) for c in data.columns)
+        self.numeric = tuple(c for c in self.columns if data[c].dtype.kind in "biuf")
+        self.rows = int(len(data))
+        self._cols = {c: (data[c].to_numpy(dtype=np.float64) if c in self.numeric
+                          else data[c].to_numpy(dtype=object)) for c in self.columns}
+
+    def has(self, *names: str) -> bool:
+        return all(n in self.columns for n in names)
+
+    def batches(self, columns, start: int = 0, stop: int | None = None,
+                batch_rows: int = BATCH_ROWS) -> Iterator[tuple[int, dict]]:
+        """As :meth:`TableStream.batches`."""
+        from sinscli.stream.prepare import non_finite
+
+        stop = self.rows if stop is None else min(stop, self.rows)
+        time_col = self.schema.time_column
+        last_t = None
+        for a in range(start, stop, batch_rows):
+            b = min(a + batch_rows, stop)
+            out = {}
+            for name in columns:
+                x = self._cols[name][a:b]
+                if name in self.numeric:
+                    bad, at0 = non_finite(x, name in self.schema.nan_ok)
+                    if bad:
+                        raise ArtefactError(f"{self.path}: column {name!r} has {bad} NaN or "
+                                            f"infinite value(s), first at row {a + at0}")
+                out[name] = x
+            if time_col in out:
+                _increasing(out[time_col], last_t, a, time_col, str(self.path))
+                last_t = out[time_col][-1]
+            yield a, out

@@ -1,7 +1,9 @@
-"""Rows of a record found and read without loading it: the span to integrate (``--section``,
-``--window``), a static window's data for the bias, a few rows — one column at a time, in
-batches, for the streamed pipeline (:mod:`sinscli.pipeline.streamed`). The rules are those
-of the whole-record run (:func:`sinscli.pipeline.bias.window_rows`, ``run._span``).
+"""Rows of a record found and read without loading it: the span to integrate (``section``,
+``window``), a static window's data for the bias, a few rows — a column at a time, in
+batches, from any source (:class:`sinscli.stream.source.TableStream`, or
+:class:`~sinscli.stream.source.MemorySource` for a table in memory).
+
+Errors name the spec field (``SinsError.option``) and the source's file.
 """
 
 from __future__ import annotations
@@ -20,9 +22,10 @@ def read_rows(stream, names, lo: int, hi: int) -> dict:
     return {n: np.concatenate([p[n] for p in parts]) for n in names}
 
 
-def window_span(stream, window, option: str, where: str, batch_rows: int = BATCH_ROWS) -> slice:
-    """Rows whose stamps lie in ``window = (t0, t1)`` (s), read from the time column alone;
-    refused as :func:`sinscli.pipeline.bias.window_rows` refuses."""
+def window_span(stream, window, option: str, batch_rows: int = BATCH_ROWS) -> slice:
+    """Rows whose stamps lie in ``window = (t0, t1)`` (s), read from the time column alone.
+    SinsError naming ``option`` when the window lies outside the record (by more than one
+    sample interval before its first stamp) or holds fewer than two samples."""
     from sinscli.io.schemas import T
 
     t0, t1 = window
@@ -43,21 +46,24 @@ def window_span(stream, window, option: str, where: str, batch_rows: int = BATCH
     step = ends[1] - ends[0] if ends and ends[1] is not None else 0.0
     if not ends or t0 < ends[0] - tol - step or t1 > end + tol:
         lo, hi = (ends[0], end) if ends else (np.nan, np.nan)
-        raise SinsError(f"{option} {t0:g}:{t1:g} s lies outside the record ({where}: time "
-                        f"stamps {lo:g} to {hi:g} s)")
+        raise SinsError(f"lies outside the record (time stamps {lo:g} to {hi:g} s)",
+                        option=option, value=window, file=stream.path)
     count = 0 if first is None else last - first + 1
     if count < 2:
-        raise SinsError(f"{option} {t0:g}:{t1:g} s holds {count} sample(s) of {where}")
+        raise SinsError(f"holds {count} sample(s) of the record", option=option,
+                        value=window, file=stream.path)
     return slice(first, last + 1)
 
 
-def span_rows(stream, spec, where: str, batch_rows: int = BATCH_ROWS):
+def span_rows(stream, spec, batch_rows: int = BATCH_ROWS):
     """(first row, one past the last, label) of the span to integrate."""
     from sinscli.io.schemas import SECTION
 
     if spec.section is not None:
+        def bad(text):
+            return SinsError(text, option="section", value=spec.section, file=stream.path)
         if not stream.has(SECTION):
-            raise SinsError(f"--section {spec.section}: {where} has no 'section' column")
+            raise bad("the record has no 'section' column")
         idx, known = [], set()
         for row, cols in stream.batches([SECTION], 0, None, batch_rows):
             labels = cols[SECTION].astype(str)
@@ -65,25 +71,25 @@ def span_rows(stream, spec, where: str, batch_rows: int = BATCH_ROWS):
             idx.append(row + np.flatnonzero(labels == spec.section))
         idx = np.concatenate(idx) if idx else np.empty(0, dtype=int)
         if not len(idx):
-            raise SinsError(f"--section {spec.section}: no such section in {where} (it has "
-                            f"{', '.join(sorted(known - {''})) or 'none'})")
+            raise bad(f"no such section (the record has "
+                      f"{', '.join(sorted(known - {''})) or 'none'})")
         if idx[-1] - idx[0] + 1 != len(idx):
-            raise SinsError(f"--section {spec.section}: its rows are not contiguous in {where}")
+            raise bad("its rows are not contiguous in the record")
         return int(idx[0]), int(idx[-1]) + 1, {"section": spec.section}
     if spec.window is not None:
-        s = window_span(stream, spec.window, "--window", where, batch_rows)
+        s = window_span(stream, spec.window, "window", batch_rows)
         return s.start, s.stop, {"window_s": list(spec.window)}
     return 0, stream.rows, {"whole": True}
 
 
-def window_reader(stream, doc, where: str, h: float):
+def window_reader(stream, calibration, h: float):
     """``window_data(option, (t0, t1))`` for :func:`sinscli.pipeline.steps.gyro_bias`: the
     window's calibrated rates, specific force (or None), stamps and rows, read alone."""
     from sinscli.io.schemas import ACCEL, GYRO, T
     from sinscli.pipeline import calibration as cal
 
     def window_data(option, window):
-        s = window_span(stream, window, option, where)
+        s = window_span(stream, window, option)
         lo = max(s.start - 1, 0)
         accel = stream.has(*ACCEL)
         cols = read_rows(stream, [T, *GYRO, *(ACCEL if accel else ())], lo, s.stop)
@@ -93,11 +99,11 @@ def window_reader(stream, doc, where: str, h: float):
         kind, akind = stream.meta["gyro_kind"], stream.meta.get("accel_kind")
         gyro = np.stack([cols[c] for c in GYRO], axis=1)[s.start - lo:]
         f = np.stack([cols[c] for c in ACCEL], axis=1)[s.start - lo:] if accel else None
-        if doc is not None:
-            if isinstance(doc.get("gyro"), dict):
-                gyro, kind = cal.calibrate_outputs(doc, "gyro", gyro, kind, step)
-            if f is not None and isinstance(doc.get("accel"), dict):
-                f, akind = cal.calibrate_outputs(doc, "accel", f, akind, step)
+        if calibration is not None:
+            if isinstance(calibration.get("gyro"), dict):
+                gyro, kind = cal.calibrate_outputs(calibration, "gyro", gyro, kind, step)
+            if f is not None and isinstance(calibration.get("accel"), dict):
+                f, akind = cal.calibrate_outputs(calibration, "accel", f, akind, step)
         rate = gyro / step[:, None] if kind == "increment" else gyro
         if f is not None and akind == "increment":
             f = f / step[:, None]
