@@ -258,3 +258,27 @@ def test_a_given_mounting_with_the_reference_start_and_no_dcm(run, recording, tm
                                      "ref_err_yaw", "ref_err_pitch", "ref_err_roll",
                                      "ref_err_angle"]
     np.testing.assert_array_equal(t2.data["t"], t.data["t"][::5])
+
+
+@pytest.mark.parametrize("args", [
+    ("--initial", "reference", "--estimate-mounting", "10:20", "--earth-rate",
+     "--latitude-deg", "50.45"),
+    ("--initial-euler-deg", "0", "0", "0", "--estimate-mounting", "10:20"),
+    ("--initial", "reference", "--earth-rate", "--latitude-deg", "50.45", "--every", "3"),
+], ids=["reference-and-mounting", "mounting", "reference"])
+def test_the_whole_history_passes_stream(run, recording, tmp_path, args):
+    """The mounting fit and the reference start are passes of their own over the record in
+    batches: batches of 1031 rows (cutting through updates and the kernels' blocks) give
+    the table and the metadata of one batch, bit for bit."""
+    one = tmp_path / "one.parquet"
+    r = run("integrate", recording / "ref.parquet", *args, "--batch-rows", "1000000", "-o", one)
+    assert r.exit_code == 0, r.output
+    small = tmp_path / "small.parquet"
+    r = run("integrate", recording / "ref.parquet", *args, "--batch-rows", "1031", "-o", small)
+    assert r.exit_code == 0, r.output
+    a, b = read_table(one), read_table(small)
+    assert list(a.data.columns) == list(b.data.columns)
+    for c in a.data.columns:
+        assert np.array_equal(a.data[c].to_numpy(), b.data[c].to_numpy(), equal_nan=True), c
+    for key in ("mounting", "initial_attitude", "reference"):
+        assert a.meta.get(key) == b.meta.get(key), key

@@ -1,9 +1,8 @@
-"""`sinscli integrate` streamed (issue 11): the attitude is bit for bit the same whatever
-the batch size — batches that cut through updates, and one batch holding the whole record
-— for methods that carry history, share a node with the next update, keep a quaternion or
-hold their last sample; and the fused output columns agree with the whole-record pipeline,
-whose columns come from the library's own numpy conversions (SVD orthonormalisation,
-``euler_from_dcm``, ``quat_from_dcm``), to rounding."""
+"""`sinscli integrate` streamed: the attitude is bit for bit the same whatever the batch
+size — batches that cut through updates, and one batch holding the whole record — for
+methods that carry history, share a node with the next update, keep a quaternion or hold
+their last sample, and for the whole-history passes (coning compensation); and the
+pipeline's two drivers (a file streamed, a table in memory) give the same table."""
 
 from __future__ import annotations
 
@@ -46,6 +45,9 @@ CASES = [
     ("poisson-rect", "rate", ()),                  # holds its last sample past the record
     ("SAKS3h4", "rate", ("--rate-to-increment", "cubic", "--window", "0.5:17")),
     ("SAKS3h4", "rate", ("--rate-to-increment", "trapezoid")),
+    # whole-history passes: the coning estimates and the cone axis, then the writing pass
+    ("SAKS3h4", "increment", ("--coning-compensation", "--coning-window", "2")),
+    ("SAKS3h4", "rate", ("--rate-to-increment", "cubic", "--coning-compensation")),
 ]
 
 

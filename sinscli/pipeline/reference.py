@@ -70,7 +70,8 @@ class RefStats:
         deg = np.degrees(ang[fix])
         tt = np.asarray(t)[fix]
         self.fixes += int(fix.sum())
-        self.sum_sq += float(np.sum(deg ** 2))
+        # summed in order (cumsum), not pairwise: the same bits however the updates are cut
+        self.sum_sq = float(np.cumsum(np.concatenate([[self.sum_sq], deg ** 2]))[-1])
         i = int(np.argmax(deg))
         if deg[i] > self.max[0]:
             self.max = (float(deg[i]), float(tt[i]))
