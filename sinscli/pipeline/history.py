@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from sinscli.errors import SinsError
-from sinscli.pipeline.passes import Stop, run_pass
+from sinscli.pipeline.passes import Stage, Stop, run_pass
 
 
 def _convert(plan):
@@ -50,23 +50,83 @@ def window_bias(plan, spec, window_data, c_init, frame_rate) -> np.ndarray:
     rate, _, _, s = window_data("bias_window", spec.bias_window)
     bias = np.zeros(3)
     for _ in range(2):
-        kept = []
-
-        def consume(block):
-            r = block.rows(block.j)
-            inside = (r >= s.start) & (r < s.stop)
-            if inside.any():
-                kept.append(block.dcm[inside])
-            if r[-1] >= s.stop:
-                raise Stop
-        run_pass(plan, bias, c_init, frame_rate, consume, convert=_convert(plan))
-        if not kept:
+        window = WindowAttitudes(s)
+        run_pass(plan, bias, c_init, frame_rate, window, convert=_convert(plan))
+        if not window.kept:
             raise SinsError("with --earth-rate the window must lie in the span integrated "
                             "(its attitude is needed to take the Earth's rate out)",
                             option="bias_window", value=spec.bias_window)
-        c_w = orthonormalize(np.concatenate(kept).mean(axis=0))
+        c_w = orthonormalize(np.concatenate(window.kept).mean(axis=0))
         bias, _ = mean_less_earth(rate, c_w, frame_rate)
     return bias
+
+
+class WindowAttitudes(Stage):
+    """The attitudes of the updates stamped in rows ``s`` (a slice); the pass stops past
+    them."""
+
+    def __init__(self, s: slice):
+        self.s = s
+        self.kept: list[np.ndarray] = []
+
+    def push(self, block) -> None:
+        r = block.rows(block.j)
+        inside = (r >= self.s.start) & (r < self.s.stop)
+        if inside.any():
+            self.kept.append(block.dcm[inside])
+        if r[-1] >= self.s.stop:
+            raise Stop
+
+
+class FirstFix(Stage):
+    """The first update with a reference fix: (DCM, reference DCM, j (1,), stamp s) in
+    ``found``; the pass stops there."""
+
+    def __init__(self):
+        self.found = None
+
+    def push(self, block) -> None:
+        t, ref, fix = _fixes(block)
+        if fix.any():
+            k = int(np.argmax(fix))
+            self.found = (block.dcm[k], ref[k], block.j[k:k + 1], float(t[k]))
+            raise Stop
+
+
+class FixesIn(Stage):
+    """The updates stamped in ``(t0, t1)`` s (within ``tol``) with a reference fix: their
+    DCMs, reference DCMs and indices; ``ends`` the first and last stamps of the pass."""
+
+    def __init__(self, t0: float, t1: float, tol: float):
+        self.t0, self.t1, self.tol = t0, t1, tol
+        self.got = {"c": [], "ref": [], "j": []}
+        self.ends: list[float] = []
+
+    def push(self, block) -> None:
+        t, ref, fix = _fixes(block)
+        self.ends[:] = [self.ends[0] if self.ends else t[0], t[-1]]
+        sel = (t >= self.t0 - self.tol) & (t <= self.t1 + self.tol) & fix
+        if sel.any():
+            self.got["c"].append(block.dcm[sel])
+            self.got["ref"].append(ref[sel])
+            self.got["j"].append(block.j[sel])
+
+    def arrays(self):
+        return tuple(np.concatenate(self.got[k]) for k in ("c", "ref", "j"))
+
+    @property
+    def count(self) -> int:
+        return sum(len(j) for j in self.got["j"])
+
+
+class Attitudes(Stage):
+    """Each block's attitudes handed to ``add`` (e.g. a running mean)."""
+
+    def __init__(self, add):
+        self.add = add
+
+    def push(self, block) -> None:
+        self.add(block.dcm)
 
 
 def _fixes(block):
@@ -92,20 +152,13 @@ def reference_start(plan, bias, mount, frame_rate, path, c0=None):
 
     anchor = None
     if c0 is None:
-        found = []
-
-        def consume(block):
-            t, ref, fix = _fixes(block)
-            if fix.any():
-                k = int(np.argmax(fix))
-                found.append((block.dcm[k], ref[k], block.j[k:k + 1], float(t[k])))
-                raise Stop
-        run_pass(plan, bias, np.eye(3), None, consume, convert=_convert(plan))
-        if not found:
+        first = FirstFix()
+        run_pass(plan, bias, np.eye(3), None, first, convert=_convert(plan))
+        if first.found is None:
             raise SinsError("the record has no reference fix in the span integrated (ref_q "
                             "columns all NaN there)", option="initial", value="reference",
                             file=path)
-        d_a, ref_a, j_a, anchor = found[0]
+        d_a, ref_a, j_a, anchor = first.found
         e_a = frame_turn(plan, j_a, frame_rate)[0]
         c0 = orthonormalize(e_a.T @ ref_a @ mount.T @ orthonormalize(d_a).T)
 
@@ -126,19 +179,10 @@ def fit_mounting(plan, spec, bias, c_init, frame_rate, reference: bool, conv: st
 
     t0, t1 = spec.estimate_mounting
     tol = 1e-9 * max(1.0, abs(t0), abs(t1))
-    got = {"c": [], "ref": [], "j": []}
-    ends = []
-
-    def consume(block):
-        t, ref, fix = _fixes(block)
-        ends[:] = [ends[0] if ends else t[0], t[-1]]
-        sel = (t >= t0 - tol) & (t <= t1 + tol) & fix
-        if sel.any():
-            got["c"].append(block.dcm[sel])
-            got["ref"].append(ref[sel])
-            got["j"].append(block.j[sel])
+    window = FixesIn(t0, t1, tol)
     run_pass(plan, bias, np.eye(3) if reference else c_init, None if reference else frame_rate,
-             consume, convert=_convert(plan))
+             window, convert=_convert(plan))
+    ends = window.ends
 
     def bad(text):
         return SinsError(text, option="estimate_mounting", value=spec.estimate_mounting,
@@ -146,10 +190,10 @@ def fit_mounting(plan, spec, bias, c_init, frame_rate, reference: bool, conv: st
     if t0 < ends[0] - tol or t1 > ends[1] + tol:
         raise bad(f"lies outside the record's span integrated (updates from {ends[0]:g} to "
                   f"{ends[1]:g} s)")
-    n = sum(len(j) for j in got["j"])
-    if n < 2:
-        raise bad(f"holds {n} update(s) with a reference fix; the mounting needs at least 2")
-    c, ref, j = (np.concatenate(got[k]) for k in ("c", "ref", "j"))
+    if window.count < 2:
+        raise bad(f"holds {window.count} update(s) with a reference fix; the mounting needs "
+                  "at least 2")
+    c, ref, j = window.arrays()
     if reference:
         e = frame_turn(plan, j, frame_rate)
         d = orthonormalize(c)
@@ -208,8 +252,7 @@ def coning(plan, spec, bias, c_init, frame_rate):
         t_before = float(t[-1])
     drift = plan_drift(sliding.finish(), m, h, model)
     axis = ConeAxis(drift.n_body)
-    run_pass(plan, bias, c_init, frame_rate, lambda block: axis.add(block.dcm),
-             convert=_convert(plan))
+    run_pass(plan, bias, c_init, frame_rate, Attitudes(axis.add), convert=_convert(plan))
     correction = Correction(drift, axis.reference())
 
     def info():

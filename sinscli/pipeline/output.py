@@ -1,4 +1,4 @@
-"""The consumer of the pass that writes: the attitude table's columns of each block of
+"""The stage of the pass that writes: the attitude table's columns of each block of
 updates, in one compiled pass (:func:`sinscli.stream.fused.attitude_outputs`), handed to a
 sink — a Parquet file written as it goes (:class:`sinscli.stream.sink.TableSink`) or
 columns gathered in memory (:class:`sinscli.stream.sink.FrameSink`). It runs in a thread
@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sinscli.pipeline.passes import Stage
+
 
 def default_columns(truth: bool, ref: bool, dcm: bool = False) -> tuple[str, ...]:
     """The default columns: time, quaternion, Euler–Krylov angles (the raw DCM with
@@ -25,12 +27,14 @@ def default_columns(truth: bool, ref: bool, dcm: bool = False) -> tuple[str, ...
     return tuple(c for g in groups for c in column_group(g))
 
 
-class Output:
-    """Columns ``want`` of the updates of one pass, every ``every``-th, to ``sink``.
+class Output(Stage):
+    """The stage of the pass that writes: columns ``want`` of its updates, every
+    ``every``-th, to ``sink``.
 
     ``mount`` (3, 3) or None turns the IMU's attitude into the body's; ``transform`` as in
-    the module's docstring. After :meth:`close`: ``written`` rows, ``t_end`` the last
+    the module's docstring. After :meth:`finish`: ``written`` rows, ``t_end`` the last
     stamp written (s), ``ref_stats`` the figures of the errors against the reference.
+    An abandoned output abandons its sink.
     """
 
     def __init__(self, plan, sink, want, every: int = 1, mount=None, transform=None,
@@ -53,7 +57,7 @@ class Output:
         self.t_end = None
         self._stage = Background(self._write, depth=2)
 
-    def __call__(self, block) -> None:
+    def push(self, block) -> None:
         self._stage.submit(block)
 
     def _write(self, block) -> None:
@@ -98,8 +102,9 @@ class Output:
             self.sink.write(cols)
         self.written += len(cols["t"])
 
-    def close(self) -> None:
+    def finish(self) -> None:
         self._stage.close()
 
     def abandon(self) -> None:
         self._stage.abandon()
+        self.sink.abandon()

@@ -1,6 +1,6 @@
 """One pass of the attitude pipeline over the span: the record read in batches, calibrated,
 the bias removed, rates turned into increments, integrated, and each block of completed
-updates handed to a consumer with the rows (stamps, truth, reference) it needs.
+updates pushed to a :class:`Stage` with the rows (stamps, truth, reference) it needs.
 
 Every pass of a run — the whole-history ones (:mod:`sinscli.pipeline.history`) and the one
 that writes (:mod:`sinscli.pipeline.output`) — is this loop; a whole record in memory is a
@@ -131,14 +131,29 @@ class _Rows:
 
 
 class Stop(Exception):
-    """Raised by a consumer that has what it needs: the pass ends there."""
+    """Raised by a stage that has what it needs: the pass ends there."""
 
 
-def run_pass(plan: Plan, bias, c_init, frame_rate, consume, tick=None, timebase=None,
+class Stage:
+    """What a pass pushes its blocks to, in order: ``push(block)`` (may raise
+    :class:`Stop`), then ``finish()`` once the pass is over (also after a Stop), or
+    ``abandon()`` when it failed."""
+
+    def push(self, block: Block) -> None:
+        raise NotImplementedError
+
+    def finish(self) -> None:
+        pass
+
+    def abandon(self) -> None:
+        pass
+
+
+def run_pass(plan: Plan, bias, c_init, frame_rate, stage: Stage, tick=None, timebase=None,
              convert=None) -> int:
     """Integrate the span once, from ``c_init`` relative to a frame turning at
-    ``frame_rate`` (rad/s or None), the gyros less ``bias`` (rad/s); hand every
-    :class:`Block` to ``consume`` in order (it may raise :class:`Stop`).
+    ``frame_rate`` (rad/s or None), the gyros less ``bias`` (rad/s); push every
+    :class:`Block` to ``stage`` in order.
 
     ``timebase`` (a :class:`sinscli.pipeline.timebase.TimeBaseCheck`) and ``convert`` (a
     :class:`sinscli.pipeline.conversion.StreamedConversion`) are fed when given. ``tick``
@@ -160,7 +175,7 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, consume, tick=None, timebase=
     last_t = [np.nan]
 
     def emit(final):
-        """Hand the updates whose stamp rows have been read to the consumer."""
+        """Push the updates whose stamp rows have been read to the stage."""
         dcm, quat, j0 = state["dcm"], state["quat"], state["next"]
         n = len(dcm)
         if not final:
@@ -168,8 +183,8 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, consume, tick=None, timebase=
         if n == 0:
             return
         # the row arrays are never written in place (extend and drop make new ones), so
-        # a consumer in another thread may read them while this one goes on
-        consume(Block(dcm[:n], None if quat is None else quat[:n], j0, rows.start,
+        # a stage in another thread may read them while this one goes on
+        stage.push(Block(dcm[:n], None if quat is None else quat[:n], j0, rows.start,
                       dict(rows.data), last_t[0], plan))
         state["next"] = j0 + n
         state["dcm"] = dcm[n:]
@@ -232,6 +247,14 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, consume, tick=None, timebase=
         emit(final=True)
     except Stop:
         pass
+    except BaseException:
+        stage.abandon()
+        raise
     finally:
         source.close()
+    try:
+        stage.finish()
+    except BaseException:
+        stage.abandon()
+        raise
     return engine.updates

@@ -156,15 +156,9 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
                     use_quat=not given and est is None)
     timebase = TimeBaseCheck(h, meta, first_row=a)
     convert = history._convert(plan)
-    try:
-        run_pass(plan, bias, c_init, None if reference else frame_rate, output,
-                 None if tick is None else (lambda rows: tick(rows, b - max(a - 1, 0))),
-                 timebase, convert)
-        output.close()
-    except BaseException:
-        output.abandon()
-        sink.abandon()
-        raise
+    run_pass(plan, bias, c_init, None if reference else frame_rate, output,
+             None if tick is None else (lambda rows: tick(rows, b - max(a - 1, 0))),
+             timebase, convert)
     out_meta["time_base"] = timebase.result()
     if convert is not None:
         out_meta["rate_to_increment"] = convert.estimate()
