@@ -40,7 +40,7 @@ def history(k: int, seed: int = 0):
 
 def main() -> None:
     from sinscli.attitude import dcm_from_quat
-    from sinscli.integrators.record import attitude_columns, error_columns
+    from sinscli.integrators.attitude_table import attitude_columns, error_columns
     from sinscli.stream.fused import attitude_outputs
 
     c, tq = history(K)

@@ -23,7 +23,7 @@ import typing
 from pathlib import Path
 from typing import Any
 
-from sinscli.earth import STANDARD_GRAVITY_M_S2
+from sinscli.units import STANDARD_GRAVITY_M_S2
 from sinscli.errors import ConfigError
 
 _DEG = math.pi / 180.0

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .attitude.conventions import Convention, get_convention
+from .units import STANDARD_GRAVITY_M_S2  # standard gravity g_n: a unit, defined there
 
 __all__ = [
     "STANDARD_GRAVITY_M_S2",
@@ -32,9 +33,6 @@ __all__ = [
     "specific_force_at_rest_reference",
 ]
 
-STANDARD_GRAVITY_M_S2 = 9.80665
-"""Standard gravity g_n, m/s^2 (CGPM 1901; exact by definition): the conventional "g" of
-sensor units such as g, mg and ug, never the local (normal) gravity of a site."""
 EARTH_RATE_RAD_S = 7.292115e-5
 """Earth rotation rate, rad/s (WGS-84, IERS conventional value)."""
 WGS84_A_M = 6378137.0

@@ -148,7 +148,7 @@ def test_unknown_convention_raises():
 def test_standard_gravity_is_the_defined_constant():
     """g_n = 9.80665 m/s^2 exactly (3rd CGPM, 1901): the unit "g" of sensor data, and the
     one the CSV import converts g and mg with."""
-    from sinscli.importing import CSV_ACCEL_UNITS
+    from sinscli.units import CSV_ACCEL_UNITS
 
     assert earth.STANDARD_GRAVITY_M_S2 == 9.80665
     assert CSV_ACCEL_UNITS["g"] == ("specific_force", earth.STANDARD_GRAVITY_M_S2)

@@ -9,10 +9,18 @@ import numpy as np
 import pytest
 import yaml
 
+from sinscli.calibration.session import import_schedule
 from sinscli.calibration.calibrate import calibrate_table
 from sinscli.errors import ArtefactError, ConfigError
-from sinscli.importing import import_csv, read_sections_json
+from sinscli.recordings import importer
+from sinscli.recordings.sections import read_sections_json
 from sinscli.io import read_table, write_table
+
+
+def import_csv(*args, **kwargs):
+    """The importer as ``sinscli import`` calls it: with the calibration\'s reader of
+    the schedule a mapping names."""
+    return importer.import_csv(*args, resolve_schedule=import_schedule, **kwargs)
 
 REPO = Path(__file__).resolve().parents[1]
 REAL = REPO / "configs" / "real"
@@ -92,6 +100,12 @@ def test_sections_json_checks(tmp_path):
     assert list(read_sections_json(p, 8)) == ["", "", "a", "a", "b", "b", "", ""]
 
 
+def test_a_named_schedule_needs_the_callers_resolver():
+    """The importer reads no calibration schedule itself: the caller passes the reader."""
+    with pytest.raises(ConfigError, match="resolves no calibration schedules"):
+        importer.import_csv(CSV, MAPPING)
+
+
 @pytest.fixture(scope="module")
 def real():
     from sinscli.io.parquet import Table
@@ -147,7 +161,7 @@ def test_real_session_cross_checks(real):
 def test_every_csv_unit_maps_to_a_kind_of_the_imu_schema():
     """The two unit tables point the same way: a CSV unit gives a kind, the IMU schema
     gives that kind's unit; deg -> rad and g -> m/s^2 by their definitions."""
-    from sinscli.importing import CSV_ACCEL_UNITS, CSV_GYRO_UNITS
+    from sinscli.units import CSV_ACCEL_UNITS, CSV_GYRO_UNITS
     from sinscli.io.schemas import ACCEL_KIND_UNITS, GYRO_KIND_UNITS
 
     assert {kind for kind, _ in CSV_GYRO_UNITS.values()} == set(GYRO_KIND_UNITS)

@@ -18,9 +18,16 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from sinscli.attitude import dcm_from_quat, euler_from_dcm
+from sinscli.calibration.session import import_schedule
 from sinscli.errors import ArtefactError, ConfigError
 from sinscli.io.schemas import REF_Q
-from sinscli.recordings.importer import import_recording
+from sinscli.recordings import importer
+
+
+def import_recording(*args, **kwargs):
+    """The importer as ``sinscli import`` calls it: with the calibration\'s reader of
+    the schedule a mapping names."""
+    return importer.import_recording(*args, resolve_schedule=import_schedule, **kwargs)
 
 REPO = Path(__file__).resolve().parents[1]
 CSV = REPO / "configs" / "real" / "example_ferraris_session.csv"

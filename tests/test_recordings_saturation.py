@@ -10,10 +10,17 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
+from sinscli.calibration.session import import_schedule
 from sinscli.cli.main import cli
 from sinscli.errors import ArtefactError, ConfigError
 from sinscli.io import read_table
-from sinscli.recordings.importer import import_recording
+from sinscli.recordings import importer
+
+
+def import_recording(*args, **kwargs):
+    """The importer as ``sinscli import`` calls it: with the calibration\'s reader of
+    the schedule a mapping names."""
+    return importer.import_recording(*args, resolve_schedule=import_schedule, **kwargs)
 
 REPO = Path(__file__).resolve().parents[1]
 REAL = REPO / "configs" / "real"

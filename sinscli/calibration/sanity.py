@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from sinscli.plausibility.base import Declared, Finding
+from sinscli.units import CSV_ACCEL_UNITS, CSV_GYRO_UNITS
 
 #: an estimated scale factor k is accepted when |k - 1| <= this
 SCALE_TOLERANCE = 0.5
@@ -50,8 +51,6 @@ def scale_factor_check(est, where: str) -> Finding:
         largest |k - 1| and the tolerance; ``message`` on failure names the triad, axis,
         factor and likely cause.
     """
-    from sinscli.importing import CSV_ACCEL_UNITS, CSV_GYRO_UNITS
-
     diag = {t: np.diag(te.matrix).tolist() for t, te in est.triads().items()
             if te.matrix_estimated}
     if not diag:
@@ -87,8 +86,6 @@ def declared_units(meta: dict, units: dict, dt: float):
     messages: the mapping's when it was imported (``mapping_config``), else its own column
     units. Returns ``(gyro, accel)`` :class:`~sinscli.plausibility.base.Declared` (None for
     raw outputs)."""
-    from sinscli.importing import CSV_ACCEL_UNITS, CSV_GYRO_UNITS
-
     mapping = meta.get("mapping_config")
     if isinstance(mapping, dict) and "gyro_unit" in mapping:
         source = f"mapping {meta.get('mapping', '?')}"

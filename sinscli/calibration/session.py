@@ -19,7 +19,7 @@ from sinscli.calibration import tables  # noqa: F401  (registers the stand-state
 from sinscli.calibration.estimators.base import CalibrationError, Observations
 from sinscli.calibration.schedules import Schedule, ScheduleSpec, resolve, schedule_from_dict
 from sinscli.calibration.stand import actual_states, draw_stand_errors, mean_inputs
-from sinscli.config import to_dict
+from sinscli.config import load_config, to_dict
 from sinscli.io.schemas import ACCEL, GYRO, SECTION, T
 from sinscli.sensors.models import per_sample_sigma, triad_output
 
@@ -27,6 +27,19 @@ SESSION_KEY = "calibration_session"
 #: absolute floor of a static-hold std limit (a noiseless simulation has std ~1e-16)
 STATIC_FLOOR = 1e-9
 _XYZ = ("x", "y", "z")
+
+
+def import_schedule(path, overrides=None, static_factor=None) -> tuple[Schedule, dict]:
+    """The schedule a recording's mapping names, read when the recording is imported
+    (:func:`sinscli.recordings.importer.import_recording`'s ``resolve_schedule``): the
+    resolved schedule and the metadata to add to the session table (:data:`SESSION_KEY`:
+    the schedule in SI and, if given, the static factor)."""
+    sched_spec = load_config(path, ScheduleSpec, overrides)
+    schedule = resolve(sched_spec, str(path))
+    session = {"schedule": to_dict(sched_spec)}
+    if static_factor is not None:
+        session["static_factor"] = static_factor
+    return schedule, {SESSION_KEY: session}
 
 
 @dataclass

@@ -50,6 +50,7 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
       sinscli import configs/real/vqf_imu_data.npz \\
           --map configs/real/vqf_mapping.yaml -o runs/vqf.parquet
     """
+    from sinscli.calibration.session import import_schedule
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.io import atomic_set, write_table
@@ -62,7 +63,8 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
 
         need, what = memory_needed(recording)
         require_memory(need, f"{recording}: {what}", "split the recording")
-    tables = import_recording(recording, mapping, no_check, sort=sort, split=split_gaps)
+    tables = import_recording(recording, mapping, no_check, sort=sort, split=split_gaps,
+                              resolve_schedule=import_schedule)
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     paths = ([sibling(output, SEGMENT_SUFFIX.format(k=k + 1)) for k in range(len(tables))]
              if split else [output])

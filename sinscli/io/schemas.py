@@ -29,7 +29,7 @@ TRUTH_ACCEL = ("truth_accel_x", "truth_accel_y", "truth_accel_z")
 REF_Q = ("ref_q0", "ref_q1", "ref_q2", "ref_q3")
 
 #: gyro kind (metadata ``gyro_kind``) -> unit of the gyro columns; the units a CSV may
-#: hold are :data:`sinscli.importing.CSV_GYRO_UNITS`
+#: hold are :data:`sinscli.units.CSV_GYRO_UNITS`
 GYRO_KIND_UNITS = {"rate": "rad/s", "increment": "rad", "raw": "raw"}
 #: accelerometer kind (metadata ``accel_kind``) -> unit of the accelerometer columns
 ACCEL_KIND_UNITS = {"specific_force": "m/s^2", "increment": "m/s", "raw": "raw"}
@@ -136,8 +136,8 @@ def register_schema(schema: Schema) -> Schema:
 
 
 #: modules that register further schemas when imported (read lazily: they pull numpy)
-SCHEMA_MODULES = ("sinscli.calibration.tables", "sinscli.drift.sweep", "sinscli.integrators.record",
-                  "sinscli.noise.curve")
+SCHEMA_MODULES = ("sinscli.calibration.tables", "sinscli.drift.sweep",
+                  "sinscli.integrators.attitude_table", "sinscli.noise.curve")
 
 
 def get_schema(name: str) -> Schema:

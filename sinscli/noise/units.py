@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import math
 
-from sinscli.earth import STANDARD_GRAVITY_M_S2
+from sinscli.units import STANDARD_GRAVITY_M_S2
 
 _DEG = 180.0 / math.pi
 _UG = 1e-6 * STANDARD_GRAVITY_M_S2

@@ -8,14 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
-from sinscli.config import load_config, to_dict
+from sinscli.config import to_dict
 from sinscli.errors import ArtefactError, ConfigError
 from sinscli.io.atomic import require_file
 from sinscli.io.schemas import (ACCEL, ACCEL_KIND_UNITS, GYRO, GYRO_KIND_UNITS, REF_Q,
                                 SECTION, T)
 from sinscli.recordings import saturation, time_base
-from sinscli.recordings.mapping import (CSV_ACCEL_UNITS, CSV_GYRO_UNITS, DATETIME, TIME_UNITS,
-                                        Mapping, file_format, load_mapping)
+from sinscli.recordings.mapping import DATETIME, Mapping, file_format, load_mapping
+from sinscli.units import CSV_ACCEL_UNITS, CSV_GYRO_UNITS, TIME_UNITS
 
 
 @dataclass
@@ -49,7 +49,8 @@ def _time(source, mapping: Mapping, n: int, mp: str):
 
 
 def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
-                     sort: bool = False, split: bool = False) -> list[Imported]:
+                     sort: bool = False, split: bool = False,
+                     resolve_schedule=None) -> list[Imported]:
     """Read a recording (CSV in any dialect, or ``.npz``) through its mapping.
 
     Parameters
@@ -60,6 +61,11 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
         order
     split : write one table per segment when the time base has gaps (also mapping
         ``time_base.gaps: split``) instead of refusing
+    resolve_schedule : ``(path, overrides, static_factor) -> (schedule, metadata)``, the
+        calibration's reading of the schedule a mapping names
+        (:func:`sinscli.calibration.session.import_schedule`); passed in, so that the
+        importer does not depend on the calibration. A mapping that names a schedule
+        needs it.
 
     Returns
     -------
@@ -198,7 +204,7 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
                       str(path), mp)
     if sat:
         meta["saturation"] = sat
-    schedule = _schedule(mapping, base, mp, meta)
+    schedule = _schedule(mapping, base, mp, meta, resolve_schedule)
     frame = pd.DataFrame(data)
     meta["plausibility"] = _plausibility(path, mapping, mp, frame, tb.h, g_kind, a_kind,
                                          schedule, no_check)
@@ -229,22 +235,21 @@ def _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, h, t, 
                             where, mp)
 
 
-def _schedule(mapping: Mapping, base: Path, mp: str, meta: dict):
-    """The calibration schedule the mapping names, resolved now (not at calibration)."""
+def _schedule(mapping: Mapping, base: Path, mp: str, meta: dict, resolve_schedule):
+    """The calibration schedule the mapping names, resolved now (not at calibration) by the
+    caller's ``resolve_schedule(path, overrides, static_factor) -> (schedule, metadata)``;
+    the metadata (the session record) is added to ``meta``."""
     if mapping.schedule is None:
         return None
-    from sinscli.calibration.schedules import ScheduleSpec, resolve
-    from sinscli.calibration.session import SESSION_KEY
-
     path = base / mapping.schedule
     if not path.exists():
         raise ConfigError(f"{mp}: schedule {mapping.schedule!r}: no such file {path}")
-    sched_spec = load_config(path, ScheduleSpec, mapping.schedule_overrides)
-    schedule = resolve(sched_spec, str(path))
-    session = {"schedule": to_dict(sched_spec)}
-    if mapping.static_factor is not None:
-        session["static_factor"] = mapping.static_factor
-    meta[SESSION_KEY] = session
+    if resolve_schedule is None:
+        raise ConfigError(f"{mp}: schedule {mapping.schedule!r}: this import resolves no "
+                          "calibration schedules (pass resolve_schedule)")
+    schedule, session_meta = resolve_schedule(path, mapping.schedule_overrides,
+                                              mapping.static_factor)
+    meta.update(session_meta)
     return schedule
 
 
@@ -280,10 +285,12 @@ def _plausibility(path, mapping: Mapping, mp: str, data, dt: float, g_kind: str,
     return enforce(check_recording(rec), no_check)
 
 
-def import_csv(csv_path: Path | str, mapping_path: Path | str, no_check=()):
+def import_csv(csv_path: Path | str, mapping_path: Path | str, no_check=(),
+               resolve_schedule=None):
     """One table from a recording without gaps: ``(data, units, meta)`` of
     :func:`import_recording` (kept for the callers of the CSV-only importer)."""
-    (one,) = import_recording(csv_path, mapping_path, no_check)
+    (one,) = import_recording(csv_path, mapping_path, no_check,
+                              resolve_schedule=resolve_schedule)
     return one.data, one.units, one.meta
 
 

@@ -6,30 +6,15 @@ dataclasses (:func:`sinscli.config.spec`) and refuse contradictory combinations.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from sinscli.attitude.conventions import CONVENTIONS
 from sinscli.config import load_config, spec
-from sinscli.earth import STANDARD_GRAVITY_M_S2 as G_N
+from sinscli.units import ANGLE_UNITS, CSV_ACCEL_UNITS, CSV_GYRO_UNITS, TIME_UNITS
 
-#: a recording's gyro unit (mapping ``gyro_unit``) -> (gyro kind, factor to the kind's SI
-#: unit); the SI unit of each kind is :data:`sinscli.io.schemas.GYRO_KIND_UNITS`
-CSV_GYRO_UNITS = {"rad/s": ("rate", 1.0), "deg/s": ("rate", math.pi / 180.0),
-                  "rad": ("increment", 1.0), "deg": ("increment", math.pi / 180.0),
-                  "raw": ("raw", 1.0)}
-#: a recording's accelerometer unit (mapping ``accel_unit``) -> (accelerometer kind, factor
-#: to the kind's SI unit, :data:`sinscli.io.schemas.ACCEL_KIND_UNITS`)
-CSV_ACCEL_UNITS = {"m/s^2": ("specific_force", 1.0), "g": ("specific_force", G_N),
-                   "mg": ("specific_force", 1e-3 * G_N), "m/s": ("increment", 1.0),
-                   "raw": ("raw", 1.0)}
-#: a time column's unit (mapping ``time_unit``) -> factor to s
-TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
 #: ``time_unit`` of a time column of ISO 8601 date-times (text; datetime64 in an archive)
 DATETIME = "datetime"
-#: a reference's Euler-angle unit (mapping ``reference.angle_unit``) -> factor to rad
-ANGLE_UNITS = {"rad": 1.0, "deg": math.pi / 180.0}
 #: CSV delimiters the sniffer tries, in order of preference (see :mod:`.csv_dialect`)
 DELIMITERS = ("\t", ";", "|", ",", "whitespace")
 #: spellings of a delimiter a mapping may use besides :data:`DELIMITERS`

@@ -35,7 +35,8 @@ import numpy as np
 
 from sinscli.attitude import dcm_from_quat, elementary_dcm, get_convention, quat_from_dcm
 from sinscli.errors import ArtefactError
-from sinscli.recordings.mapping import ANGLE_UNITS, ReferenceMap
+from sinscli.recordings.mapping import ReferenceMap
+from sinscli.units import ANGLE_UNITS
 
 #: largest | |q| - 1 | of a reference quaternion accepted (normalised then)
 NORM_TOLERANCE = 1e-2

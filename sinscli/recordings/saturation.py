@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from sinscli.earth import STANDARD_GRAVITY_M_S2 as G_N
+from sinscli.units import STANDARD_GRAVITY_M_S2 as G_N
 from sinscli.errors import ArtefactError
 
 #: runs of saturated samples listed per column in the metadata at most
