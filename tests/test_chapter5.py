@@ -18,7 +18,7 @@ from sinscli.cli.main import cli
 from sinscli.earth import EARTH_RATE_RAD_S, earth_rate_reference
 from sinscli.io import read_table
 from sinscli.io.schemas import TRUTH_Q
-from sinscli.pipeline.analysis import dcms, relative_angle, sinusoid, static_change
+from sinscli.report.attitude_figures import dcms, relative_angle, sinusoid, static_change
 
 LAT = math.radians(50.45)
 ARCSEC = math.radians(1 / 3600)

@@ -64,7 +64,7 @@ def run(tmp_path_factory):
 
 @pytest.mark.parametrize("section", SECTIONS)
 def test_each_ferraris_turn_is_one_full_turn_with_its_calibration(run, section):
-    from sinscli.pipeline.chapter5 import section_turn
+    from sinscli.report.chapter5 import section_turn
 
     cal = section_turn(read_table(run / "ch5" / "real" / f"ferraris_{section}.calibrated.parquet"))
     raw = section_turn(read_table(run / "ch5" / "real" / f"ferraris_{section}.uncalibrated.parquet"))
@@ -88,7 +88,7 @@ def test_the_calibration_was_checked_against_the_session_layout(run):
 
 
 def test_vqf_vertical_on_the_final_rest_agrees_with_leveling(run):
-    from sinscli.pipeline.chapter5 import rest_vertical_error
+    from sinscli.report.chapter5 import rest_vertical_error
 
     real = run / "ch5" / "real"
     imu = read_table(real / "vqf.parquet")
@@ -115,7 +115,7 @@ def test_vqf_with_the_earth_rate_and_an_unknown_heading_is_refused(run, tmp_path
 def test_trapezoid_and_cubic_agree_on_the_real_turns(run, tmp_path):
     """The conversion's own error on real hand turns (up to 900 °/s at 102.4 Hz): the two
     rules differ by far less than the 2° target."""
-    from sinscli.pipeline.chapter5 import section_turn
+    from sinscli.report.chapter5 import section_turn
 
     session = run / "calibration" / "ferraris_session.parquet"
     cal = run / "calibration" / "ferraris_calibration.yaml"

@@ -106,7 +106,19 @@ FIG9_CLAIM = ("SAKS3h4, h = 0.005 s (200 Hz), θ_m = φ_m = 1°, 20 Hz, ε = 90�
 REDUCTION_CLAIM = ("(Not a thesis figure: the thesis shows one case.) The compensation's "
                    "reduction factor over frequency, amplitude and phase shift, with exact "
                    f"gyros and with RL-28-class gyro errors; the thesis's bar is {FIG9_REDUCTION:g}×.")
-#: thesis chapter 5: the algorithmic drift of the stand's coning case (1°, 2 Hz, ε = 90°), rad
+
+# --- chapter 5 (docs/thesis.md §5) -------------------------------------------------------------
+
+#: attitude drift over 100 s on the fixed base, arcsec
+CH5_FIXED_BASE_ARCSEC = 13.3
+#: the stand's measured rate in the constant-rotation run, °/s, held for 1 s about z
+CH5_ROTATION_RATE_DEG_S = 89.967
+#: that run: the angle the stand turned and the angle the system showed, °
+CH5_ROTATION_DEG = (CH5_ROTATION_RATE_DEG_S * 1.0, 89.966)
+#: yaw and roll oscillation amplitudes of the coning run (1°, 2 Hz, ε = 90°), °
+CH5_CONING_AMPLITUDES_DEG = (1.0480, 1.0382)
+#: the algorithmic drift model (13) predicts for that coning run, rad, which the thesis
+#: calls "far below the alignment and gyro errors"
 CH5_CONING_DRIFT_RAD = 4.2618e-9
 
 # --- Tables 1 and 2 (calibration) --------------------------------------------------------------

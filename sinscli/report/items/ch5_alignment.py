@@ -8,11 +8,7 @@ import math
 from sinscli.report.compare import verdict
 from sinscli.report.format import fmt, fmt_factor, fmt_short
 from sinscli.report.registry import Output, Sources, table, yaml_artefact
-
-# The thesis's numbers used here live in this module (docs/thesis.md §5), not in thesis.py:
-#: drift over the coning run that model (13) predicts for SAKS3h4, rad (thesis ch. 5), which
-#: the thesis calls "far below the alignment and gyro errors"
-CONING_DRIFT_RAD = 4.2618e-9
+from sinscli.report.thesis import CH5_CONING_DRIFT_RAD as CONING_DRIFT_RAD
 CLAIM = ("Chapter 5: the initial attitude comes from leveling (accelerometers: roll, pitch) "
          "and gyrocompassing (gyros sensing the Earth's rate: heading); the coning drift that "
          f"model (13) predicts for the 1°/2 Hz run, {CONING_DRIFT_RAD:g} rad, is \"far below "

@@ -11,10 +11,12 @@ from sinscli.report.compare import verdict
 from sinscli.report.format import fmt, fmt_short
 from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet
+from sinscli.report.thesis import CH5_CONING_AMPLITUDES_DEG, CH5_CONING_DRIFT_RAD
 
 ARCSEC = 180.0 / math.pi * 3600.0
 CLAIM = ("Chapter 5, coning of 1° at 2 Hz with ε = 90°: yaw and roll oscillation amplitudes "
-         "of 1.0480° and 1.0382°; the drift model (13) predicts, 4.2618e-9 rad, is far below "
+         f"of {CH5_CONING_AMPLITUDES_DEG[0]:.4f}° and {CH5_CONING_AMPLITUDES_DEG[1]:.4f}°; "
+         f"the drift model (13) predicts, {CH5_CONING_DRIFT_RAD:g} rad, is far below "
          "the alignment and gyro errors, so no algorithmic drift is visible.")
 
 
@@ -24,8 +26,7 @@ CLAIM = ("Chapter 5, coning of 1° at 2 Hz with ε = 90°: yaw and roll oscillat
         attitude=parquet("ch5/coning.attitude.parquet", "attitude"),
         imu=parquet("ch5/coning.parquet", "imu"))
 def ch5_coning_attitude(src: Sources) -> Output:
-    from sinscli.pipeline.chapter5 import (THESIS_CONING_AMPLITUDES_DEG, THESIS_CONING_DRIFT_RAD,
-                                           coning_figures)
+    from sinscli.report.chapter5 import coning_figures
 
     att, imu = src.table("attitude"), src.table("imu")
     seg = [s for s in imu.meta["stand_session"]["segments"] if s["kind"] == "coning"][0]
@@ -60,12 +61,12 @@ def ch5_coning_attitude(src: Sources) -> Output:
     measured = [
         "amplitudes at 2 Hz (computed / true): " + ", ".join(
             f"{k} {amp[k][0]:.4f}° / {amp[k][1]:.4f}°" for k in ("yaw", "pitch", "roll"))
-        + f"; the thesis's {THESIS_CONING_AMPLITUDES_DEG[0]}° (yaw) and "
-          f"{THESIS_CONING_AMPLITUDES_DEG[1]}° (roll) — its stand's, ours 1° as configured: "
+        + f"; the thesis's {CH5_CONING_AMPLITUDES_DEG[0]}° (yaw) and "
+          f"{CH5_CONING_AMPLITUDES_DEG[1]}° (roll) — its stand's, ours 1° as configured: "
           "the oscillating angles here are pitch and roll (the coning's axes)",
         f"algorithmic drift by the closed-form law (μ = ω h = {fmt(f['mu'], 3)}): "
         f"{fmt_short(f['law_drift_rad_s'], 3)} rad/s, {fmt_short(f['law_drift_rad_s'] * dur, 3)} "
-        f"rad over {fmt(dur, 3)} s (the thesis's model (13): {THESIS_CONING_DRIFT_RAD:g} rad)",
+        f"rad over {fmt(dur, 3)} s (the thesis's model (13): {CH5_CONING_DRIFT_RAD:g} rad)",
         f"yaw-error trend over the coning: {fmt_short(f['trend'], 3)} ± "
         f"{fmt_short(f['trend_se'], 2)} rad/s (white-noise s.e.; the gyros' angle random walk "
         "makes it wander more) — the law's drift is "

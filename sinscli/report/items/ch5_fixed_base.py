@@ -12,12 +12,14 @@ from sinscli.report.compare import verdict
 from sinscli.report.format import fmt
 from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet
+from sinscli.report.thesis import CH5_FIXED_BASE_ARCSEC
 
 ARCSEC = 180.0 / math.pi * 3600.0
 DEGH = 180.0 / math.pi * 3600.0
 CLAIM = ("Chapter 5, fixed base: integrated without the Earth-rate term, the attitude drifts "
          "as the local projections of the Earth's rotation predict; with the term (relative "
-         "to the geographic frame) it stays put — the thesis reports 13.3″ over 100 s.")
+         "to the geographic frame) it stays put — the thesis reports "
+         f"{CH5_FIXED_BASE_ARCSEC:g}″ over 100 s.")
 
 
 @figure("ch5_fixed_base_attitude", order=91,
@@ -28,8 +30,7 @@ CLAIM = ("Chapter 5, fixed base: integrated without the Earth-rate term, the att
         inertial=parquet("ch5/fixed_base.attitude_inertial.parquet", "attitude"),
         imu=parquet("ch5/fixed_base.parquet", "imu"))
 def ch5_fixed_base_attitude(src: Sources) -> Output:
-    from sinscli.pipeline.chapter5 import (THESIS_FIXED_BASE_ARCSEC, earth_rate_drift,
-                                           error_rotvec, static_change)
+    from sinscli.report.chapter5 import earth_rate_drift, error_rotvec, static_change
 
     geo, ine, imu = src.table("geographic"), src.table("inertial"), src.table("imu")
     lat = float(imu.meta["latitude_rad"])
@@ -74,8 +75,8 @@ def ch5_fixed_base_attitude(src: Sources) -> Output:
         f"after the alignment {fmt(excursion, 3)}″ (yaw {fmt(change['max_yaw_change'] * ARCSEC, 3)}″, "
         f"pitch {fmt(change['max_pitch_change'] * ARCSEC, 3)}″, roll "
         f"{fmt(change['max_roll_change'] * ARCSEC, 3)}″) vs the thesis's "
-        f"{THESIS_FIXED_BASE_ARCSEC}″ over 100 s — within the sensor errors: "
-        f"{verdict(excursion < THESIS_FIXED_BASE_ARCSEC)}",
+        f"{CH5_FIXED_BASE_ARCSEC}″ over 100 s — within the sensor errors: "
+        f"{verdict(excursion < CH5_FIXED_BASE_ARCSEC)}",
         f"error against the truth at the end: {fmt(geo.data['err_angle'].iloc[-1] * ARCSEC, 3)}″ "
         "(mostly the alignment's heading error)"]
     caption = ("A simulated stand session (configs/thesis/ch5_fixed_base.yaml, seed 1: residual "

@@ -11,22 +11,24 @@ from sinscli.report.compare import verdict
 from sinscli.report.format import fmt
 from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet
+from sinscli.report.thesis import CH5_ROTATION_DEG, CH5_ROTATION_RATE_DEG_S
 
 ARCSEC = 180.0 / math.pi * 3600.0
-CLAIM = ("Chapter 5, constant rotation: about z at a measured 89.967 °/s the stand turned "
-         "89.967° in 1 s and the system showed 89.966° (0.001° error).")
+CLAIM = (f"Chapter 5, constant rotation: about z at a measured {CH5_ROTATION_RATE_DEG_S:g} °/s "
+         f"the stand turned {CH5_ROTATION_DEG[0]:g}° in 1 s and the system showed "
+         f"{CH5_ROTATION_DEG[1]:g}° ({CH5_ROTATION_DEG[0] - CH5_ROTATION_DEG[1]:.3f}° error).")
 AXES = "xyz"
 
 
 @figure("ch5_rotation_attitude", order=92,
-        title="Chapter 5 — 1 s rotations at 89.967 °/s: angle turned and error",
+        title=f"Chapter 5 — 1 s rotations at {CH5_ROTATION_RATE_DEG_S:g} °/s: angle turned and error",
         claim=CLAIM,
         **{f"attitude_{a}": parquet(f"ch5/rotation_{a}.attitude.parquet", "attitude")
            for a in AXES},
         **{f"imu_{a}": parquet(f"ch5/rotation_{a}.parquet", "imu") for a in AXES})
 def ch5_rotation_attitude(src: Sources) -> Output:
-    from sinscli.pipeline.analysis import dcms
-    from sinscli.pipeline.chapter5 import THESIS_ROTATION_DEG, rotation_turn
+    from sinscli.report.attitude_figures import dcms
+    from sinscli.report.chapter5 import rotation_turn
     from sinscli.pipeline.mounting import angle_between
 
     fig = new_figure(7.6, 5.6)
@@ -50,18 +52,19 @@ def ch5_rotation_attitude(src: Sources) -> Output:
                         f"{fmt(r['t0'], 5)} and {fmt(r['t1'], 5)} s, truth "
                         f"{math.degrees(r['true']):.6f}° (error {err:+.6f}°; the relative "
                         f"rotation's error {math.degrees(r['relative_error']):.6f}°)")
-    thesis_err = THESIS_ROTATION_DEG[0] - THESIS_ROTATION_DEG[1]
+    thesis_err = CH5_ROTATION_DEG[0] - CH5_ROTATION_DEG[1]
     measured.append(f"largest error {worst:.2g}° vs the thesis's {thesis_err:.3f}° "
-                    f"({THESIS_ROTATION_DEG[1]}° shown for {THESIS_ROTATION_DEG[0]}°) — "
+                    f"({CH5_ROTATION_DEG[1]}° shown for {CH5_ROTATION_DEG[0]}°) — "
                     f"within 0.001° of the truth: {verdict(worst < 1e-3)}")
-    ax1.axhline(89.967, color="k", ls=":", lw=0.8)
+    ax1.axhline(CH5_ROTATION_DEG[0], color="k", ls=":", lw=0.8)
     ax1.set_ylabel("angle turned since 60 s [°]")
     ax1.legend(fontsize=8, loc="lower right")
     ax1.grid(True, alpha=0.3)
     ax2.set_ylabel("attitude error [arcsec]")
     ax2.set_xlabel("time t [s]")
     ax2.grid(True, alpha=0.3)
-    fig.suptitle("Chapter 5 — 1 s rotation at 89.967 °/s about each axis (SAKS3h4, 1 kHz)",
+    fig.suptitle(f"Chapter 5 — 1 s rotation at {CH5_ROTATION_RATE_DEG_S:g} °/s about each axis "
+                 "(SAKS3h4, 1 kHz)",
                  fontsize=11)
     caption = ("Simulated stand sessions (configs/thesis/ch5_rotation_{x,y,z}.yaml, seed 1) "
                "aligned on their first 60 s and integrated by SAKS3h4 from the alignment with "

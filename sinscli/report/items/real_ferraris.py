@@ -28,8 +28,8 @@ CLAIM = ("Real signals (issue 10's check, not a thesis figure): each hand turn o
            for s in SECTIONS})
 def real_ferraris_turns(src: Sources) -> Output:
     from sinscli.attitude import orthonormalize, rotvec_from_dcm
-    from sinscli.pipeline.analysis import dcms
-    from sinscli.pipeline.chapter5 import section_turn
+    from sinscli.report.attitude_figures import dcms
+    from sinscli.report.chapter5 import section_turn
 
     fig = new_figure(7.6, 6.0)
     axes = fig.subplots(len(SECTIONS), 1, sharex=False)

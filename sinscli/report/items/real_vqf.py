@@ -29,7 +29,7 @@ CLAIM = ("Real signals (issue 10's check, not a thesis figure): the hand-held VQ
 def real_vqf_attitude(src: Sources) -> Output:
     import numpy as np
 
-    from sinscli.pipeline.chapter5 import rest_vertical_error, vertical_errors
+    from sinscli.report.chapter5 import rest_vertical_error, vertical_errors
 
     att, raw, imu = src.table("attitude"), src.table("no_bias"), src.table("imu")
     al = src.yaml("alignment")

@@ -9,13 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sinscli.pipeline.analysis import dcms, relative_angle, sinusoid, static_change, turn_angle
-
-#: thesis chapter 5 (docs/thesis.md §5)
-THESIS_FIXED_BASE_ARCSEC = 13.3          # drift over 100 s on the fixed base
-THESIS_ROTATION_DEG = (89.967, 89.966)   # the stand turned, the system showed (1 s, about z)
-THESIS_CONING_AMPLITUDES_DEG = (1.0480, 1.0382)   # yaw and roll amplitudes, 1° / 2 Hz
-THESIS_CONING_DRIFT_RAD = 4.2618e-9      # model (13)'s drift for the coning run
+from sinscli.report.attitude_figures import (dcms, relative_angle, sinusoid, static_change,
+                                             turn_angle)
 
 
 def truth_at(imu, t: np.ndarray) -> np.ndarray:
@@ -126,7 +121,7 @@ def rest_vertical_error(att, imu, t_from: float, up=(0.0, 0.0, 1.0)) -> float:
     """The vertical the attitude predicts on a rest from ``t_from`` against the
     accelerometers' there, both averaged over the rest (rad)."""
     from sinscli.io.schemas import ACCEL
-    from sinscli.pipeline.analysis import vertical_error
+    from sinscli.report.attitude_figures import vertical_error
 
     t = att.data["t"].to_numpy(float)
     ti = imu.data["t"].to_numpy(float)
