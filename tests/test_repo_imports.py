@@ -1,5 +1,7 @@
-"""The package's import graph (tools/import_graph.py): no import cycles, no module over
-400 lines, nothing the graph cannot see; and the tool's rules on small packages made here."""
+"""The package's import graph (tools/import_graph.py): no import cycles between modules or
+between packages (function-level imports counted), no import from a lower layer of
+tools/layers.py to a higher one, no module over 400 lines, nothing the graph cannot see;
+and the tool's rules on small packages made here."""
 
 import json
 import subprocess
@@ -13,6 +15,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tools"))
 
 import import_graph as ig  # noqa: E402
+import layers  # noqa: E402
 
 MAX_LINES = 400
 
@@ -26,6 +29,24 @@ def test_no_import_cycles(graph):
     found = ig.cycles(graph)
     report = "\n".join(ig.describe_cycles(graph, component) for component in found)
     assert not found, f"{len(found)} group(s) of sinscli modules import each other:\n{report}"
+
+
+def test_no_package_cycles_with_function_level_imports(graph):
+    found = ig.package_cycles(graph)
+    listing = "\n".join("  " + " -> ".join(path) for comp in found for path in comp)
+    assert not found, f"sinscli packages that import each other:\n{listing}"
+
+
+def test_no_import_goes_up_a_layer_and_every_package_is_placed(graph):
+    bad = ig.layer_violations(graph)
+    assert not bad, "layering (tools/layers.py) broken:\n  " + "\n  ".join(bad)
+
+
+def test_module_and_function_level_imports_both_make_package_edges(graph):
+    edges = ig.package_edges(graph)
+    assert ("sinscli.cli", "sinscli.report") in edges        # only inside a function
+    assert all(e.deferred for e in edges[("sinscli.cli", "sinscli.report")])
+    assert ("sinscli.recordings", "sinscli.calibration") not in edges   # the cut cycle
 
 
 def test_no_module_over_400_lines(graph):
@@ -173,3 +194,27 @@ def test_command_tables_lazy_strings_and_plugin_scans(tmp_path):
     assert "sinscli.tables" in closures["show"]                 # the lazy string
     assert not ig.cycles(g)          # registries (lazy edges) and command tables: no cycle
     assert all(not m.unresolved for m in g.values())
+
+
+def test_package_cycles_and_layers_on_a_small_package(tmp_path, monkeypatch):
+    g = make_package(tmp_path, {
+        "__init__.py": "",
+        "low.py": "def f():\n    from sinscli.high import g\n",          # up, in a function
+        "high/__init__.py": "from sinscli.low import f\n",
+        "high/reg.py": 'NAMES = ("sinscli.top.x",)\n',                  # up, by name
+        "top/__init__.py": "",
+        "top/x.py": "import sinscli.high.reg\n",
+        "stray.py": "",
+    })
+    found = ig.package_cycles(g)
+    assert [sorted({m for p in c for m in p}) for c in found] == [["sinscli.high", "sinscli.low"]]
+    monkeypatch.setattr(layers, "LAYERS", {"base": ("sinscli", "sinscli.low"),
+                                           "mid": ("sinscli.high",), "top": ("sinscli.top",)})
+    monkeypatch.setattr(layers, "REGISTRIES", {})
+    bad = ig.layer_violations(g)
+    assert any("sinscli.stray: not placed" in b for b in bad)
+    assert any("low.py:2: sinscli.low (base) imports sinscli.high (mid) in a function" in b
+               for b in bad)
+    assert any("sinscli.high.reg (mid) imports sinscli.top.x (top) by name" in b for b in bad)
+    monkeypatch.setattr(layers, "REGISTRIES", {"sinscli.high.reg": "a registry"})
+    assert not any("by name" in b for b in ig.layer_violations(g))

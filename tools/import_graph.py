@@ -49,6 +49,13 @@ statements create when they run, deferred (in-function) ones included:
   resolves them at call time, by design of the registries that hold them (a plugin
   importing the registry it registers with is the point of the registry).
 
+**Do the packages respect their layers?** (:func:`package_edges`, :func:`package_cycles`,
+:func:`layer_violations`, the ``packages`` command and ``tests/test_repo_imports.py``.) At
+the level of top-level packages (``sinscli.calibration``, ``sinscli.recordings``, …), every
+import counts, function-level ones included: no two packages may import each other,
+directly or not, and no import may go from a lower layer of ``tools/layers.py`` to a higher
+one (a string reference to a module counts too, except from a registry declared there).
+
 Usage (from the repository root, any Python >= 3.11, no dependencies)::
 
     python tools/import_graph.py closure sinscli.cli.sweep   # .py files it may load
@@ -57,6 +64,7 @@ Usage (from the repository root, any Python >= 3.11, no dependencies)::
     python tools/import_graph.py edges sinscli.report.build  # what a module imports
     python tools/import_graph.py why sinscli.cli.calibrate sinscli.drift.sweep
     python tools/import_graph.py lines [--max 400]           # modules over the limit
+    python tools/import_graph.py packages    # package graph, cycles, layers (tools/layers.py)
 """
 
 from __future__ import annotations
@@ -486,6 +494,76 @@ def describe_cycles(modules: dict[str, Module], component: list[list[str]]) -> s
     return "\n".join(lines)
 
 
+# --- packages and layers ----------------------------------------------------------------
+
+def top_package(name: str) -> str:
+    """``sinscli.a.b.c`` -> ``sinscli.a`` (the top-level package or module it lies in)."""
+    return ".".join(name.split(".")[:2])
+
+
+def package_edges(modules: dict[str, Module], lazy: bool = False) -> dict[tuple[str, str], list[Edge]]:
+    """(package, package) -> the imports that make it, between top-level packages and
+    modules of sinscli: every import statement, at module level or inside a function,
+    under the cycle rule's targets (an import runs its target's packages). With ``lazy``,
+    string references to modules (registries, plugin scans) count too; command tables never
+    do. Imports of the root package ``sinscli`` (which every import runs first) are left
+    out."""
+    out: dict[tuple[str, str], list[Edge]] = {}
+    for mod in modules.values():
+        for e in mod.edges:
+            if e.how == "command" or (e.how == "lazy" and not lazy):
+                continue
+            a, b = top_package(mod.name), top_package(e.target)
+            if a != b and b != PACKAGE:
+                out.setdefault((a, b), []).append(e)
+    return dict(sorted(out.items()))
+
+
+def package_cycles(modules: dict[str, Module]) -> list[list[list[str]]]:
+    """:func:`cycles` on the package graph: groups of top-level packages that import each
+    other, function-level imports counted (lazy references not)."""
+    names = sorted({top_package(n) for n in modules})
+    graph: dict[str, dict[str, Edge]] = {n: {} for n in names}
+    for (a, b), edges in package_edges(modules).items():
+        graph[a][b] = edges[0]
+    out = []
+    for comp in _sccs(graph):
+        paths, seen = [], set()
+        for start in comp:
+            path = _shortest_cycle(graph, start, set(comp))
+            key = frozenset(zip(path, path[1:]))
+            if key not in seen:
+                seen.add(key)
+                paths.append(path)
+        out.append(paths)
+    return out
+
+
+def layer_violations(modules: dict[str, Module]) -> list[str]:
+    """Against the layer table (``tools/layers.py``): top-level packages it does not place,
+    and every import (function-level included; lazy references too, except from a declared
+    registry) from a lower layer to a higher one, one line each."""
+    import layers
+
+    rank = layers.layer_of()
+    problems = [f"{name}: not placed in a layer (tools/layers.py LAYERS)"
+                for name in sorted({top_package(n) for n in modules}) if name not in rank]
+    problems += [f"{name}: placed in tools/layers.py but not in the package"
+                 for name in sorted(rank) if name not in {top_package(n) for n in modules}]
+    for (a, b), edges in package_edges(modules, lazy=True).items():
+        if a not in rank or b not in rank or rank[a] >= rank[b]:
+            continue
+        for e in edges:
+            if e.how == "lazy" and e.source in layers.REGISTRIES:
+                continue
+            where = "in a function" if e.deferred else "at module level"
+            if e.how == "lazy":
+                where = "by name (string)"
+            problems.append(f"{modules[e.source].rel}:{e.line}: {e.source} ({layers.layer_name(rank[a])})"
+                            f" imports {e.target} ({layers.layer_name(rank[b])}) {where}")
+    return problems
+
+
 def long_modules(modules: dict[str, Module], limit: int = 400) -> list[tuple[str, int]]:
     return sorted(((m.rel, m.lines) for m in modules.values()
                    if m.lines > limit), key=lambda t: -t[1])
@@ -510,6 +588,8 @@ def main(argv=None) -> int:
     sub.add_parser("cycles", help="print import cycles; exit 1 if any")
     p = sub.add_parser("edges", help="the imports of MODULE (all modules if omitted)")
     p.add_argument("module", nargs="?")
+    sub.add_parser("packages", help="the package import graph (function-level imports "
+                                    "counted), its cycles and layer violations; exit 1 if any")
     p = sub.add_parser("lines", help="modules longer than --max lines; exit 1 if any")
     p.add_argument("--max", type=int, default=400)
     args = parser.parse_args(argv)
@@ -548,6 +628,18 @@ def main(argv=None) -> int:
                 print(f"{mod.name}:{e.line} -> {e.target} [{e.how}]{tag}")
             for line, dotted in mod.unresolved:
                 print(f"{mod.name}:{line} -> {dotted} [unresolved]")
+    elif args.cmd == "packages":
+        for (a, b), edges in package_edges(modules).items():
+            deferred = sum(e.deferred for e in edges)
+            print(f"{a} -> {b}: {len(edges)} import(s), {deferred} in functions")
+        found = package_cycles(modules)
+        for component in found:
+            for path in component:
+                print("package cycle: " + " -> ".join(path))
+        bad = layer_violations(modules)
+        print("\n".join(bad))
+        print(f"{len(found)} package cycle group(s), {len(bad)} layer violation(s)")
+        return 1 if found or bad else 0
     elif args.cmd == "lines":
         found = long_modules(modules, args.max)
         for path, n in found:

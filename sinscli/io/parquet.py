@@ -126,11 +126,14 @@ def validate_columns(kinds: dict, meta: dict, schema: Schema, where: str) -> Non
             raise ArtefactError(f"{where}: column {name!r} has no units in the metadata")
     frame = meta.get("frame")
     if frame is not None:
-        from sinscli.attitude import CONVENTIONS
+        import importlib
 
-        if frame not in CONVENTIONS:
+        from sinscli.io.schemas import FRAMES_MODULE
+
+        conventions = importlib.import_module(FRAMES_MODULE).CONVENTIONS
+        if frame not in conventions:
             raise ArtefactError(f"{where}: metadata 'frame' is {frame!r}; known: "
-                                f"{', '.join(CONVENTIONS)}")
+                                f"{', '.join(conventions)}")
     if schema.check is not None:
         schema.check(meta, where)
 

@@ -139,6 +139,11 @@ def register_schema(schema: Schema) -> Schema:
 SCHEMA_MODULES = ("sinscli.calibration.tables", "sinscli.drift.sweep",
                   "sinscli.integrators.attitude_table", "sinscli.noise.curve")
 
+#: the module whose ``CONVENTIONS`` names the frames a table's metadata ``frame`` may give:
+#: the attitude conventions, a layer above this one, so read by name when a table is
+#: checked (like :data:`SCHEMA_MODULES`), not imported
+FRAMES_MODULE = "sinscli.attitude.conventions"
+
 
 def get_schema(name: str) -> Schema:
     if name not in SCHEMAS:
