@@ -5,8 +5,8 @@ Prints, for each registered method, gyro samples per second on one long coning r
 one-sample-per-step Python loop of the simplest method (rectangles on the Poisson
 equation with numpy 3×3 products) measured in the same run; then the wall time of the
 Fig. 5 sweep over every method (61 μ points). Targets: SAKS3h4 ≥ 5e6 samples/s on one
-core (issue 3; the kernel alone is benchmarked against 3e7 in bench_kernel); the full
-sweep < 5 s (issue 11).
+core (the kernel alone is benchmarked against 3e7 in bench_kernel); the full
+sweep < 5 s.
 """
 
 from __future__ import annotations
@@ -78,5 +78,5 @@ def main() -> None:
     wall = time.perf_counter() - t0
     n_methods = df["method"].nunique()
     print(f"Fig. 5 sweep: {cfg.mu.points} mu points x {n_methods} methods = {len(df)} drifts "
-          f"in {wall:.1f} s -> target 5 s (issue 11; 20 s before): "
+          f"in {wall:.1f} s -> target 5 s (20 s before): "
           f"{'met' if wall < 5 else 'NOT met'}")

@@ -1,4 +1,4 @@
-"""`sinscli integrate` end to end on a 1-hour 2 kHz record (issue 11), beside pyins.
+"""`sinscli integrate` end to end on a 1-hour 2 kHz record (streamed), beside pyins.
 
 Every figure is measured in this run, by child processes (wall time and the child's own
 peak RSS from ``wait4``), medians of repeats:

@@ -1,4 +1,4 @@
-# Coning-drift compensation artefacts (issue 12, thesis §4 "Compensation method", Fig. 9).
+# Coning-drift compensation artefacts (thesis §4 "Compensation method", Fig. 9).
 # Each depends on its config (and the files that names) and on the sources of the one
 # command that writes it (see reproduce.mk).
 $(RUNS)/fig9/imu.parquet: configs/thesis/fig9.yaml $(REFS_configs/thesis/fig9.yaml) \

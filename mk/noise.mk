@@ -1,4 +1,4 @@
-# Sensor noise from static records (issue 14, `sinscli noise`): the Allan deviation and the
+# Sensor noise from static records (`sinscli noise`): the Allan deviation and the
 # noise terms of a simulated static MEMS hold (what went in is known: the report compares),
 # of the real VQF record's initial rest (detected) and of the real Ferraris session's six
 # holds (pooled). Each `sinscli noise` run writes X_noise.yaml and X_noise.curve.parquet

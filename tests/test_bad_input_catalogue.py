@@ -804,7 +804,7 @@ INTEGRATE_CASES = [
          "gyro outputs are raw (uncalibrated): calibrate the record first (--calibration FILE)",
          parquet(meta_edit=lambda m: {**m, "gyro_kind": "raw",
                                       "units": {**m["units"], **{f"gyro_{a}": "raw" for a in "xyz"}}})),
-    # coning compensation (issue 12)
+    # coning compensation
     Case("coning-window-not-positive", ("integrate", "{in}/imu.parquet", "--coning-compensation",
                                         "--coning-window", "0", "-o", OUT), 2,
          "--coning-window"),

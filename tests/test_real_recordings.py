@@ -1,4 +1,4 @@
-"""The real recordings through the whole pipeline (issue 10), as mk/ch5.mk runs them:
+"""The real recordings through the whole pipeline, as mk/ch5.mk runs them:
 
 - the Ferraris session imported, calibrated with its own calibration and each of its three
   hand turns integrated: one full turn each, the attitudes at the ends of a turn within 2°
@@ -96,7 +96,7 @@ def test_vqf_vertical_on_the_final_rest_agrees_with_leveling(run):
     no_bias = math.degrees(rest_vertical_error(read_table(real / "vqf.attitude_no_bias.parquet"),
                                                imu, 42.0))
     assert with_bias < 2.0                    # measured 1.26°
-    assert 6.0 < no_bias < 11.0               # measured 8.17° (issue: about 9°)
+    assert 6.0 < no_bias < 11.0               # measured 8.17° (the claim: about 9°)
     meta = read_table(real / "vqf.attitude.parquet").meta
     assert meta["gyro_bias"]["source"].startswith("alignment")
     assert meta["initial_attitude"]["source"].startswith("alignment")

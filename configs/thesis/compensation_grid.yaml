@@ -1,4 +1,4 @@
-# Issue 12: the reduction factor of coning-drift compensation over frequency (1–60 Hz),
+# The reduction factor of coning-drift compensation over frequency (1–60 Hz),
 # amplitude (θ_m = φ_m, 0.1–2°) and phase shift (0–180°), SAKS3h4 at 200 Hz, estimator
 # over the whole record (20 periods), prediction by the closed-form law. Exact gyros:
 #

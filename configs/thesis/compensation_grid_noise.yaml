@@ -1,4 +1,4 @@
-# Issue 12: as compensation_grid.yaml, but the coning estimator sees RL-28-class gyro errors
+# As compensation_grid.yaml, but the coning estimator sees RL-28-class gyro errors
 # (configs/thesis/calibration_gyro_rl28.yaml: angle random walk 0.003 deg/sqrt(h), 2 arcsec
 # output pulses); the attitude is integrated from the exact gyros, so the drift left is the
 # algorithmic drift minus a prediction made from noisy estimates:

@@ -80,7 +80,8 @@ def main(argv=None) -> int:
     import argparse
 
     p = argparse.ArgumentParser(prog="python -m sinscli.drift.phase_study",
-                                description="phase-shift estimation study (issue 12)")
+                                description="phase-shift estimation study of the coning "
+                                            "compensation")
     p.add_argument("-o", "--output", help="CSV to write", default=None)
     p.add_argument("--seeds", type=int, default=20)
     args = p.parse_args(argv)

@@ -94,7 +94,7 @@ LAW4_CLAIM = ("(Not a thesis claim: our closed-form drift laws.) The drift's fou
               "law from small amplitudes to the thesis's 0.1 rad: within 1 % of the "
               "simulation wherever no sixth-order term matters.")
 
-# --- coning-drift compensation (Fig. 9, issue 12) ----------------------------------------------
+# --- coning-drift compensation (Fig. 9) -------------------------------------------------------
 
 #: "the coning drift reduced by more than an order of magnitude"
 FIG9_REDUCTION = 10.0

@@ -1,4 +1,4 @@
-"""Allan deviation plots of `sinscli noise` (not thesis figures: issue 14): log–log, per
+"""Allan deviation plots of `sinscli noise` (not thesis figures): log–log, per
 triad, one curve per axis with its interval, the fitted model, and each resolved term drawn
 as its straight line over the τ it rests on, labelled with its slope as engineers draw it.
 
@@ -17,7 +17,7 @@ import numpy as np
 from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet, yaml_artefact
 
-CLAIM = ("Issue 14 (not a thesis claim): a sensor's random errors measured from a static "
+CLAIM = ("Sensor noise (not a thesis claim): a sensor's random errors measured from a static "
          "record — the overlapping Allan deviation with intervals from its equivalent degrees "
          "of freedom, and the IEEE Std 952 / 1293 terms with their uncertainty and the τ range "
          "they rest on.")

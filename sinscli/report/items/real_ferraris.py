@@ -11,9 +11,9 @@ from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet
 
 SECTIONS = ("x_rot", "y_rot", "z_rot")
-#: target of issue 10: the attitudes at the two ends of a turn agree within this (deg)
+#: the real-signal check's target: the attitudes at the two ends of a turn agree within this (deg)
 TARGET_DEG = 2.0
-CLAIM = ("Real signals (issue 10's check, not a thesis figure): each hand turn of the Ferraris "
+CLAIM = ("Real signals (our check, not a thesis figure): each hand turn of the Ferraris "
          "session is one full turn, so calibrated with the session's own calibration the "
          f"attitudes at its two ends must agree within {TARGET_DEG:g}° (about 12° on the x turn "
          "without the calibration).")

@@ -10,10 +10,10 @@ from sinscli.report.format import fmt
 from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet, yaml_artefact
 
-#: issue 10's check: the final rest starts at about 42 s, the vertical within 2° there
+#: the real-signal check: the final rest starts at about 42 s, the vertical within 2° there
 REST_FROM_S = 42.0
 TARGET_DEG = 2.0
-CLAIM = ("Real signals (issue 10's check, not a thesis figure): the hand-held VQF record "
+CLAIM = ("Real signals (our check, not a thesis figure): the hand-held VQF record "
          "aligned by leveling on its static start, its gyro bias taken there and integrated: "
          f"on the final rest (from {REST_FROM_S:g} s) the vertical the attitude predicts is "
          f"within {TARGET_DEG:g}° of the accelerometers' (about 9° without the bias removed).")
