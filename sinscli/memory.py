@@ -1,4 +1,6 @@
-"""Memory before allocation: what a run will hold at its peak, checked against what the
+"""Memory checked before allocation: a run too large is refused up front.
+
+Memory before allocation: what a run will hold at its peak, checked against what the
 machine has available, so that a run too large is refused with both figures instead of
 failing half-way with ``MemoryError``.
 

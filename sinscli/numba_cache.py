@@ -1,4 +1,6 @@
-"""Where numba caches the compiled kernels, decided so that a read-only install or home
+"""Where numba caches the compiled kernels, so that a read-only install never breaks them.
+
+Where numba caches the compiled kernels, decided so that a read-only install or home
 folder never breaks them.
 
 numba's ``cache=True`` writes beside the source (``__pycache__``), else in the user's cache

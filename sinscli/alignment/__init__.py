@@ -1,4 +1,6 @@
-"""Initial alignment on a fixed base (thesis stage 2): leveling from the accelerometers,
+"""Initial alignment on a fixed base: leveling, gyrocompassing and its expected accuracy.
+
+Initial alignment on a fixed base (thesis stage 2): leveling from the accelerometers,
 gyrocompassing from the gyros sensing the Earth's rate, a static-window detector, the
 expected accuracy from the sensor errors, and the ``alignment`` artefact.
 

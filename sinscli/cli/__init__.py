@@ -1,1 +1,4 @@
-"""The click layer. Command modules parse, read, call one library function, write."""
+"""The command line: one click module per subcommand, and the options they share.
+
+Command modules parse, read, call one library function, write.
+"""

@@ -1,4 +1,6 @@
-"""Random errors of inertial sensors from static records: overlapping Allan variance in
+"""Sensor noise from static records: Allan deviation and the IEEE noise terms.
+
+Random errors of inertial sensors from static records: overlapping Allan variance in
 bounded memory (:mod:`~sinscli.noise.allan`), its EDF and intervals
 (:mod:`~sinscli.noise.edf`), the IEEE Std 952 / 1293 noise terms with their uncertainty
 (:mod:`~sinscli.noise.terms`, :mod:`~sinscli.noise.covariance`), static-stretch selection

@@ -1,4 +1,4 @@
-"""Report: figures and tables of a run folder, with an index.html.
+"""The report: figures and tables of a run folder, with an index.html, and their analysis.
 
 Each figure or table is one module of :mod:`sinscli.report.items`, registered with
 :mod:`sinscli.report.registry` with the artefacts it reads; the thesis's numbers and claims
