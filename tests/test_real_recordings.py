@@ -1,4 +1,4 @@
-"""The real recordings through the whole pipeline (issue 10), as mk/ch5.mk runs them:
+"""The real recordings through the whole pipeline, as mk/ch5.mk runs them:
 
 - the Ferraris session imported, calibrated with its own calibration and each of its three
   hand turns integrated: one full turn each, the attitudes at the ends of a turn within 2°
@@ -64,7 +64,7 @@ def run(tmp_path_factory):
 
 @pytest.mark.parametrize("section", SECTIONS)
 def test_each_ferraris_turn_is_one_full_turn_with_its_calibration(run, section):
-    from sinscli.pipeline.chapter5 import section_turn
+    from sinscli.report.chapter5 import section_turn
 
     cal = section_turn(read_table(run / "ch5" / "real" / f"ferraris_{section}.calibrated.parquet"))
     raw = section_turn(read_table(run / "ch5" / "real" / f"ferraris_{section}.uncalibrated.parquet"))
@@ -88,7 +88,7 @@ def test_the_calibration_was_checked_against_the_session_layout(run):
 
 
 def test_vqf_vertical_on_the_final_rest_agrees_with_leveling(run):
-    from sinscli.pipeline.chapter5 import rest_vertical_error
+    from sinscli.report.chapter5 import rest_vertical_error
 
     real = run / "ch5" / "real"
     imu = read_table(real / "vqf.parquet")
@@ -96,7 +96,7 @@ def test_vqf_vertical_on_the_final_rest_agrees_with_leveling(run):
     no_bias = math.degrees(rest_vertical_error(read_table(real / "vqf.attitude_no_bias.parquet"),
                                                imu, 42.0))
     assert with_bias < 2.0                    # measured 1.26°
-    assert 6.0 < no_bias < 11.0               # measured 8.17° (issue: about 9°)
+    assert 6.0 < no_bias < 11.0               # measured 8.17° (the claim: about 9°)
     meta = read_table(real / "vqf.attitude.parquet").meta
     assert meta["gyro_bias"]["source"].startswith("alignment")
     assert meta["initial_attitude"]["source"].startswith("alignment")
@@ -115,7 +115,7 @@ def test_vqf_with_the_earth_rate_and_an_unknown_heading_is_refused(run, tmp_path
 def test_trapezoid_and_cubic_agree_on_the_real_turns(run, tmp_path):
     """The conversion's own error on real hand turns (up to 900 °/s at 102.4 Hz): the two
     rules differ by far less than the 2° target."""
-    from sinscli.pipeline.chapter5 import section_turn
+    from sinscli.report.chapter5 import section_turn
 
     session = run / "calibration" / "ferraris_session.parquet"
     cal = run / "calibration" / "ferraris_calibration.yaml"

@@ -11,9 +11,9 @@ from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet
 
 SECTIONS = ("x_rot", "y_rot", "z_rot")
-#: target of issue 10: the attitudes at the two ends of a turn agree within this (deg)
+#: the real-signal check's target: the attitudes at the two ends of a turn agree within this (deg)
 TARGET_DEG = 2.0
-CLAIM = ("Real signals (issue 10's check, not a thesis figure): each hand turn of the Ferraris "
+CLAIM = ("Real signals (our check, not a thesis figure): each hand turn of the Ferraris "
          "session is one full turn, so calibrated with the session's own calibration the "
          f"attitudes at its two ends must agree within {TARGET_DEG:g}° (about 12° on the x turn "
          "without the calibration).")
@@ -28,8 +28,8 @@ CLAIM = ("Real signals (issue 10's check, not a thesis figure): each hand turn o
            for s in SECTIONS})
 def real_ferraris_turns(src: Sources) -> Output:
     from sinscli.attitude import orthonormalize, rotvec_from_dcm
-    from sinscli.pipeline.analysis import dcms
-    from sinscli.pipeline.chapter5 import section_turn
+    from sinscli.report.attitude_figures import dcms
+    from sinscli.report.chapter5 import section_turn
 
     fig = new_figure(7.6, 6.0)
     axes = fig.subplots(len(SECTIONS), 1, sharex=False)
