@@ -1,4 +1,4 @@
-"""`sinscli integrate` as the pipeline's end (issue 10): rate-to-increment conversion against
+"""`sinscli integrate` as the pipeline's end: rate-to-increment conversion against
 closed forms, increment methods on rate gyros against the closed-form drift law, the time
 base of real stamps, initial attitudes as quaternion/DCM, a given mounting, a static-window
 bias, sections and windows, and a calibration applied against the simulation's truth."""

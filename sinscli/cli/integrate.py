@@ -146,7 +146,7 @@ def _columns(text):
     """The columns named by --columns (None: the defaults)."""
     if text is None:
         return None
-    from sinscli.integrators.record import column_group
+    from sinscli.integrators.attitude_table import column_group
 
     names = []
     for item in (p.strip() for p in text.split(",")):

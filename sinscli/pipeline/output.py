@@ -20,7 +20,7 @@ def default_columns(truth: bool, ref: bool, dcm: bool = False) -> tuple[str, ...
     """The default columns: time, quaternion, Euler–Krylov angles (the raw DCM with
     ``dcm``), and the errors against the truth and the reference where the record has
     them."""
-    from sinscli.integrators.record import column_group
+    from sinscli.integrators.attitude_table import column_group
 
     groups = ["time", "quaternion", "euler"] + (["dcm"] if dcm else []) + \
         (["errors"] if truth else []) + (["ref_errors"] if ref else [])
@@ -39,7 +39,7 @@ class Output(Stage):
 
     def __init__(self, plan, sink, want, every: int = 1, mount=None, transform=None,
                  use_quat: bool = True):
-        from sinscli.integrators.record import REF_ERR_ANGLE
+        from sinscli.integrators.attitude_table import REF_ERR_ANGLE
         from sinscli.pipeline.reference import RefStats
         from sinscli.stream.threads import Background
 

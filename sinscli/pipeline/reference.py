@@ -60,7 +60,7 @@ class RefStats:
         self.final = (np.nan, np.nan)
 
     def add(self, t, cols: dict) -> None:
-        from sinscli.integrators.record import REF_ERR_ANGLE
+        from sinscli.integrators.attitude_table import REF_ERR_ANGLE
 
         ang = np.asarray(cols[REF_ERR_ANGLE])
         fix = np.isfinite(ang)

@@ -55,7 +55,7 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
     """
     from sinscli.attitude import dcm_from_euler, euler_from_dcm, quat_from_dcm
     from sinscli.integrators import get_method
-    from sinscli.integrators.record import initial_from_meta
+    from sinscli.integrators.attitude_table import initial_from_meta
     from sinscli.io.schemas import REF_Q, T, TRUTH_Q
     from sinscli.pipeline import calibration as cal
     from sinscli.pipeline import history
@@ -201,7 +201,7 @@ def integrate_file(path, spec: PipelineSpec, output_tmp, tick=None, extra_meta=N
     """The driver of ``sinscli integrate``: the IMU Parquet ``path`` integrated and the
     attitude table written to ``output_tmp`` (a temporary the caller renames) as it goes.
     Returns (meta, lines, rows written); ``extra_meta`` is added to the metadata."""
-    from sinscli.integrators.record import ATTITUDE
+    from sinscli.integrators.attitude_table import ATTITUDE
     from sinscli.stream.sink import TableSink
     from sinscli.stream.source import TableStream
 
@@ -220,10 +220,10 @@ def run_pipeline(table, spec: PipelineSpec, name: str = "record"):
 
     Returns
     -------
-    df : pandas.DataFrame, the ``attitude`` schema (:mod:`sinscli.integrators.record`).
+    df : pandas.DataFrame, the ``attitude`` schema (:mod:`sinscli.integrators.attitude_table`).
     units : dict. meta : dict (as :func:`execute`'s). lines : list of str.
     """
-    from sinscli.integrators.record import ATTITUDE
+    from sinscli.integrators.attitude_table import ATTITUDE
     from sinscli.stream.sink import FrameSink
     from sinscli.stream.source import MemorySource
 

@@ -1,6 +1,6 @@
 """One compiled pass from a method's raw DCMs to the attitude table's output columns:
 :func:`attitude_outputs` computes per update, only as asked, what ``attitude_columns`` /
-``error_columns`` (:mod:`sinscli.integrators.record`) and ``truth_errors`` /
+``error_columns`` (:mod:`sinscli.integrators.attitude_table`) and ``truth_errors`` /
 ``reference_errors`` (:mod:`sinscli.pipeline.reference`) compute with numpy, to rounding.
 
 Orthonormalisation is the orthogonal polar factor ``U Vᵀ`` of ``C = U S Vᵀ`` (what the SVD
@@ -29,7 +29,7 @@ import math
 import numba as nb
 import numpy as np
 
-from sinscli.integrators.record import DCM, ERR_ANGLE, ERRORS, REF_ERR_ANGLE, REF_ERRORS
+from sinscli.integrators.attitude_table import DCM, ERR_ANGLE, ERRORS, REF_ERR_ANGLE, REF_ERRORS
 from sinscli.numba_cache import cache_setting
 
 __all__ = ["COLUMNS", "attitude_outputs"]
