@@ -9,6 +9,10 @@ peak RSS from ``wait4``), medians of repeats:
   record (target ≥ 25×; pyins installed by ``peers/pyins_peer.py`` into its own venv,
   skipped with the reason when it cannot be);
 - peak RSS on that record (target ≤ 500 MB) and on a record twice as long (growth < 10 %);
+- a whole-history stage, ``--coning-compensation`` (a pass of the gyros for the coning
+  estimates, one for the cone axis, then the one that writes): its time against the plain
+  run's in the same process, and its peak RSS on the record and on one twice as long (the
+  passes keep a window, never the record);
 - the first call of a fresh process against a warm one (target ≤ 0.5 s apart), also with
   the compiled-kernel cache on a read-only file system (a bind mount in a private mount
   namespace, where the machine allows one).
@@ -62,9 +66,9 @@ def integrate_cmd(src: Path, out: Path) -> list[str]:
             str(out), "--force", "-q"]
 
 
-def end_to_end(src: Path, repeats: int = 3) -> tuple[float, float]:
+def end_to_end(src: Path, repeats: int = 3, extra=()) -> tuple[float, float]:
     out = DIR / "attitude.parquet"
-    runs = [_child(integrate_cmd(src, out)) for _ in range(repeats)]
+    runs = [_child([*integrate_cmd(src, out), *extra]) for _ in range(repeats)]
     return statistics.median(w for w, _ in runs), max(m for _, m in runs)
 
 
@@ -139,6 +143,12 @@ def main() -> None:
     growth = peak2 / peak - 1
     print(f"twice as long ({2 * hours:g} h): {wall2:.3f} s, peak RSS {peak2:.0f} MB, growth "
           f"{100 * growth:+.1f} % (target < 10 %: {'met' if growth < 0.10 else 'NOT met'})")
+    comp = ("--coning-compensation",)
+    wall_c, peak_c = end_to_end(src, extra=comp)
+    _, peak_c2 = end_to_end(src2, repeats=1, extra=comp)
+    print(f"with --coning-compensation (three streamed passes): median {wall_c:.3f} s = "
+          f"{wall_c / wall:.2f}x the plain run, peak RSS {peak_c:.0f} MB, twice as long "
+          f"{peak_c2:.0f} MB ({100 * (peak_c2 / peak_c - 1):+.1f} %)")
     sys.path.insert(0, str(HERE))
     from peers.pyins_peer import measure_pyins
 

@@ -127,6 +127,11 @@ def test_columns_and_every_choose_what_is_written(run, records, tmp_path):
     r = run("integrate", str(src), "--columns", "time,nope", "-o", str(tmp_path / "x.parquet"))
     assert r.exit_code == 2 and "'nope' is not an attitude column or group" in r.output
     assert not (tmp_path / "x.parquet").exists()
+    # an --every longer than a batch's updates: batches holding no kept update write nothing
+    sparse = _integrate(run, src, tmp_path / "e.parquet", "SAKS3h4",
+                        ("--columns", "yaw,err_angle", "--every", "500"), 1024)
+    for c in ("t", "yaw", "err_angle"):
+        np.testing.assert_array_equal(sparse.data[c], full.data[c].to_numpy()[::500])
 
 
 @pytest.mark.parametrize("method", ["SAKS3h4", "poisson-rk4", "bortz-1sample-prev",
