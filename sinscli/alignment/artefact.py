@@ -75,6 +75,24 @@ class Alignment:
     detector: dict = field(default_factory=dict)
     gyrocompass: dict = field(default_factory=dict)
     source: str | None = None
+    #: the file it was loaded from or saved to (not part of the artefact)
+    path: Path | None = field(default=None, compare=False, repr=False)
+
+    @classmethod
+    def load(cls, path: Path | str) -> "Alignment":
+        """Read and check an alignment YAML (:func:`read_alignment`)."""
+        return read_alignment(path)
+
+    def save(self, path: Path | str, force: bool = False, meta: dict | None = None) -> Path:
+        """Write the alignment YAML (atomic; refused if it exists unless ``force``)."""
+        out = write_alignment(path, self, force=force, meta=meta)
+        object.__setattr__(self, "path", Path(out))
+        return Path(out)
+
+    @property
+    def euler_deg(self) -> np.ndarray:
+        """(3,) ``[yaw, pitch, roll]``, degrees."""
+        return np.degrees(self.euler)
 
     @property
     def heading_known(self) -> bool:
@@ -198,9 +216,11 @@ def read_alignment(path: Path | str) -> Alignment:
         Missing or unreadable file, another kind, a newer version, a missing key, or
         values that do not agree (see :func:`from_dict`); the message names the file.
     """
+    import dataclasses
+
     from sinscli.io import read_yaml_artefact
 
-    return from_dict(read_yaml_artefact(path, KIND), path)
+    return dataclasses.replace(from_dict(read_yaml_artefact(path, KIND), path), path=Path(path))
 
 
 def write_alignment(path: Path | str, alignment: Alignment, force: bool = False,

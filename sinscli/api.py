@@ -1,0 +1,302 @@
+"""The Python API of sinscli: what the command line does, as functions that take and
+return numpy / pandas objects and the typed artefacts of :mod:`sinscli.artefacts`.
+
+    import sinscli
+    session = sinscli.import_recording("configs/real/example_ferraris_session.csv",
+                                       "configs/real/ferraris_mapping.yaml")
+    cal = sinscli.calibrate(session)                 # -> Calibration
+    rec = cal.apply(session)                         # -> Record, calibrated
+    al = sinscli.align(rec, latitude_deg=49.6)       # -> Alignment
+    att = sinscli.integrate(rec, alignment=al, rate_to_increment="cubic",
+                            window=(al.window.t_start_s, rec.t[-1]))   # -> Attitude
+
+Every function writes nothing: save what you want with the artefacts' ``save``. Errors are
+:class:`sinscli.errors.SinsError` with the fields at fault — ``option`` (the keyword of the
+function), ``key``, ``file``, ``column``, ``value`` — so that a caller can tell what to fix;
+the command line maps ``option`` to its flag (``bias_window`` -> ``--bias-window``).
+Simulations and sweeps: :mod:`sinscli.api_simulate` (re-exported here and by ``sinscli``).
+Units are SI (s, rad, rad/s, m/s²) except where a name says ``_deg``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from sinscli.alignment.artefact import Alignment
+from sinscli.api_simulate import (CalibrationSession, load_settings, simulate_calibration,
+                                  simulate_motion, simulate_stand, sweep_coning)
+from sinscli.artefacts import Attitude, Calibration, Record
+from sinscli.errors import SinsError
+
+__all__ = ["Alignment", "Attitude", "Calibration", "CalibrationSession", "Record", "align",
+           "calibrate", "import_recording", "integrate", "load_settings", "noise",
+           "simulate_calibration", "simulate_motion", "simulate_stand", "sweep_coning"]
+
+
+def import_recording(path, mapping, *, no_check=(), sort: bool = False,
+                     split_gaps: bool = False):
+    """Read a recording (CSV in any dialect, or a NumPy ``.npz``) through a YAML mapping.
+
+    Parameters
+    ----------
+    path : str or Path, the recording.
+    mapping : str or Path, its mapping (columns or arrays, units, sample rate or time
+        column, sections, schedule; ``configs/real/*_mapping.yaml``).
+    no_check : iterable of str, plausibility checks to override (``"all"``: every one).
+    sort : sort rows by time instead of refusing rows out of order.
+    split_gaps : split the record at gaps in its time stamps instead of refusing them.
+
+    Returns
+    -------
+    Record, or list of Record
+        The record in SI (gyro rad/s or rad, accelerometers m/s² or m/s) with its time
+        base fitted; a list, one per segment, when it is split at gaps (``split_gaps`` or
+        the mapping's ``time_base.gaps: split``).
+
+    Raises
+    ------
+    SinsError
+        Naming the file and the column, array or key at fault with the measured figure.
+    """
+    from sinscli.recordings.importer import import_recording as _import
+
+    tables = _import(path, mapping, no_check, sort=sort, split=split_gaps)
+    records = [Record(t.data, {**t.meta, "units": t.units}) for t in tables]
+    split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
+    return records if split else records[0]
+
+
+def calibrate(record, *, method: str | None = None, schedule=None,
+              check_static: bool = True, no_check=()) -> Calibration:
+    """Estimate calibration coefficients from a calibration session.
+
+    Parameters
+    ----------
+    record : Record or path of an IMU Parquet, a session with ``section`` labels and its
+        schedule in the metadata (``simulate_calibration``, or ``import_recording`` with a
+        mapping that names the schedule).
+    method : estimator name (``sinscli.calibration.names.METHOD_NAMES``) [default: the
+        schedule's].
+    schedule : path of a schedule YAML, or a ``Schedule``, instead of the session's.
+    check_static : refuse static holds far noisier than the noise.
+    no_check : plausibility checks to override (``"all"``: every one; ``"scale-factor"``).
+
+    Returns
+    -------
+    Calibration
+        Per triad the bias B (3,) (rad/s, m/s², or counts) and the matrix K (3, 3) of
+        ``U = B + K x``, their standard errors, residuals per position and the checks.
+    """
+    from sinscli.calibration.calibrate import calibrate_table
+    from sinscli.pipeline.calibration import layout
+
+    rec = Record.of(record)
+    where = str(rec.path) if rec.path is not None else "session"
+    if isinstance(schedule, (str, Path)):
+        from sinscli.calibration.schedules import load_schedule
+
+        schedule = load_schedule(schedule)
+    body, _ = calibrate_table(rec.table, where, method, schedule, check_static=check_static,
+                              no_check=tuple(no_check))
+    session = None if rec.path is None else str(rec.path)
+    return Calibration.from_body(body, session=session, layout=layout(rec.meta))
+
+
+def align(record, *, latitude_deg: float | None = None, window=None,
+          heading: str | None = None, heading_deg: float | None = None, config=None,
+          overrides: dict | None = None) -> Alignment:
+    """Initial attitude on a static window: leveling, then gyrocompassing.
+
+    Parameters
+    ----------
+    record : Record or path of an IMU Parquet (calibrated: not raw counts).
+    latitude_deg : site latitude, degrees [default: the config's, else the record's].
+    window : (t0, t1) s of the record's stamps [default: the static window detected].
+    heading : ``"auto"`` (gyrocompass when well conditioned, else heading unknown),
+        ``"gyrocompass"`` (refuse instead) or ``"unknown"`` (level only).
+    heading_deg : a known compass heading (deg, clockwise from north) instead.
+    config : an ``AlignmentConfig``, a dict or the path of a YAML
+        (``configs/alignment/*.yaml``: detector, gyrocompass, sensor errors).
+    overrides : dict of config keys over ``config`` (dotted paths as nested dicts).
+
+    Returns
+    -------
+    Alignment
+        ``dcm`` (3, 3) body -> reference, ``quaternion`` (4,), ``euler`` (3,) rad
+        ``[yaw, pitch, roll]``, ``heading`` (gyrocompass | given | unknown; yaw 0 when
+        unknown), ``gyro_bias`` (3,) rad/s, ``window``, ``expected_accuracy`` (rad, 1σ).
+    """
+    from sinscli.alignment import AlignmentConfig, align_table
+
+    given = {k: v for k, v in (("latitude_deg", latitude_deg),
+                               ("window", None if window is None else list(window)),
+                               ("given_heading_deg", heading_deg), ("heading", heading))
+             if v is not None}
+    cfg = load_settings(AlignmentConfig, config, overrides, given)
+    rec = Record.of(record)
+    return align_table(rec.table, cfg, str(rec.path) if rec.path is not None else "record")
+
+
+def noise(record, *, window=None, sections=None, detect: bool = False, config=None,
+          overrides: dict | None = None):
+    """Overlapping Allan deviation of every axis of a static record and its noise terms.
+
+    Parameters
+    ----------
+    record : Record or path of an IMU Parquet (a path is read in chunks: any length).
+    window : (t0, t1) s; sections : labels to pool; detect : the longest static stretch
+        (at most one of the three; default the whole record).
+    config : a ``NoiseConfig``, a dict or a YAML path (``configs/noise/*.yaml``).
+    overrides : dict of config keys over ``config``.
+
+    Returns
+    -------
+    sinscli.noise.analysis.NoiseResult
+        ``curve`` (DataFrame: τ s, Allan deviation per axis with its interval), ``units``,
+        ``meta`` and ``body`` (the terms: angle / velocity random walk, bias instability,
+        … each with value, std, unit and τ range; ``body['gyro']['x']['arw']``).
+    """
+    from sinscli.noise.analysis import NoiseConfig, analyse
+
+    given = {k: v for k, v in (("window", None if window is None else list(window)),
+                               ("sections", list(sections) if sections else None),
+                               ("detect", detect or None)) if v is not None}
+    cfg = load_settings(NoiseConfig, config, overrides, given)
+    if isinstance(record, (str, Path)):
+        return analyse(record, cfg)
+    rec = Record.of(record)
+    if rec.path is not None and Path(rec.path).is_file():
+        return analyse(rec.path, cfg)
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="sinscli-noise-") as tmp:
+        return analyse(Record(rec.data, rec.meta).save(Path(tmp) / "record.parquet"), cfg)
+
+
+def integrate(record, method: str = "SAKS3h4", *, calibration=None, alignment=None,
+              alignment_bias: bool = False, initial: str | None = None,
+              initial_euler_deg=None, initial_quaternion=None, initial_dcm=None,
+              bias_window=None, mounting_euler_deg=None, estimate_mounting=None,
+              earth_rate: bool = False, latitude_deg: float | None = None,
+              rate_to_increment: str | None = None, section: str | None = None, window=None,
+              columns=None, every: int = 1, coning_compensation: str | None = None,
+              coning_window_s: float = 1.0) -> Attitude:
+    """Attitude from a record's gyro outputs by an integration method (the whole record in
+    memory; ``sinscli integrate`` streams long records with the same results).
+
+    Parameters
+    ----------
+    record : Record or path of an IMU Parquet.
+    method : a method of the registry (``sinscli methods``), e.g. ``"SAKS3h4"``.
+    calibration : Calibration or path of a calibration YAML, applied first.
+    alignment : Alignment or path: the initial attitude (the integration must start on
+        its window: give ``window`` from its start).
+    alignment_bias : remove the alignment's gyro bias (rad/s) from the gyros.
+    initial : ``"truth"``, ``"level"`` or ``"reference"`` [default: level, zero yaw].
+    initial_euler_deg : (3,) yaw, pitch, roll, degrees; initial_quaternion : (4,) scalar
+        first; initial_dcm : (9,) or (3, 3) body -> reference — the body's attitude.
+    bias_window : (t0, t1) s, a static window whose mean gyro rate is removed as a bias.
+    mounting_euler_deg : (3,) degrees, the body's attitude relative to the IMU.
+    estimate_mounting : (t0, t1) s, estimate the mounting against the reference attitude.
+    earth_rate : integrate relative to the geographic frame (needs ``latitude_deg`` or an
+        alignment); latitude_deg : degrees.
+    rate_to_increment : ``"cubic"`` or ``"trapezoid"``: rate samples into increments for
+        an increment method.
+    section : a section label, or window : (t0, t1) s — integrate only that span.
+    columns : iterable of column names or groups (time, quaternion, euler, dcm, errors,
+        ref_errors) [default: time, quaternion, euler and the errors available].
+    every : keep every K-th update (the initial attitude is update 0).
+    coning_compensation : ``"law"`` or the path of a ``sweep_coning`` fits YAML.
+    coning_window_s : sliding window of the coning estimate, s.
+
+    Returns
+    -------
+    Attitude
+        (n,) instants ``t`` s; ``quaternion`` (n, 4); ``euler`` (n, 3) rad and
+        ``euler_deg``; errors against truth or reference (rad) where the record has one;
+        ``meta`` (method, frame, initial attitude, calibration, bias…); ``lines`` (what
+        ``sinscli integrate`` prints).
+    """
+    import tempfile
+
+    import numpy as np
+
+    from sinscli.integrators import get_method
+    from sinscli.memory import integration_bytes, require_memory
+    from sinscli.pipeline import PipelineSpec, run_pipeline
+
+    try:
+        m = get_method(method)
+    except SinsError as exc:
+        raise SinsError(exc.message, option="method", value=method) from None
+    if alignment_bias and alignment is None:
+        raise SinsError("needs an alignment (alignment=...)", option="alignment_bias")
+    if every < 1:
+        raise SinsError("must be a positive integer", option="every", value=every)
+    given = [n for n, v in (("initial", initial), ("initial_euler_deg", initial_euler_deg),
+                            ("initial_quaternion", initial_quaternion),
+                            ("initial_dcm", initial_dcm), ("alignment", alignment))
+             if v is not None]
+    if len(given) > 1:
+        raise SinsError(f"give {given[0]} or {given[1]}, not both", option=given[1])
+    want = None
+    if columns is not None:
+        from sinscli.integrators.record import column_group
+
+        names = []
+        for item in columns:
+            try:
+                names += [c for c in column_group(item) if c not in names]
+            except ValueError as exc:
+                raise SinsError(str(exc), option="columns", value=item) from None
+        want = tuple(names) if "t" in names else ("t", *names)
+    rec = Record.of(record)
+    where = str(rec.path) if rec.path is not None else "record"
+    require_memory(integration_bytes(len(rec)), f"{where}: {len(rec):.3g} gyro samples",
+                   "integrate a shorter record")
+
+    def flat(v):
+        return None if v is None else tuple(np.asarray(v, dtype=float).ravel())
+
+    with tempfile.TemporaryDirectory(prefix="sinscli-integrate-") as tmp:
+        # the whole-record pipeline takes its calibration and alignment as files
+        files = {}
+        for name, obj, cls in (("calibration", calibration, Calibration),
+                               ("alignment", alignment, Alignment)):
+            if obj is None or isinstance(obj, (str, Path)):
+                files[name] = obj
+            elif isinstance(obj, cls) and obj.path is not None and Path(obj.path).is_file():
+                files[name] = obj.path
+            elif isinstance(obj, cls):
+                if isinstance(obj, Calibration) and obj.layout is not None:
+                    obj = dataclasses.replace(obj, body={**obj.body, "layout": obj.layout})
+                files[name] = dataclasses.replace(obj).save(Path(tmp) / f"{name}.yaml")
+            else:
+                raise SinsError(f"expected a {cls.__name__} or a path, got "
+                                f"{type(obj).__name__}", option=name)
+        spec = PipelineSpec(
+            method=m.name, initial=initial, initial_euler_deg=flat(initial_euler_deg),
+            initial_quaternion=flat(initial_quaternion), initial_dcm=flat(initial_dcm),
+            alignment=files["alignment"], alignment_bias=alignment_bias,
+            calibration=files["calibration"],
+            bias_window=None if bias_window is None else tuple(bias_window),
+            mounting_euler_deg=flat(mounting_euler_deg),
+            estimate_mounting=None if estimate_mounting is None else tuple(estimate_mounting),
+            earth_rate=earth_rate, latitude_deg=latitude_deg,
+            rate_to_increment=rate_to_increment, section=section,
+            window=None if window is None else tuple(float(v) for v in window),
+            dcm=want is not None and any(c.startswith("c") for c in want),
+            coning_compensation=coning_compensation, coning_window_s=coning_window_s)
+        df, units, meta, lines = run_pipeline(rec.table, spec, where)
+    if want is not None:
+        missing = [c for c in want if c not in df.columns]
+        if missing:
+            raise SinsError(f"not available for {where} (it has {', '.join(df.columns)})",
+                            option="columns", value=missing[0], column=missing[0])
+        df = df[list(want)]
+    if every > 1:
+        df = df.iloc[::every].reset_index(drop=True)
+    meta.update({"source": where, "earth_rate": earth_rate, "columns": list(df.columns),
+                 "every": int(every), "units": {c: units[c] for c in df.columns if c in units}})
+    return Attitude(df, meta, lines)
