@@ -220,7 +220,11 @@ def read_alignment(path: Path | str) -> Alignment:
 
     from sinscli.io import read_yaml_artefact
 
-    return dataclasses.replace(from_dict(read_yaml_artefact(path, KIND), path), path=Path(path))
+    try:
+        doc = read_yaml_artefact(path, KIND)
+        return dataclasses.replace(from_dict(doc, path), path=Path(path))
+    except ArtefactError as exc:
+        raise exc.located(path)
 
 
 def write_alignment(path: Path | str, alignment: Alignment, force: bool = False,

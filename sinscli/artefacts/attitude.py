@@ -39,7 +39,10 @@ class Attitude:
         """Read an attitude Parquet (``sinscli integrate``'s output)."""
         from sinscli.io import read_table
 
-        table = read_table(path, "attitude")
+        try:
+            table = read_table(path, "attitude")
+        except SinsError as exc:
+            raise exc.located(path)
         return cls(table.data, table.meta, path=Path(path))
 
     def save(self, path: Path | str, force: bool = False) -> Path:

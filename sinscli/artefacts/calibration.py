@@ -109,7 +109,10 @@ class Calibration:
         per triad; ArtefactError naming the file and key)."""
         from sinscli.pipeline.calibration import load_calibration
 
-        doc = load_calibration(path)
+        try:
+            doc = load_calibration(path)
+        except SinsError as exc:
+            raise exc.located(path)
         return cls.from_body(doc, path=path)
 
     def save(self, path: Path | str, force: bool = False, meta: dict | None = None) -> Path:

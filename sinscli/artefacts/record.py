@@ -40,7 +40,10 @@ class Record:
         """Read and validate an IMU Parquet (ArtefactError naming the file and column)."""
         from sinscli.io import read_table
 
-        table = read_table(path, "imu")
+        try:
+            table = read_table(path, "imu")
+        except SinsError as exc:
+            raise exc.located(path)
         return cls(table.data, table.meta, Path(path))
 
     def save(self, path: Path | str, force: bool = False) -> Path:
@@ -127,7 +130,9 @@ class Record:
         from sinscli.io.schemas import get_schema
 
         data = pd.DataFrame(cols)
-        validate(data, full, get_schema("imu"), "arrays")
+        schema = get_schema("imu")
+        validate(data, {"schema": schema.name, "schema_version": schema.version, **full}, schema,
+                 "arrays")
         return cls(data, full)
 
     # -- what is in it -------------------------------------------------------------------
