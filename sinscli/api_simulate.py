@@ -50,13 +50,15 @@ def _seed(seed: int | None) -> tuple:
     return np.random.default_rng(seed), int(seed)
 
 
-def simulate_motion(config=None, *, overrides: dict | None = None) -> Record:
+def simulate_motion(config=None, *, overrides: dict | None = None,
+                    name: str | None = None) -> Record:
     """An exact IMU record of a reference motion (coning, cone, rotation, fixed base).
 
     Parameters
     ----------
     config : dict, YAML path (``configs/thesis/fig4.yaml``) or ``SimulationConfig``.
     overrides : nested dict of keys over ``config`` (``{"gyro_kind": "increment"}``).
+    name : the config's name in messages [default: its path].
 
     Returns
     -------
@@ -68,7 +70,7 @@ def simulate_motion(config=None, *, overrides: dict | None = None) -> Record:
     from sinscli.motion.config import SimulationConfig, simulate_record
 
     cfg = load_settings(SimulationConfig, config, overrides)
-    df, units, meta = simulate_record(cfg, _where(config) or "simulate motion")
+    df, units, meta = simulate_record(cfg, name or _where(config) or "simulate motion")
     meta.update({"command": "sinscli.api.simulate_motion", "config": to_dict(cfg)})
     return Record(df, {**meta, "units": units})
 
@@ -85,8 +87,8 @@ class CalibrationSession:
     seed: int
 
 
-def simulate_calibration(config, *, seed: int | None = None,
-                         overrides: dict | None = None) -> CalibrationSession:
+def simulate_calibration(config, *, seed: int | None = None, overrides: dict | None = None,
+                         name: str | None = None) -> CalibrationSession:
     """A calibration session on a stand, sample by sample, from a schedule.
 
     Parameters
@@ -95,6 +97,7 @@ def simulate_calibration(config, *, seed: int | None = None,
         ``ScheduleSpec``: positions, site, sensor model, stand errors.
     seed : seed of the random generator (numpy PCG64); recorded as metadata ``seed``.
     overrides : nested dict of keys over ``config`` (``{"sample_rate_hz": 5}``).
+    name : the config's name in messages [default: its path].
 
     Returns
     -------
@@ -107,7 +110,7 @@ def simulate_calibration(config, *, seed: int | None = None,
 
     spec = load_settings(ScheduleSpec, config, overrides)
     rng, seed = _seed(seed)
-    sim = simulate_session(spec, rng, _where(config) or "schedule")
+    sim = simulate_session(spec, rng, name or _where(config) or "schedule")
     rec = Record(sim.data, {**sim.meta, "seed": seed, "units": sim.units})
     return CalibrationSession(rec, sim.stand_states, sim.stand_units, sim.schedule, seed)
 

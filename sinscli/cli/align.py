@@ -65,11 +65,11 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
         raise click.UsageError("Missing argument 'RECORD' (an IMU Parquet), or give --study.")
     if seed is not None:
         raise click.UsageError("--seed applies to --study only (align draws no random numbers)")
-    from sinscli.alignment import AlignmentConfig, align_table, write_alignment
+    from sinscli.alignment import AlignmentConfig
+    from sinscli.api import Record, align as level
     from sinscli.cli.options import load_with_set, steps, summary
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.config import load_config, merge_overrides, to_dict
-    from sinscli.io import read_table
 
     given = {k: v for k, v in (("latitude_deg", latitude_deg), ("window", window),
                                ("given_heading_deg", heading_deg), ("heading", heading_mode))
@@ -78,13 +78,13 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
                                                           merge_overrides(ov, given)), config)
     prepare_outputs([output], [record, config], force)
     with steps(quiet, "align", 3) as advance:
-        table = read_table(record, "imu")
+        rec = Record.load(record)
         advance("read")
-        result = align_table(table, cfg, str(record))
+        result = level(rec, config=cfg)
         advance("aligned")
         meta = {"command": "align", "config_file": str(config) if config else None,
                 "config": to_dict(cfg)}
-        write_alignment(output, result, force=force, meta=meta)
+        result.save(output, force=force, meta=meta)
         advance("written")
     e = result.to_dict()
     acc = e["expected_accuracy_deg"]

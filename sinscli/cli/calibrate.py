@@ -85,23 +85,16 @@ def calibrate(session, output, method, schedule, no_static_check, no_check, stud
         raise click.UsageError("--config, --summary, --set and --seed apply to --study only.")
     if scheduler is not None or resume or batch is not None:
         raise click.UsageError("--scheduler, --resume and --batch apply to --study only.")
-    from sinscli.calibration.calibrate import calibrate_table
+    from sinscli.api import calibrate as estimate
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs
-    from sinscli.io import read_table, write_yaml_artefact
     from sinscli.plausibility.base import summary as checks_summary
 
     prepare_outputs([output], [session, schedule], force)
-    table = read_table(session, "imu")
-    sched = None
-    if schedule is not None:
-        from sinscli.calibration.schedules import load_schedule
-
-        sched = load_schedule(schedule)
-    body, est = calibrate_table(table, str(session), method, sched,
-                                check_static=not no_static_check, no_check=no_check)
-    write_yaml_artefact(output, "calibration", body, force=force,
-                        meta={"command": "calibrate", "session": str(session)})
+    cal = estimate(session, method=method, schedule=schedule, check_static=not no_static_check,
+                   no_check=no_check)
+    cal.save(output, force=force, meta={"command": "calibrate", "session": str(session)})
+    body = cal.body
     warn_overrides(body["plausibility"])
     if not quiet:
         click.echo(f"{output}: method {body['method']} on {len(body['positions_used'])} positions")

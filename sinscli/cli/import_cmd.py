@@ -54,7 +54,8 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
     from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.io import atomic_set, write_table
     from sinscli.plausibility.base import summary
-    from sinscli.recordings.importer import import_recording, memory_needed
+    from sinscli.api import import_recording
+    from sinscli.recordings.importer import memory_needed
 
     prepare_outputs([output], [recording, mapping], force)
     if recording.is_file():
@@ -62,7 +63,9 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
 
         need, what = memory_needed(recording)
         require_memory(need, f"{recording}: {what}", "split the recording")
-    tables = import_recording(recording, mapping, no_check, sort=sort, split=split_gaps)
+    tables = import_recording(recording, mapping, no_check=no_check, sort=sort,
+                              split_gaps=split_gaps)
+    tables = tables if isinstance(tables, list) else [tables]
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     paths = ([sibling(output, SEGMENT_SUFFIX.format(k=k + 1)) for k in range(len(tables))]
              if split else [output])
@@ -72,8 +75,9 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
         for path in stale:                 # segments of an earlier import: gone with it
             files.remove(path)
         for path, table in zip(paths, tables):
-            write_table(path, table.data, "imu", table.units,
-                        {**table.meta, "command": "import"}, force=force)
+            meta = {k: v for k, v in table.meta.items() if k != "units"}
+            write_table(path, table.data, "imu", table.units, {**meta, "command": "import"},
+                        force=force)
     warn_overrides(tables[0].meta["plausibility"])
     if quiet:
         return

@@ -56,7 +56,8 @@ def noise(record, output, curve, window, sections, detect, config, overrides, fo
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.config import merge_overrides
     from sinscli.io import atomic_set, write_table, write_yaml_artefact
-    from sinscli.noise.analysis import analyse, load_noise_config
+    from sinscli.api import noise as analyse
+    from sinscli.noise.analysis import load_noise_config
 
     names = [n.strip() for item in sections for n in item.split(",") if n.strip()]
     given = {k: v for k, v in (("window", window), ("sections", names or None),
@@ -66,7 +67,7 @@ def noise(record, output, curve, window, sections, detect, config, overrides, fo
     curve = curve or curve_path(output)
     prepare_outputs([output, curve], [record, config], force)
     with steps(quiet, "noise", 2) as advance:
-        result = analyse(record, cfg)
+        result = analyse(record, config=cfg)
         advance("analysed")
         common = {"command": "noise", "config_file": str(config) if config else None}
         with atomic_set(force):                   # both files or neither

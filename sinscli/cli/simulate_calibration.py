@@ -36,14 +36,14 @@ def calibration(config, seed, output, stand_states, overrides, force, quiet):
         raise click.UsageError("Missing option '--config' (a schedule YAML, e.g. "
                                "configs/calibration/spatial.yaml).")
     from sinscli.calibration.schedules import ScheduleSpec, resolve
-    from sinscli.calibration.session import simulate_session
+    from sinscli.api import simulate_calibration
     from sinscli.cli.options import load_with_set, steps, summary
     from sinscli.cli.outputs import prepare_outputs, seeded, sibling
     from sinscli.config import load_config
     from sinscli.io import atomic_set, write_table
     from sinscli.memory import require_memory, session_bytes
 
-    rng, seed_meta = seeded(seed)
+    _, seed_meta = seeded(seed)
     spec = load_with_set(overrides, lambda ov: load_config(config, ScheduleSpec, ov), config)
     states_path = stand_states or sibling(output, ".stand.parquet")
     prepare_outputs([output, states_path], [config], force)
@@ -53,15 +53,17 @@ def calibration(config, seed, output, stand_states, overrides, force, quiet):
                    f"{fs:g} Hz over {n / fs:g} s of positions)",
                    "lower 'sample_rate_hz' or shorten the positions")
     with steps(quiet, "simulate calibration", 2) as advance:
-        sim = simulate_session(spec, rng, str(config))
+        sim = simulate_calibration(spec, seed=seed_meta["seed"], name=str(config))
         advance("simulated")
+        rec = sim.record
         common = {"command": "simulate calibration", "config_file": str(config), **seed_meta}
+        meta = {k: v for k, v in rec.meta.items() if k not in ("units", "seed")}
         with atomic_set(force):               # both files or neither; the session last
             write_table(states_path, sim.stand_states, "calibration_stand_states",
                         sim.stand_units, {**common, "session": str(output)}, force=force)
-            write_table(output, sim.data, "imu", sim.units,
-                        {**sim.meta, **common, "stand_states": str(states_path)}, force=force)
+            write_table(output, rec.data, "imu", rec.units,
+                        {**meta, **common, "stand_states": str(states_path)}, force=force)
         advance("written")
-    summary(quiet, f"{output}: {len(sim.data)} samples, {len(sim.schedule.positions)} positions "
+    summary(quiet, f"{output}: {len(rec)} samples, {len(sim.schedule.positions)} positions "
                    f"({spec.name}, method {spec.method}), seed {seed_meta['seed']}; stand "
                    f"states in {states_path}")

@@ -30,16 +30,16 @@ def motion(config, output, overrides, force, quiet):
     """
     from sinscli.cli.options import load_with_set, steps, summary
     from sinscli.cli.outputs import prepare_outputs
-    from sinscli.config import load_config, to_dict
-    from sinscli.io import write_table
-    from sinscli.motion.config import SimulationConfig, simulate_record
+    from sinscli.api import simulate_motion
+    from sinscli.config import load_config
+    from sinscli.motion.config import SimulationConfig
 
     cfg = load_with_set(overrides, lambda ov: load_config(config, SimulationConfig, ov), config)
     prepare_outputs([output], [config], force)
     with steps(quiet, "simulate motion", 2) as advance:
-        df, units, meta = simulate_record(cfg, str(config) if config else "simulate motion")
+        rec = simulate_motion(cfg, name=str(config) if config else "simulate motion")
         advance("simulated")
-        meta.update({"command": "simulate motion", "config": to_dict(cfg)})
-        write_table(output, df, "imu", units, meta, force=force)
+        rec.meta["command"] = "simulate motion"
+        rec.save(output, force=force)
         advance("written")
-    summary(quiet, f"wrote {output} ({len(df)} samples)", err=True)
+    summary(quiet, f"wrote {output} ({len(rec)} samples)", err=True)

@@ -35,23 +35,22 @@ def stand(config, seed, output, overrides, force, quiet):
                                "configs/thesis/ch5_fixed_base.yaml).")
     from sinscli.cli.options import load_with_set, steps, summary
     from sinscli.cli.outputs import prepare_outputs, seeded
-    from sinscli.config import load_config, to_dict
-    from sinscli.io import write_table
+    from sinscli.api import simulate_stand
+    from sinscli.config import load_config
     from sinscli.memory import require_memory
-    from sinscli.motion.stand import StandSessionConfig, simulate_stand, stand_memory_bytes
+    from sinscli.motion.stand import StandSessionConfig, stand_memory_bytes
 
     cfg = load_with_set(overrides, lambda ov: load_config(config, StandSessionConfig, ov), config)
     prepare_outputs([output], [config], force)
-    rng, seed_meta = seeded(seed)
+    _, seed_meta = seeded(seed)
     require_memory(stand_memory_bytes(cfg), f"{config}: {cfg.samples:.3g} samples (key "
                    f"'sample_rate_hz' {cfg.sample_rate_hz:g} Hz over the segments)",
                    "lower 'sample_rate_hz' or shorten the segments")
     with steps(quiet, "simulate stand", 2) as advance:
-        df, units, meta = simulate_stand(cfg, rng)
+        rec = simulate_stand(cfg, seed=seed_meta["seed"])
         advance("simulated")
-        meta.update({"command": "simulate stand", "config_file": str(config),
-                     "config": to_dict(cfg), **seed_meta})
-        write_table(output, df, "imu", units, meta, force=force)
+        rec.meta.update({"command": "simulate stand", "config_file": str(config)})
+        rec.save(output, force=force)
         advance("written")
-    summary(quiet, f"wrote {output} ({len(df)} samples, {len(cfg.segments)} segments, "
+    summary(quiet, f"wrote {output} ({len(rec)} samples, {len(cfg.segments)} segments, "
                    f"seed {seed_meta['seed']})", err=True)
