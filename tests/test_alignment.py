@@ -253,8 +253,11 @@ def test_no_static_window_and_bad_inputs_are_refused():
     with pytest.raises(AlignmentError, match="window 100:200 s holds 0 sample"):
         align_table(tab, AlignmentConfig(window=(100, 200)), "x")
     del tab.meta["latitude_rad"]
-    with pytest.raises(AlignmentError, match="no latitude: give --latitude-deg"):
+    with pytest.raises(AlignmentError, match="no latitude given") as err:
         align_table(tab, AlignmentConfig(), "x")
+    assert (err.value.option, err.value.file) == ("latitude_deg", "x")
+    assert err.value.render(lambda o: "--" + o.replace("_", "-")).startswith(
+        "x: --latitude-deg: no latitude given")
     tab.meta["latitude_rad"] = LAT
     tab.data = tab.data.drop(columns=list(ACCEL))
     with pytest.raises(AlignmentError, match="no column 'accel_x'"):

@@ -268,8 +268,8 @@ def align_table(table, cfg: AlignmentConfig, where: str = "record") -> Alignment
     latitude = next((v for v in (cfg.latitude, meta.get("latitude_rad"), site.get("latitude"))
                      if v is not None), None)
     if latitude is None:
-        raise AlignmentError(f"{where}: no latitude: give --latitude-deg (or key "
-                             "'latitude_deg'); the record's metadata has no 'latitude_rad'")
+        raise AlignmentError("no latitude given (or key 'latitude_deg'), and the record's "
+                             "metadata has no 'latitude_rad'", option="latitude_deg", file=where)
     height = next((float(v) for v in (cfg.height_m, meta.get("height_m"), site.get("height_m"))
                    if v is not None), 0.0)
     gyro_spec, accel_spec, source = cfg.gyro, cfg.accel, "config"

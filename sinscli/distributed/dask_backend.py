@@ -85,11 +85,11 @@ def _connect(scheduler: Scheduler, n_tasks: int):
     try:
         return Client(scheduler.address, timeout=timeout), None
     except (OSError, TimeoutError) as exc:
-        raise DistributedError(f"--scheduler {scheduler.address}: no Dask scheduler answered "
-                               f"within {timeout:g} s ({type(exc).__name__}: "
+        raise DistributedError(f"no Dask scheduler answered within {timeout:g} s ({type(exc).__name__}: "
                                f"{str(exc).splitlines()[0] if str(exc) else 'no reply'}); "
                                "start one with `dask scheduler` and its workers with "
-                               f"`dask worker {scheduler.address}`") from None
+                               f"`dask worker {scheduler.address}`", option="scheduler",
+                               value=scheduler.address) from None
 
 
 def run_on_dask(tasks, fn, shared, scheduler: Scheduler) -> Iterator[tuple[object, object]]:
@@ -113,9 +113,9 @@ def run_on_dask(tasks, fn, shared, scheduler: Scheduler) -> Iterator[tuple[objec
                     result = fut.result()
                 except KilledWorker as exc:
                     raise DistributedError(
-                        f"--scheduler {scheduler.text}: task {task.id} ({task.label}) killed "
-                        f"its workers repeatedly ({exc}); the finished tasks are kept: rerun "
-                        "with --resume") from None
+                        f"task {task.id} ({task.label}) killed its workers repeatedly "
+                        f"({exc}); the finished tasks are kept: rerun with --resume",
+                        option="scheduler", value=scheduler.text) from None
                 fut.release()
                 yield task, result
         finally:

@@ -23,7 +23,7 @@ _TCP = re.compile(r"tcp://(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.\-]+):(?P<port
 
 class DistributedError(SinsError):
     """A scheduler asked for cannot be used (Dask absent, nothing answers, workers keep
-    dying); the message names ``--scheduler``."""
+    dying); ``option`` is ``scheduler``."""
 
 
 @dataclass(frozen=True)
@@ -88,6 +88,6 @@ def require_dask(scheduler: Scheduler) -> None:
         import distributed  # noqa: F401
     except ImportError as exc:
         raise DistributedError(
-            f"--scheduler {scheduler.text}: Dask is not installed ({exc.name or 'dask'} "
-            "missing); install it with pip install 'sinscli[dask]', or drop --scheduler "
-            "to run in this process") from None
+            f"Dask is not installed ({exc.name or 'dask'} missing); install it with pip "
+            "install 'sinscli[dask]', or give no scheduler to run in this process",
+            option="scheduler", value=scheduler.text) from None

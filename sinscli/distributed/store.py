@@ -111,7 +111,8 @@ class Parts:
         for field in FIELDS:
             if stored.get(field) != self.identity[field]:
                 raise ArtefactError(_mismatch(self.path, field, stored.get(field),
-                                              self.identity[field]))
+                                              self.identity[field]), option="resume",
+                                    file=self.path)
         self._begun = True
 
     def _manifest(self) -> dict:
@@ -232,5 +233,5 @@ def _mismatch(path: Path, field: str, stored, now) -> str:
     hint = {"config": "the config (or a schedule it names) changed",
             "seed": "give the seed it was written with, or drop --seed",
             "split": "give the same --batch"}.get(field, "it belongs to another run")
-    return (f"--resume: {path} was written {what(stored)}, not {what(now)} ({hint}); rerun "
+    return (f"{path} was written {what(stored)}, not {what(now)} ({hint}); rerun "
             "without --resume and with --force to start over")
