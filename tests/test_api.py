@@ -176,3 +176,20 @@ def test_errors_carry_what_is_at_fault(tmp_path):
     with pytest.raises(SinsError) as err:
         sinscli.Record.from_arrays([0.0, 1.0], np.zeros((2, 3)), gyro_kind="degrees")
     assert err.value.option == "gyro_kind"
+
+
+def test_integrate_with_a_calibration_in_memory_is_applying_it_first(tmp_path):
+    real = CONFIGS / "real"
+    session = sinscli.import_recording(real / "example_ferraris_session.csv",
+                                       real / "ferraris_mapping.yaml")
+    cal = sinscli.calibrate(session)
+    assert cal.path is None and cal.layout is not None
+    a = sinscli.integrate(session, "poisson-rk4", calibration=cal)
+    b = sinscli.integrate(cal.apply(session), "poisson-rk4")
+    assert np.array_equal(a.quaternion, b.quaternion)
+    assert a.meta["calibration"]["layout_checked"] is True
+    # from a file, the session it names is found and the layout checked the same way
+    session.save(tmp_path / "session.parquet")
+    cal2 = sinscli.calibrate(tmp_path / "session.parquet")
+    c = sinscli.integrate(session, "poisson-rk4", calibration=cal2.save(tmp_path / "cal.yaml"))
+    assert np.array_equal(a.quaternion, c.quaternion)
