@@ -11,9 +11,10 @@ __version__ = "0.1.0"
 #: the module the public API lives in, loaded on first use of one of its names (so that
 #: ``import sinscli`` — and ``sinscli --help`` — import no numpy, pandas or pyarrow)
 API_MODULE = "sinscli.api"
-#: the names ``sinscli.<name>`` gives from :mod:`sinscli.api`
+#: the names ``sinscli.<name>`` gives from :mod:`sinscli.api` (its ``noise`` is
+#: ``noise_terms`` here: ``sinscli.noise`` is a subpackage)
 API_NAMES = ("Alignment", "Attitude", "Calibration", "CalibrationSession", "Record", "align",
-             "calibrate", "import_recording", "integrate", "noise", "simulate_calibration",
+             "calibrate", "import_recording", "integrate", "noise_terms", "simulate_calibration",
              "simulate_motion", "simulate_stand", "sweep_coning")
 __all__ = ["__version__", *API_NAMES]
 

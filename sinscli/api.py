@@ -30,7 +30,7 @@ from sinscli.artefacts import Attitude, Calibration, Record
 from sinscli.errors import SinsError
 
 __all__ = ["Alignment", "Attitude", "Calibration", "CalibrationSession", "Record", "align",
-           "calibrate", "import_recording", "integrate", "load_settings", "noise",
+           "calibrate", "import_recording", "integrate", "load_settings", "noise", "noise_terms",
            "simulate_calibration", "simulate_motion", "simulate_stand", "sweep_coning"]
 
 
@@ -172,6 +172,11 @@ def noise(record, *, window=None, sections=None, detect: bool = False, config=No
 
     with tempfile.TemporaryDirectory(prefix="sinscli-noise-") as tmp:
         return analyse(Record(rec.data, rec.meta).save(Path(tmp) / "record.parquet"), cfg)
+
+
+#: :func:`noise` under the name ``sinscli`` gives it: ``sinscli.noise`` is the package of the
+#: Allan-variance code, which an import of any of its modules binds on ``sinscli``
+noise_terms = noise
 
 
 def integrate(record, method: str = "SAKS3h4", *, calibration=None, alignment=None,

@@ -3,6 +3,7 @@ itself: exact simulated attitudes, the coefficients a noiseless session was simu
 with, the true inputs of a calibration session, the true attitude of a fixed base, the
 noise density a static record was simulated with; and its errors' fields."""
 
+import importlib
 import subprocess
 import sys
 from pathlib import Path
@@ -136,7 +137,10 @@ def test_noise_finds_the_simulated_noise_density():
                                        overrides={"positions": [{"name": "hold", "up": "+z",
                                                                  "north": "+y",
                                                                  "duration_s": 300}]})
-    res = sinscli.noise(sim.record)
+    importlib.import_module("sinscli.noise.allan")     # binds sinscli.noise, the package
+
+    res = sinscli.noise_terms(sim.record)
+    assert sinscli.api.noise is sinscli.noise_terms
     arw = res.body["gyro"]["x"]["angle_random_walk"]
     assert arw["resolved"] and arw["unit"] == "deg/sqrt(h)"
     # white noise 0.007 °/s/√Hz plus the sample quantization's, q / √(12 fs) with
