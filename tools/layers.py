@@ -17,6 +17,10 @@ Why each package sits where it does (what it imports decides, not its name):
 - ``recordings``: real recordings -> IMU tables; it needs the domain's checks and models
   but gets the calibration schedule reader passed in by its caller.
 - ``pipelines``: the attitude pipeline on a recording.
+- ``api``: the public Python API (``sinscli.api``, the simulations in ``api_simulate``) and
+  its typed artefacts (``artefacts``: a calibration applies through the pipeline's
+  calibration step); ``sinscli`` itself names the API's module only by string, loaded on
+  first use (a declared registry below).
 - ``report``: the report, its items and the analysis behind them (``report.chapter5``,
   ``report.attitude_figures``).
 - ``cli``: the command line (``__main__`` runs it).
@@ -35,6 +39,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
                "sinscli.plausibility"),
     "recordings": ("sinscli.recordings",),
     "pipelines": ("sinscli.pipeline",),
+    "api": ("sinscli.artefacts", "sinscli.api", "sinscli.api_simulate"),
     "report": ("sinscli.report",),
     "cli": ("sinscli.cli", "sinscli.__main__"),
 }
@@ -43,6 +48,8 @@ LAYERS: dict[str, tuple[str, ...]] = {
 #: importlib when asked (dependency inversion by design): module -> what the registry is.
 #: A string reference to a higher layer from any other module is an upward edge.
 REGISTRIES: dict[str, str] = {
+    "sinscli": "the public API's names, loaded from API_MODULE on first use (so that "
+               "`import sinscli` stays cheap)",
     "sinscli.io.schemas": "the table schemas registered by the modules that write them "
                           "(SCHEMA_MODULES) and the frame names of the attitude conventions "
                           "(FRAMES_MODULE)",
