@@ -20,7 +20,6 @@ Units are SI (s, rad, rad/s, m/s²) except where a name says ``_deg``.
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 from sinscli.alignment.artefact import Alignment
@@ -181,6 +180,23 @@ def noise(record, *, window=None, sections=None, detect: bool = False, config=No
 noise_terms = noise
 
 
+def _given(obj, cls, name: str):
+    """A calibration or alignment as the pipeline takes it: the file it was read from or
+    saved to (so messages name it), else the object itself (a calibration: its document,
+    with its session's sensor layout when it was made in memory)."""
+    if obj is None or isinstance(obj, (str, Path)):
+        return obj
+    if not isinstance(obj, cls):
+        raise SinsError(f"expected a {cls.__name__} or a path, got {type(obj).__name__}",
+                        option=name)
+    if obj.path is not None and Path(obj.path).is_file():
+        return obj.path
+    if isinstance(obj, Calibration):
+        return obj.body if obj.layout is None or isinstance(obj.body.get("layout"), dict) \
+            else {**obj.body, "layout": obj.layout}
+    return obj
+
+
 def integrate(record, method: str = "SAKS3h4", *, calibration=None, alignment=None,
               alignment_bias: bool = False, initial: str | None = None,
               initial_euler_deg=None, initial_quaternion=None, initial_dcm=None,
@@ -189,8 +205,8 @@ def integrate(record, method: str = "SAKS3h4", *, calibration=None, alignment=No
               rate_to_increment: str | None = None, section: str | None = None, window=None,
               columns=None, every: int = 1, coning_compensation: str | None = None,
               coning_window_s: float = 1.0) -> Attitude:
-    """Attitude from a record's gyro outputs by an integration method (the whole record in
-    memory; ``sinscli integrate`` streams long records with the same results).
+    """Attitude from a record's gyro outputs by an integration method: the pipeline of
+    ``sinscli integrate`` (the same loop and results) on a record in memory.
 
     Parameters
     ----------
@@ -225,32 +241,13 @@ def integrate(record, method: str = "SAKS3h4", *, calibration=None, alignment=No
         ``meta`` (method, frame, initial attitude, calibration, bias…); ``lines`` (what
         ``sinscli integrate`` prints).
     """
-    import tempfile
-
     import numpy as np
 
-    from sinscli.integrators import get_method
-    from sinscli.memory import integration_bytes, require_memory
+    from sinscli.integrators.attitude_table import column_group
     from sinscli.pipeline import PipelineSpec, run_pipeline
 
-    try:
-        m = get_method(method)
-    except SinsError as exc:
-        raise SinsError(exc.message, option="method", value=method) from None
-    if alignment_bias and alignment is None:
-        raise SinsError("needs an alignment (alignment=...)", option="alignment_bias")
-    if every < 1:
-        raise SinsError("must be a positive integer", option="every", value=every)
-    given = [n for n, v in (("initial", initial), ("initial_euler_deg", initial_euler_deg),
-                            ("initial_quaternion", initial_quaternion),
-                            ("initial_dcm", initial_dcm), ("alignment", alignment))
-             if v is not None]
-    if len(given) > 1:
-        raise SinsError(f"give {given[0]} or {given[1]}, not both", option=given[1])
     want = None
     if columns is not None:
-        from sinscli.integrators.record import column_group
-
         names = []
         for item in columns:
             try:
@@ -260,50 +257,23 @@ def integrate(record, method: str = "SAKS3h4", *, calibration=None, alignment=No
         want = tuple(names) if "t" in names else ("t", *names)
     rec = Record.of(record)
     where = str(rec.path) if rec.path is not None else "record"
-    require_memory(integration_bytes(len(rec)), f"{where}: {len(rec):.3g} gyro samples",
-                   "integrate a shorter record")
 
     def flat(v):
         return None if v is None else tuple(np.asarray(v, dtype=float).ravel())
 
-    with tempfile.TemporaryDirectory(prefix="sinscli-integrate-") as tmp:
-        # the whole-record pipeline takes its calibration and alignment as files
-        files = {}
-        for name, obj, cls in (("calibration", calibration, Calibration),
-                               ("alignment", alignment, Alignment)):
-            if obj is None or isinstance(obj, (str, Path)):
-                files[name] = obj
-            elif isinstance(obj, cls) and obj.path is not None and Path(obj.path).is_file():
-                files[name] = obj.path
-            elif isinstance(obj, cls):
-                if isinstance(obj, Calibration) and obj.layout is not None:
-                    obj = dataclasses.replace(obj, body={**obj.body, "layout": obj.layout})
-                files[name] = dataclasses.replace(obj).save(Path(tmp) / f"{name}.yaml")
-            else:
-                raise SinsError(f"expected a {cls.__name__} or a path, got "
-                                f"{type(obj).__name__}", option=name)
-        spec = PipelineSpec(
-            method=m.name, initial=initial, initial_euler_deg=flat(initial_euler_deg),
-            initial_quaternion=flat(initial_quaternion), initial_dcm=flat(initial_dcm),
-            alignment=files["alignment"], alignment_bias=alignment_bias,
-            calibration=files["calibration"],
-            bias_window=None if bias_window is None else tuple(bias_window),
-            mounting_euler_deg=flat(mounting_euler_deg),
-            estimate_mounting=None if estimate_mounting is None else tuple(estimate_mounting),
-            earth_rate=earth_rate, latitude_deg=latitude_deg,
-            rate_to_increment=rate_to_increment, section=section,
-            window=None if window is None else tuple(float(v) for v in window),
-            dcm=want is not None and any(c.startswith("c") for c in want),
-            coning_compensation=coning_compensation, coning_window_s=coning_window_s)
-        df, units, meta, lines = run_pipeline(rec.table, spec, where)
-    if want is not None:
-        missing = [c for c in want if c not in df.columns]
-        if missing:
-            raise SinsError(f"not available for {where} (it has {', '.join(df.columns)})",
-                            option="columns", value=missing[0], column=missing[0])
-        df = df[list(want)]
-    if every > 1:
-        df = df.iloc[::every].reset_index(drop=True)
-    meta.update({"source": where, "earth_rate": earth_rate, "columns": list(df.columns),
-                 "every": int(every), "units": {c: units[c] for c in df.columns if c in units}})
+    spec = PipelineSpec(
+        method=method, initial=initial, initial_euler_deg=flat(initial_euler_deg),
+        initial_quaternion=flat(initial_quaternion), initial_dcm=flat(initial_dcm),
+        alignment=_given(alignment, Alignment, "alignment"), alignment_bias=alignment_bias,
+        calibration=_given(calibration, Calibration, "calibration"),
+        bias_window=None if bias_window is None else tuple(bias_window),
+        mounting_euler_deg=flat(mounting_euler_deg),
+        estimate_mounting=None if estimate_mounting is None else tuple(estimate_mounting),
+        earth_rate=earth_rate, latitude_deg=latitude_deg, rate_to_increment=rate_to_increment,
+        section=section, window=None if window is None else tuple(float(v) for v in window),
+        coning_compensation=coning_compensation, coning_window_s=coning_window_s,
+        columns=want, every=every)
+    df, units, meta, lines = run_pipeline(rec.table, spec, where)
+    meta.update({"source": where, "earth_rate": earth_rate,
+                 "units": {c: units[c] for c in df.columns if c in units}})
     return Attitude(df, meta, lines)

@@ -5,6 +5,8 @@ library's own name for it, e.g. ``bias_window``), the config or artefact ``key``
 ``file``, the ``column`` and the offending ``value`` — beside a message that says *why*
 in the library's words. A caller maps the fields to its own words: the command line maps
 ``option`` to its flag (:func:`SinsError.render`), a notebook user reads the fields.
+A message may name other parameters too, as ``<<name>>`` (``"give <<section>> or
+<<window>>, not both"``): :meth:`SinsError.render` spells them as the caller does.
 A function that does not know the file it works on raises without one; the caller that
 does adds it on the way out (:meth:`SinsError.located`), so no ``where`` string is
 threaded through the library.
@@ -15,6 +17,7 @@ for a report and exits with :data:`EXIT_INTERNAL`.
 
 from __future__ import annotations
 
+import re
 from typing import Callable
 
 #: exit code of a domain error (bad input, an output that may not be written, too little memory)
@@ -70,10 +73,16 @@ class SinsError(Exception):
             name = flag(self.option) if flag is not None else self.option
             head.append(name if self.value is None else f"{name} {_show(self.value)}")
             head[-1] += ":"
-        return " ".join(head + [self.message]) if head else self.message
+        text = _NAMED.sub(lambda m: flag(m.group(1)) if flag is not None else m.group(1),
+                          self.message)
+        return " ".join(head + [text]) if head else text
 
     def __str__(self) -> str:
         return self.render()
+
+
+#: a parameter named inside a message, ``<<name>>``
+_NAMED = re.compile(r"<<(\w+)>>")
 
 
 def _show(value) -> str:

@@ -364,7 +364,7 @@ MEMORY_CASES = [
 
 COMMAND_CASES = [
     Case("unknown-method", ("integrate", "{in}/imu.parquet", "-m", "nope", "-o", OUT), 1,
-         "--method: unknown method 'nope'"),
+         "-m/--method nope: unknown method 'nope'"),
     Case("columns-unknown", ("integrate", "{in}/imu.parquet", "--columns", "time,nope", "-o",
                              OUT), 2, "'nope' is not an attitude column or group"),
     Case("columns-errors-without-reference", ("integrate", "{in}/imu.parquet", "--columns",

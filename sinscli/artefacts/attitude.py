@@ -1,5 +1,5 @@
 """An attitude history as an object: the ``attitude`` table of an integration
-(:mod:`sinscli.integrators.record`), its metadata and units, with accessors."""
+(:mod:`sinscli.integrators.attitude_table`), its metadata and units, with accessors."""
 
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ class Attitude:
 
     def save(self, path: Path | str, force: bool = False) -> Path:
         """Write the attitude Parquet (atomic; refused if it exists unless ``force``)."""
-        from sinscli.integrators.record import ATTITUDE
+        from sinscli.integrators.attitude_table import ATTITUDE
         from sinscli.io import write_table
 
         meta = {k: v for k, v in self.meta.items()
@@ -97,7 +97,7 @@ class Attitude:
     def dcm(self) -> np.ndarray:
         """(n, 3, 3) DCM body -> reference: the raw c00..c22 if written, else from the
         quaternion."""
-        from sinscli.integrators.record import DCM
+        from sinscli.integrators.attitude_table import DCM
 
         if all(c in self.data.columns for c in DCM):
             return self._columns(DCM, "DCM").reshape(-1, 3, 3)

@@ -124,10 +124,15 @@ class LazyGroup(click.Group):
             raise _internal(exc) from exc
 
 
+#: library parameter names whose flag is not the name with ``_`` -> ``-``
+FLAGS = {"method": "-m/--method", "coning_window_s": "--coning-window", "sections": "--section"}
+
+
 def flag_of(option: str) -> str:
-    """The command-line flag of a library parameter name: click derives every parameter's
-    name from its long flag (``--bias-window`` -> ``bias_window``), so this inverts it."""
-    return "--" + option.replace("_", "-")
+    """The command-line flag of a library parameter name: click derives a parameter's name
+    from its long flag (``--bias-window`` -> ``bias_window``), so this inverts it, except
+    for the names of :data:`FLAGS`."""
+    return FLAGS.get(option) or "--" + option.replace("_", "-")
 
 
 def _one_line(text: str) -> str:

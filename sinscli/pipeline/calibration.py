@@ -68,13 +68,30 @@ def _session_layout(doc: dict, path: Path) -> tuple[dict | None, str]:
     return None, f"session {session} (named by {path}) not found"
 
 
+#: what a calibration given as a document, not a file, is called in messages and metadata
+IN_MEMORY = "calibration (in memory)"
+
+
+def resolve_calibration(value) -> tuple[dict, Path | str]:
+    """(document, name) of a calibration given as a file (read and checked by
+    :func:`load_calibration`) or as its document (a dict of the keys ``sinscli calibrate``
+    writes, checked the same way; its name is :data:`IN_MEMORY`)."""
+    if isinstance(value, dict):
+        return check_document(value, IN_MEMORY), IN_MEMORY
+    return load_calibration(value), Path(value)
+
+
 def load_calibration(path: Path | str) -> dict:
     """The calibration artefact (kind ``calibration``), its triads checked: a 3-vector
     bias and an invertible 3 × 3 matrix each (ArtefactError naming the file and key)."""
     from sinscli.io import read_yaml_artefact
 
     path = Path(path)
-    doc = read_yaml_artefact(path, "calibration")
+    return check_document(read_yaml_artefact(path, "calibration"), path)
+
+
+def check_document(doc: dict, path) -> dict:
+    """``doc`` with its triads checked (ArtefactError naming ``path`` and the key)."""
     found = [t for t in _TRIADS if isinstance(doc.get(t), dict)]
     if not found:
         raise ArtefactError(f"{path}: no 'gyro' or 'accel' coefficients")
@@ -180,4 +197,4 @@ def refuse_raw(kind: str) -> None:
     """Raw gyro outputs cannot be integrated: SinsError saying what to do."""
     if kind == "raw":
         raise SinsError("gyro outputs are raw (uncalibrated): calibrate the record first "
-                        "(--calibration FILE)")
+                        "(<<calibration>> FILE)")

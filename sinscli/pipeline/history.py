@@ -53,7 +53,7 @@ def window_bias(plan, spec, window_data, c_init, frame_rate) -> np.ndarray:
         window = WindowAttitudes(s)
         run_pass(plan, bias, c_init, frame_rate, window, convert=_convert(plan))
         if not window.kept:
-            raise SinsError("with --earth-rate the window must lie in the span integrated "
+            raise SinsError("with <<earth_rate>> the window must lie in the span integrated "
                             "(its attitude is needed to take the Earth's rate out)",
                             option="bias_window", value=spec.bias_window)
         c_w = orthonormalize(np.concatenate(window.kept).mean(axis=0))

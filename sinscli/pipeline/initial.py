@@ -55,11 +55,13 @@ def given_attitude(conv: str, euler_deg=None, quaternion=None, dcm=None) -> tupl
 
 
 def alignment_attitude(path, conv: str, t_start: float, h: float):
-    """The alignment artefact at ``path`` (read and checked), refused when its frame is not
-    the record's or when the integration does not start on its window."""
-    from sinscli.alignment import read_alignment
+    """The alignment at ``path`` (read and checked) or given as an
+    :class:`~sinscli.alignment.Alignment`, refused when its frame is not the record's or
+    when the integration does not start on its window."""
+    from sinscli.alignment import Alignment, read_alignment
 
-    a = read_alignment(path)
+    a = path if isinstance(path, Alignment) else read_alignment(path)
+    path = path if not isinstance(path, Alignment) else (a.path or "alignment (in memory)")
     if a.frame != conv:
         raise SinsError(f"the alignment is in frame {a.frame!r}, the record in {conv!r}",
                         file=path)

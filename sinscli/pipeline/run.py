@@ -81,12 +81,12 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
     lines: list[str] = []
     doc = None
     if spec.calibration is not None:
-        doc = cal.load_calibration(spec.calibration)
-        info = cal.check_compatible(doc, spec.calibration, meta, str(path))
+        doc, cal_name = cal.resolve_calibration(spec.calibration)
+        info = cal.check_compatible(doc, cal_name, meta, str(path))
         if isinstance(doc.get("gyro"), dict):
             kind = "rate" if kind == "raw" else kind
         out_meta["calibration"] = info
-        lines.append(cal.applied_line(spec.calibration, info))
+        lines.append(cal.applied_line(cal_name, info))
     cal.refuse_raw(kind)
     increments = kind == "increment"
     converts(spec, m, kind)
@@ -105,7 +105,7 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
             return dcm_from_quat(np.stack([head[c] for c in TRUTH_Q], axis=1)[r - max(a - 1, 0)])
         if a > 0:
             raise SinsError("the record has no truth columns for a start after its first "
-                            "row; give --initial-euler-deg instead of --initial truth",
+                            "row; give <<initial_euler_deg>> instead of <<initial>> truth",
                             file=path)
         return initial_from_meta(meta)
 

@@ -80,7 +80,7 @@ class PipelineSpec:
         try:
             get_method(self.method)
         except SinsError as exc:
-            raise SinsError(exc.message, option="method") from None
+            raise SinsError(exc.message, option="method", value=self.method) from None
         given = [n for n in ("initial", "initial_euler_deg", "initial_quaternion",
                              "initial_dcm", "alignment") if getattr(self, n) is not None]
         if len(given) > 1:
@@ -98,7 +98,7 @@ class PipelineSpec:
         for name in ("bias_window", "estimate_mounting", "window"):
             _check_span(name, getattr(self, name))
         if self.alignment_bias and self.alignment is None:
-            raise UsageError(f"{_flag('alignment_bias')} needs {_flag('alignment')}")
+            raise UsageError(f"needs {_flag('alignment')}", option="alignment_bias")
         if self.alignment_bias and self.bias_window is not None:
             _conflict("alignment_bias", "bias_window")
         if self.mounting_euler_deg is not None and self.estimate_mounting is not None:
@@ -115,9 +115,9 @@ class PipelineSpec:
                 raise UsageError("must be a latitude in degrees, -90 to 90",
                                  option="latitude_deg", value=self.latitude_deg)
         if self.initial == "reference" and self.earth_rate and self.bias_window is not None:
-            raise UsageError(f"{_flag('bias_window')} with {_flag('earth_rate')} needs the "
-                             "attitude on the window before integrating: not with "
-                             f"{_flag('initial')} reference")
+            raise UsageError(f"with {_flag('earth_rate')} it needs the attitude on the window "
+                             f"before integrating: not with {_flag('initial')} reference",
+                             option="bias_window")
         if self.rate_to_increment not in (None, "cubic", "trapezoid"):
             raise UsageError("choose cubic or trapezoid", option="rate_to_increment",
                              value=self.rate_to_increment)
@@ -159,13 +159,12 @@ class PipelineSpec:
 
 
 def _flag(name: str) -> str:
-    """An option as an error names it inside a message (the CLI's spelling: every user of
-    the library reads these in a terminal or a log)."""
-    return "--" + name.replace("_", "-")
+    """An option named inside a message: the caller spells it (:meth:`SinsError.render`)."""
+    return f"<<{name}>>"
 
 
 def _conflict(a: str, b: str):
-    raise UsageError(f"give {_flag(a)} or {_flag(b)}, not both")
+    raise UsageError(f"give {_flag(a)} or {_flag(b)}, not both", option=b)
 
 
 def _check_span(name: str, span) -> None:

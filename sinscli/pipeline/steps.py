@@ -5,6 +5,7 @@ bias to remove, and whether rates are converted for the method.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -23,7 +24,7 @@ def initial_attitude(spec, conv: str, mount: np.ndarray, t_start: float, h: floa
 
     if spec.alignment is not None:
         a = alignment_attitude(spec.alignment, conv, t_start, h)
-        return a.dcm, (f"alignment {spec.alignment} (window {a.window.t_start_s:g}–"
+        return a.dcm, (f"alignment {alignment_name(spec)} (window {a.window.t_start_s:g}–"
                        f"{a.window.t_end_s:g} s, heading {a.heading})"), a
     if any(v is not None for v in (spec.initial_euler_deg, spec.initial_quaternion,
                                    spec.initial_dcm)):
@@ -42,6 +43,15 @@ def initial_attitude(spec, conv: str, mount: np.ndarray, t_start: float, h: floa
                        "to change)"), None
 
 
+def alignment_name(spec) -> str:
+    """The alignment as messages and metadata name it: its file, or "alignment (in
+    memory)" for one given as an object that was never saved."""
+    a = spec.alignment
+    if isinstance(a, (str, Path)):
+        return str(a)
+    return str(a.path) if getattr(a, "path", None) is not None else "alignment (in memory)"
+
+
 def frame_of(spec, alignment, conv: str):
     """(latitude deg or None, the reference frame's rate (3,) rad/s or None): the Earth's
     rate in reference axes with ``--earth-rate``, at the latitude given or the alignment's."""
@@ -49,7 +59,7 @@ def frame_of(spec, alignment, conv: str):
     if alignment is not None:
         al_lat = float(np.degrees(alignment.latitude))
         if lat is not None and abs(lat - al_lat) > 1e-6:
-            raise SinsError(f"but {spec.alignment} was made at latitude {al_lat:.9g}°: give "
+            raise SinsError(f"but {alignment_name(spec)} was made at latitude {al_lat:.9g}°: give "
                             "one latitude (or none: the alignment's)", option="latitude_deg",
                             value=f"{lat:g}")
         if spec.earth_rate and lat is None:
@@ -61,8 +71,8 @@ def frame_of(spec, alignment, conv: str):
         if alignment is not None and not alignment.heading_known:
             raise SinsError("the alignment's heading is unknown, so the direction of the "
                             "Earth's horizontal rate is too: integrate relative to inertial "
-                            "space (no --earth-rate), or align with --heading-deg",
-                            file=spec.alignment)
+                            "space (no <<earth_rate>>), or align with <<heading_deg>>",
+                            file=alignment_name(spec))
         frame_rate = earth_rate_reference(np.radians(lat), conv)
     return lat, frame_rate
 
@@ -78,8 +88,8 @@ def gyro_bias(spec, alignment, window_data: Callable, h: float):
     from sinscli.pipeline.bias import alignment_bias, check_window_static, window_bias
 
     if spec.alignment_bias:
-        b, note = alignment_bias(alignment, str(spec.alignment))
-        return b, {"source": f"alignment {spec.alignment}", "note": note,
+        b, note = alignment_bias(alignment, alignment_name(spec))
+        return b, {"source": f"alignment {alignment_name(spec)}", "note": note,
                    "bias_rad_s": b.tolist(), "needs_attitude": False}
     if spec.bias_window is None:
         return np.zeros(3), None
@@ -102,7 +112,7 @@ def converts(spec, m, kind: str) -> bool:
     if m.input == "increment" and kind == "rate":
         if spec.rate_to_increment is None:
             raise SinsError(f"method {m.name!r} takes gyro increments, the data are rates: "
-                            "give --rate-to-increment cubic (or trapezoid) to integrate the "
+                            "give <<rate_to_increment>> cubic (or trapezoid) to integrate the "
                             "rate samples over the actual intervals, or choose a method for "
                             "rates (`sinscli methods`)")
         return True
