@@ -107,6 +107,14 @@ def fmt(x, digits: int = 4) -> str:
     return f"{x:.{digits}g}" if np.isfinite(x) else "n/a"
 
 
+def as_printed(x: float) -> str:
+    """A thesis number as the thesis prints it: the shortest form, the exponent without a
+    leading zero (4.2618e-9, not 4.2618e-09)."""
+    import re
+
+    return re.sub(r"e([+-])0(\d)", r"e\1\2", f"{x:g}")
+
+
 def fmt_factor(r: float) -> str:
     """A ratio for "… times smaller": 3 significant digits, thousands separated
     (``1,040``, ``10,400``, ``3.15``)."""

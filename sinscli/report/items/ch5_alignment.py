@@ -6,12 +6,12 @@ from __future__ import annotations
 import math
 
 from sinscli.report.compare import verdict
-from sinscli.report.format import fmt, fmt_factor, fmt_short
+from sinscli.report.format import as_printed, fmt, fmt_factor, fmt_short
 from sinscli.report.registry import Output, Sources, table, yaml_artefact
 from sinscli.report.thesis import CH5_CONING_DRIFT_RAD as CONING_DRIFT_RAD
 CLAIM = ("Chapter 5: the initial attitude comes from leveling (accelerometers: roll, pitch) "
          "and gyrocompassing (gyros sensing the Earth's rate: heading); the coning drift that "
-         f"model (13) predicts for the 1°/2 Hz run, {CONING_DRIFT_RAD:g} rad, is \"far below "
+         f"model (13) predicts for the 1°/2 Hz run, {as_printed(CONING_DRIFT_RAD)} rad, is \"far below "
          "the alignment and gyro errors\". The theoretical limits checked here: tilt error ≈ "
          "accelerometer error / g, heading error ≈ east gyro error / (Ω cos L).")
 #: observed / predicted RMS within this factor counts as agreement
@@ -67,7 +67,7 @@ def ch5_alignment_accuracy(src: Sources) -> Output:
         ok = smallest > 100 * CONING_DRIFT_RAD
         measured.append(f"smallest alignment error (RMS roll, best class): {fmt_short(smallest, 3)}"
                         f" rad = {fmt_factor(smallest / CONING_DRIFT_RAD)} × the thesis's "
-                        f"coning drift {CONING_DRIFT_RAD:g} rad — \"far below the alignment "
+                        f"coning drift {as_printed(CONING_DRIFT_RAD)} rad — \"far below the alignment "
                         f"errors\": {verdict(ok)} (criterion: over 100×)")
     caption = (f"{study['runs']} simulated fixed-base stand sessions per sensor class at "
                f"latitude {fmt(study['latitude_deg'], 4)}° (random yaw, tilts of "

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from sinscli.report.compare import verdict
-from sinscli.report.format import fmt, fmt_short
+from sinscli.report.format import as_printed, fmt, fmt_short
 from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet
 from sinscli.report.thesis import CH5_CONING_AMPLITUDES_DEG, CH5_CONING_DRIFT_RAD
@@ -16,7 +16,7 @@ from sinscli.report.thesis import CH5_CONING_AMPLITUDES_DEG, CH5_CONING_DRIFT_RA
 ARCSEC = 180.0 / math.pi * 3600.0
 CLAIM = ("Chapter 5, coning of 1° at 2 Hz with ε = 90°: yaw and roll oscillation amplitudes "
          f"of {CH5_CONING_AMPLITUDES_DEG[0]:.4f}° and {CH5_CONING_AMPLITUDES_DEG[1]:.4f}°; "
-         f"the drift model (13) predicts, {CH5_CONING_DRIFT_RAD:g} rad, is far below "
+         f"the drift model (13) predicts, {as_printed(CH5_CONING_DRIFT_RAD)} rad, is far below "
          "the alignment and gyro errors, so no algorithmic drift is visible.")
 
 
@@ -66,7 +66,7 @@ def ch5_coning_attitude(src: Sources) -> Output:
           "the oscillating angles here are pitch and roll (the coning's axes)",
         f"algorithmic drift by the closed-form law (μ = ω h = {fmt(f['mu'], 3)}): "
         f"{fmt_short(f['law_drift_rad_s'], 3)} rad/s, {fmt_short(f['law_drift_rad_s'] * dur, 3)} "
-        f"rad over {fmt(dur, 3)} s (the thesis's model (13): {CH5_CONING_DRIFT_RAD:g} rad)",
+        f"rad over {fmt(dur, 3)} s (the thesis's model (13): {as_printed(CH5_CONING_DRIFT_RAD)} rad)",
         f"yaw-error trend over the coning: {fmt_short(f['trend'], 3)} ± "
         f"{fmt_short(f['trend_se'], 2)} rad/s (white-noise s.e.; the gyros' angle random walk "
         "makes it wander more) — the law's drift is "
