@@ -1,7 +1,7 @@
 """sinscli.stream.fused: the one-pass attitude outputs against the library's numpy functions.
 
 Tolerances. The fused kernel's polar factor is within ~1 ulp of the exact one (checked against
-an 80-bit Björck–Bowie reference); numpy's SVD path (``orthonormalize``) is itself off by up to
+an 80-bit Björck–Bowie reference, to 4 ulps of 1 for another CPU's rounding); numpy's SVD path (``orthonormalize``) is itself off by up to
 ~25 ulp (5e-15), so comparisons with it allow 2e-14. Angles are atan2 of the same (or of
 rounding-close) elements: the kernel's atan2 is within 2 ulp of libm's, pitch/roll's sines and
 cosines are normalised pairs instead of sin/cos of the angle, and an error is atan2 of the
@@ -25,6 +25,11 @@ from sinscli.integrators.record import attitude_columns, error_columns
 from sinscli.stream.fused import COLUMNS, _polar, attitude_outputs
 
 EXTENDED = np.finfo(np.longdouble).eps < 1e-18          # x86 80-bit long double
+#: one ulp of 1, the scale of a rotation matrix's and a unit quaternion's elements (each is a
+#: sum of products of elements ≤ 1, so its rounding is in ulps of 1, not of itself). Bounds
+#: of "to rounding" are a few of these, so that another CPU's or libm's (FMA, other BLAS
+#: kernels) 2-ulp difference passes: 4.44e-16 is seen on AMD EPYC where 4e-16 was allowed.
+ULP = np.spacing(1.0)
 ANGLES = ("yaw", "pitch", "roll", "err_yaw", "err_pitch", "err_roll", "ref_err_yaw",
           "ref_err_pitch", "ref_err_roll")
 DEFAULT = ("q0", "q1", "q2", "q3", "yaw", "pitch", "roll", "err_yaw", "err_pitch",
@@ -71,8 +76,8 @@ def test_polar_factor_to_rounding(kind, scale):
     x = polar(c)
     assert np.max(np.abs(x - orthonormalize(c))) <= 2e-14          # the SVD's own error
     if EXTENDED:
-        assert np.max(np.abs(x - exact_polar(c))) <= 4e-16
-    assert np.max(np.abs(np.swapaxes(x, 1, 2) @ x - np.eye(3))) <= 1e-15
+        assert np.max(np.abs(x - exact_polar(c))) <= 4 * ULP
+    assert np.max(np.abs(np.swapaxes(x, 1, 2) @ x - np.eye(3))) <= 8 * ULP
 
 
 def test_polar_far_from_rotation():
@@ -143,7 +148,7 @@ def compare(got, ref, conv, tol_angle, tol_q):
         if name[0] == "q":
             continue
         if name[0] == "c":                  # C M: products summed in another order
-            assert np.max(np.abs(a[ok] - b[ok]), initial=0) <= 5e-16, name
+            assert np.max(np.abs(a[ok] - b[ok]), initial=0) <= 4 * ULP, name
             continue
         dev = angdiff(a[ok], b[ok]) if name in ANGLES else np.abs(a[ok] - b[ok])
         tol = tol_angle + (slack[ok] if name in ill else 0.0)
@@ -204,12 +209,12 @@ def test_method_quaternion(conv, monkeypatch):
     monkeypatch.setattr(att, "orthonormalize", exact_polar if EXTENDED else polar)
     ref = numpy_path(c, conv, quat=quat, tq=tq, rq=rq)
     for i in range(4):                                   # normalised, sign kept: no flip test
-        assert np.max(np.abs(got[f"q{i}"] - ref[f"q{i}"])) <= 4.5e-16     # 2 ulp of 1
-    compare(got, ref, conv, 4e-15, 4.5e-16)
+        assert np.max(np.abs(got[f"q{i}"] - ref[f"q{i}"])) <= 4 * ULP
+    compare(got, ref, conv, 4e-15, 4 * ULP)
     m = Rotation.random(random_state=3).as_matrix()      # with a mount: q ⊗ q_M
     got = attitude_outputs(c, conv, ["q0", "q1", "q2", "q3"], quat=quat, mount=m)
     want = att.quat_multiply(att.quat_normalize(quat), quat_from_dcm(m))
-    assert np.max(np.abs(np.stack(list(got.values()), 1) - want)) <= 4e-16
+    assert np.max(np.abs(np.stack(list(got.values()), 1) - want)) <= 4 * ULP
 
 
 # --- buffers, subsets, validation ---------------------------------------------------------
