@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from children import default_sigint
 from sinscli.cli.main import cli
 from sinscli.distributed.codecs import Arrays, Rows
 from sinscli.distributed.seeding import ReplayedStream, generator, spawn_seeds, split_runs
@@ -208,7 +209,8 @@ main()
 
 def _stopped(folder: Path, argv, after: int, sig: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-c", STOP_AFTER, str(after), sig, *map(str, argv)],
-                          cwd=folder, capture_output=True, text=True, timeout=300)
+                          cwd=folder, capture_output=True, text=True, timeout=300,
+                          preexec_fn=default_sigint)
 
 
 def _count_tasks(monkeypatch, module: str, name: str) -> list:

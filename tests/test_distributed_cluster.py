@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from children import default_sigint
+
 pytest.importorskip("distributed")           # `make test` installs it (the test extra)
 
 REPO = Path(__file__).resolve().parents[1]
@@ -162,6 +164,7 @@ def test_ctrl_c_in_a_terminal_stops_the_pool_quietly_and_keeps_the_tasks(tmp_pat
             "mu.points=21", "-o", "all.parquet"]
     proc = subprocess.Popen([sys.executable, "-m", "sinscli", *map(str, argv), "--scheduler",
                              "processes"], cwd=tmp_path, start_new_session=True,
+                            preexec_fn=default_sigint,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     parts = tmp_path / "all.parquet.parts"
     try:

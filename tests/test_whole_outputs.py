@@ -22,6 +22,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
+from children import default_sigint
 from sinscli.cli.main import cli
 from sinscli.errors import OutputError
 from sinscli.io import atomic
@@ -149,7 +150,8 @@ main()
 
 def _run_killed(sig: str, argv) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-c", KILLER, sig, *map(str, argv)],
-                          capture_output=True, text=True, timeout=300, cwd=REPO)
+                          capture_output=True, text=True, timeout=300, cwd=REPO,
+                          preexec_fn=default_sigint)
 
 
 @pytest.mark.parametrize("name", ["sweep-coning", "simulate calibration"])
