@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 SINS   := $(BIN)/sinscli
 RUNS   := runs/thesis
 
-.PHONY: all test lint reproduce bench clean venv
+.PHONY: all test test-all lint reproduce bench clean venv
 all: test
 
 $(STAMP): pyproject.toml
@@ -18,9 +18,16 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-# `make test` (and CI, .ci/run) = lint, then the test suite.
+# `make test` = lint, then the fast tier: unit and contract tests, two at a time (pytest-xdist;
+# a test file stays on one worker, so its module fixtures are built once).
+# `make test-all` (and CI, .ci/run) = lint, then every test: also the `slow` ones, which
+# start processes, send signals, start Dask clusters or take seconds (tests/conftest.py).
+PYTEST := $(BIN)/python -m pytest -q -n 2 --dist loadfile
 test: lint
-	$(BIN)/python -m pytest -q
+	$(PYTEST) -m "not slow"
+
+test-all: lint
+	$(PYTEST)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
