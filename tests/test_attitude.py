@@ -331,7 +331,7 @@ def test_orthonormalize_matches_scipy_polar(seed, noise):
 def test_orthonormalize_is_identity_on_rotations():
     c = random_rotations(50, seed=2)
     np.testing.assert_allclose(orthonormalize(c), c, atol=1e-15)
-    np.testing.assert_allclose(orthonormalize(np.eye(3)), np.eye(3), atol=1e-16)
+    np.testing.assert_allclose(orthonormalize(np.eye(3)), np.eye(3), atol=2 * np.spacing(1.0))
 
 
 def test_orthonormalize_stacks_and_reflections():

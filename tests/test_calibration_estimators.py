@@ -52,8 +52,13 @@ def test_earth_rate_cannot_be_ignored(name):
     the vertical, the scale factors (spatial: W sin(lat) / 30 deg/s = 107 ppm)."""
     over = {"sample_rate_hz": 10, "gyro": NAV_GYRO}
     spec = error_free(schedule_spec(name, over))
-    _, est, _ = calibrate(spec)
-    assert np.abs(est.gyro.bias - spec.gyro.bias_vector).max() < 1e-16
+    table, _ = session_table(spec)
+    _, est = calibrate_table(table, "session.parquet")
+    # to rounding: 4 ulps of the largest rate the bias is estimated from (0.3–2.1 rad/s here;
+    # the error seen is at most 0.1 ulp of 1; 1e-16, under one ulp of those rates, left
+    # another CPU's summation no room)
+    rate = np.abs(table.data[["gyro_x", "gyro_y", "gyro_z"]].to_numpy()).max()
+    assert np.abs(est.gyro.bias - spec.gyro.bias_vector).max() < 4 * np.spacing(rate)
     assert np.abs(est.gyro.matrix - spec.gyro.matrix).max() < 1e-13
     blind = error_free(schedule_spec(name, {**over, "site": {"latitude_deg": 50.45,
                                                              "height_m": 180.0,
