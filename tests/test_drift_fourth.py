@@ -381,9 +381,12 @@ def test_sympy_words_of_picard_and_bortz(s):
         P = _integral(sp, P * W, x)
         linear.append(_sympy_words(sp, list(V), P))
     ours = picard_words(fit, 4)
+    # a word is a sum of float products of O(1) coefficients (words up to 1.4): its rounding
+    # is in ulps of 1, not of itself (s = 3: 8.3e-17 seen on a word of -0.027)
+    tol = 4 * np.spacing(1.0)
     for r in range(4):
         for word, value in linear[r].items():
-            assert ours[r][word] == pytest.approx(float(value), rel=1e-15, abs=1e-16), word
+            assert ours[r][word] == pytest.approx(float(value), rel=1e-15, abs=tol), word
 
     def c(a, b):
         return sp.expand(a * b - b * a)
@@ -395,4 +398,4 @@ def test_sympy_words_of_picard_and_bortz(s):
     for r, p in enumerate((p1, p2, p3, p4)):
         words = _sympy_words(sp, list(V), p)
         for idx in np.ndindex(*lie[r].shape):
-            assert lie[r][idx] == pytest.approx(float(words.get(idx, 0)), rel=1e-15, abs=1e-16), idx
+            assert lie[r][idx] == pytest.approx(float(words.get(idx, 0)), rel=1e-15, abs=tol), idx
