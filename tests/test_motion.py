@@ -71,8 +71,11 @@ def test_coning_increments_match_bessel_closed_form(h):
     t0 = np.linspace(0.0, 9.0, 40)
     inc = m.increments(t0, t0 + h)
     x, z = _coning_increments_bessel(m, t0, t0 + h)
-    assert np.abs(inc[:, 0] - x).max() < 1e-15
-    assert np.abs(inc[:, 2] - z).max() < 1e-15
+    # both sides sum O(1) terms (Bessel values, primitives of cos/sin) from different libm
+    # and scipy code: they agree to a few ulps of 1 (3.1 seen), whatever the increment's size
+    tol = 8 * np.spacing(1.0)
+    assert np.abs(inc[:, 0] - x).max() < tol
+    assert np.abs(inc[:, 2] - z).max() < tol
 
 
 def test_cone_closed_form_increments_match_quadrature():
