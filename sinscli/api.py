@@ -243,18 +243,11 @@ def integrate(record, method: str = "SAKS3h4", *, calibration=None, alignment=No
     """
     import numpy as np
 
-    from sinscli.integrators.attitude_table import column_group
+    from sinscli.integrators.attitude_table import columns_named
     from sinscli.pipeline import PipelineSpec, run_pipeline
 
-    want = None
-    if columns is not None:
-        names = []
-        for item in columns:
-            try:
-                names += [c for c in column_group(item) if c not in names]
-            except ValueError as exc:
-                raise SinsError(str(exc), option="columns", value=item) from None
-        want = tuple(names) if "t" in names else ("t", *names)
+    want = None if columns is None else columns_named([columns] if isinstance(columns, str)
+                                                      else columns)
     rec = Record.of(record)
     where = str(rec.path) if rec.path is not None else "record"
 

@@ -146,12 +146,10 @@ def _columns(text):
     """The columns named by --columns (None: the defaults)."""
     if text is None:
         return None
-    from sinscli.integrators.attitude_table import column_group
+    from sinscli.errors import UsageError
+    from sinscli.integrators.attitude_table import columns_named
 
-    names = []
-    for item in (p.strip() for p in text.split(",")):
-        try:
-            names += [c for c in column_group(item) if c not in names]
-        except ValueError as exc:
-            raise click.BadParameter(str(exc), param_hint="'--columns'") from None
-    return tuple(names) if "t" in names else ("t", *names)
+    try:
+        return columns_named(p.strip() for p in text.split(","))
+    except UsageError as exc:
+        raise click.BadParameter(exc.message, param_hint="'--columns'") from None

@@ -37,6 +37,21 @@ def column_group(name: str) -> tuple[str, ...]:
                      f"{', '.join(COLUMN_GROUPS)}; columns: "
                      f"{', '.join(c.name for c in ATTITUDE.columns)})")
 
+
+def columns_named(items) -> tuple[str, ...]:
+    """The columns of groups or names ``items`` (each once, in order), the time first;
+    UsageError naming the parameter ``columns`` for an unknown one."""
+    from sinscli.errors import UsageError
+
+    names: list[str] = []
+    for item in items:
+        try:
+            names += [c for c in column_group(item) if c not in names]
+        except ValueError as exc:
+            raise UsageError(str(exc), option="columns", value=item) from None
+    return tuple(names) if "t" in names else ("t", *names)
+
+
 #: attitude time series written by `sinscli integrate`, one row per update instant (or
 #: every K-th, --every): by default the orthonormalised attitude as a quaternion and
 #: Euler–Krylov angles, for a record with truth the errors against it, for a record with

@@ -199,7 +199,10 @@ def fit_mounting(plan, spec, bias, c_init, frame_rate, reference: bool, conv: st
         d = orthonormalize(c)
         delta = np.swapaxes(d[0], -1, -2)[None] @ d
         g = (ref[0].T @ e[0])[None] @ np.swapaxes(e, -1, -2) @ ref
-        est = estimate_relative(delta, g, f"--estimate-mounting {t0:g}:{t1:g} s in {path}")
+        try:
+            est = estimate_relative(delta, g, "the window")
+        except SinsError as exc:
+            raise bad(exc.message) from None
         est["initial_dcm"], est["joint"], est["dcm"] = joint_fit(e, d, ref, est["dcm"])
         est["method"] += "; then C0 and M jointly by alternating Procrustes"
     else:

@@ -35,22 +35,24 @@ def given_attitude(conv: str, euler_deg=None, quaternion=None, dcm=None) -> tupl
     if euler_deg is not None:
         e = np.asarray(euler_deg, dtype=float)
         if not np.all(np.isfinite(e)):
-            raise SinsError("--initial-euler-deg: angles must be finite")
+            raise SinsError("angles must be finite", option="initial_euler_deg")
         return dcm_from_euler(np.radians(e), conv), "--initial-euler-deg"
     if quaternion is not None:
         q = np.asarray(quaternion, dtype=float)
         n = float(np.linalg.norm(q)) if np.all(np.isfinite(q)) else float("nan")
         if not abs(n - 1.0) <= GIVEN_TOLERANCE:
-            raise SinsError(f"--initial-quaternion: |q| = {n:.6g}, not a unit quaternion "
-                            f"(within {GIVEN_TOLERANCE:g}); give q0 q1 q2 q3, scalar first")
+            raise SinsError(f"|q| = {n:.6g}, not a unit quaternion "
+                            f"(within {GIVEN_TOLERANCE:g}); give q0 q1 q2 q3, scalar first",
+                            option="initial_quaternion")
         return dcm_from_quat(q / n), "--initial-quaternion"
     c = np.asarray(dcm, dtype=float).reshape(3, 3)
     if not np.all(np.isfinite(c)):
-        raise SinsError("--initial-dcm: elements must be finite")
+        raise SinsError("elements must be finite", option="initial_dcm")
     err = float(orthonormality_error(c))
     if not err <= GIVEN_TOLERANCE or np.linalg.det(c) <= 0:
-        raise SinsError(f"--initial-dcm: not a rotation (|C^T C - I| = {err:.3g}, det "
-                        f"{np.linalg.det(c):.6g}); give the 9 elements row by row")
+        raise SinsError(f"not a rotation (|C^T C - I| = {err:.3g}, det "
+                        f"{np.linalg.det(c):.6g}); give the 9 elements row by row",
+                        option="initial_dcm")
     return orthonormalize(c), "--initial-dcm"
 
 

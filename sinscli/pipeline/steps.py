@@ -93,7 +93,7 @@ def gyro_bias(spec, alignment, window_data: Callable, h: float):
                    "bias_rad_s": b.tolist(), "needs_attitude": False}
     if spec.bias_window is None:
         return np.zeros(3), None
-    rate, accel, t, s = window_data("--bias-window", spec.bias_window)
+    rate, accel, t, s = window_data("bias_window", spec.bias_window)
     from sinscli.earth import normal_gravity
 
     g = float(normal_gravity(np.radians(spec.latitude_deg or 45.0)))
