@@ -213,7 +213,7 @@ def test_rows_out_of_order_refused_or_sorted(tmp_path):
     csv, m = timed(tmp_path, [int(v) for v in MS[swapped]], rows=swapped)
     with pytest.raises(ArtefactError, match=r"rows out of time order: column 't' goes back at "
                        r"data row 701 \(line 703\) \(6836 after 6846; 1 such step\(s\)\); sort "
-                       r"them with --sort \(mapping .* sort: true\)"):
+                       r"them with sort \(mapping .* sort: true\)"):
         import_recording(csv, m)
     (good,) = import_recording(*timed(tmp_path, [int(v) for v in MS], name="good.csv"))
     res = run("import", csv, "--map", m, "-o", tmp_path / "s.parquet", "--sort")

@@ -203,7 +203,7 @@ def detect_static(gyro, accel, t, fs, det: DetectorConfig, gravity: float,
                        f"spread {sub.accel_spread.min():.4g} m/s² (threshold "
                        f"{det.accel_spread_threshold:.4g})")
         raise AlignmentError(f"{where}: no static window of at least {det.min_duration_s:g} s "
-                             f"found; {longest} (give --window T0:T1, or change the "
+                             f"found; {longest} (give <<window>> T0:T1, or change the "
                              "'detector' thresholds)")
     a, b = max(good, key=lambda r: r[1] - r[0]) if det.choose == "longest" else good[0]
     return slice(int(a), int(b)), found

@@ -188,7 +188,7 @@ def session_schedule(meta: dict, where: str) -> Schedule:
     if not isinstance(sess, dict) or not isinstance(sess.get("schedule"), dict):
         raise CalibrationError(
             f"{where}: no calibration schedule in the metadata (simulate with `sinscli simulate "
-            "calibration`, import with a mapping that names a schedule, or pass --schedule)")
+            "calibration`, import with a mapping that names a schedule, or pass <<schedule>>)")
     return schedule_from_dict(sess["schedule"], f"{where}: metadata schedule")
 
 

@@ -114,7 +114,7 @@ def run_on_dask(tasks, fn, shared, scheduler: Scheduler) -> Iterator[tuple[objec
                 except KilledWorker as exc:
                     raise DistributedError(
                         f"task {task.id} ({task.label}) killed its workers repeatedly "
-                        f"({exc}); the finished tasks are kept: rerun with --resume",
+                        f"({exc}); the finished tasks are kept: rerun with <<resume>>",
                         option="scheduler", value=scheduler.text) from None
                 fut.release()
                 yield task, result

@@ -103,8 +103,8 @@ class Parts:
         if not self.resume:
             if not self.force:
                 raise OutputError(f"{self.path}: holds {len(self._part_files())} finished "
-                                  "task(s) of an interrupted run: add --resume to continue "
-                                  "it, or --force to start over")
+                                  "task(s) of an interrupted run: add <<resume>> to continue "
+                                  "it, or <<force>> to start over")
             self._replace = True
             return
         stored = self._manifest()
@@ -121,10 +121,10 @@ class Parts:
             doc = json.loads(path.read_text())
         except FileNotFoundError:
             raise ArtefactError(f"{path}: missing (not a partial-results folder of sinscli; "
-                                "rerun without --resume and with --force)") from None
+                                "rerun without <<resume>> and with <<force>>)") from None
         except (OSError, ValueError) as exc:
-            raise ArtefactError(f"{path}: damaged ({exc}); rerun without --resume and with "
-                                "--force") from None
+            raise ArtefactError(f"{path}: damaged ({exc}); rerun without <<resume>> and "
+                                "with <<force>>") from None
         if not isinstance(doc, dict) or doc.get("kind") != KIND:
             raise ArtefactError(f"{path}: not a sinscli partial-results manifest")
         return doc
@@ -228,10 +228,10 @@ def _mismatch(path: Path, field: str, stored, now) -> str:
     what = {"command": lambda v: f"by `sinscli {v}`",
             "version": lambda v: f"by sinscli {v}",
             "config": lambda v: f"for config digest {str(v)[:12]}",
-            "seed": lambda v: f"with --seed {v}",
+            "seed": lambda v: f"with <<seed>> {v}",
             "split": lambda v: f"with the task split {v}"}[field]
     hint = {"config": "the config (or a schedule it names) changed",
-            "seed": "give the seed it was written with, or drop --seed",
-            "split": "give the same --batch"}.get(field, "it belongs to another run")
+            "seed": "give the seed it was written with, or drop <<seed>>",
+            "split": "give the same <<batch>>"}.get(field, "it belongs to another run")
     return (f"{path} was written {what(stored)}, not {what(now)} ({hint}); rerun "
-            "without --resume and with --force to start over")
+            "without <<resume>> and with <<force>> to start over")

@@ -85,7 +85,7 @@ def initial_from_meta(meta: dict) -> np.ndarray:
     q = meta.get("truth_initial_q")
     if q is None:
         raise SinsError("the record has no truth (metadata 'truth_initial_q'); give "
-                        "--initial-euler-deg instead of --initial truth")
+                        "<<initial_euler_deg>> instead of <<initial>> truth")
     try:
         q = np.asarray(q, dtype=float)
         if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) < 0.5:

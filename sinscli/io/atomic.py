@@ -53,7 +53,7 @@ def check_output(path: Path | str, force: bool) -> Path:
     if path.is_dir():
         raise OutputError(f"{path}: is a folder, expected a file name")
     if path.exists() and not force:
-        raise OutputError(f"{path}: output exists (use --force to overwrite)")
+        raise OutputError(f"{path}: output exists (use <<force>> to overwrite)")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"{path}: output folder {parent} is not writable")
     return path

@@ -137,7 +137,7 @@ class ChunkedImu:
             raise ArtefactError(f"{self.path}: column 't' steps by {steps[k]:.6g} s at row "
                                 f"{row}, not the sample interval {self.h:g} s (the Allan "
                                 "variance needs uniform sampling: analyse the stretches on "
-                                "either side of the gap with --window)")
+                                "either side of the gap with <<window>>)")
 
 
 def increments(data: dict[str, np.ndarray], column: str, kind: str, h: float) -> np.ndarray:

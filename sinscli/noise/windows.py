@@ -66,7 +66,7 @@ def sections(record, names) -> list[Stretch]:
     """The runs of rows whose ``section`` label is one of ``names`` (in record order)."""
     if SECTION not in record.columns:
         raise SinsError(f"{record.path}: no 'section' column (the record has no labelled "
-                        "sections; use --window or --detect)")
+                        "sections; use <<window>> or <<detect>>)")
     names = set(names)
     runs: list[list] = []
     seen: set[str] = set()

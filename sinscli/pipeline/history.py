@@ -232,7 +232,7 @@ def coning(plan, spec, bias, c_init, frame_rate):
         from sinscli.memory import CONING_BYTES_PER_SAMPLE, require_memory
 
         require_memory(CONING_BYTES_PER_SAMPLE * (b - a), f"{src.path}: {b - a} gyro samples "
-                       "in one coning window", "give a shorter --coning-window")
+                       "in one coning window", "give a shorter <<coning_window_s>>")
     doc = plan.calibration
     lo = max(a - 1, 0)
     t_before = None

@@ -116,7 +116,7 @@ def enforce(findings: list[Finding], off=(), inherited: dict | None = None) -> d
                            override=f"{earlier.get('override', 'an override')} (recorded in "
                                     "the input's metadata)")
             else:
-                raise ImplausibleError(f"{f.message} (override: --no-check {f.check})")
+                raise ImplausibleError(f"{f.message} (override: <<no_check>> {f.check})")
         out[f.check] = rec
     return out
 

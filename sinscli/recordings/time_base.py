@@ -223,7 +223,7 @@ def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, w
             f"at t = {g['t_s']:.6g} s{clock}: {_ms(g['length_s'])} without a sample "
             f"(about {g['missing_samples']} missing at {1.0 / tb.h:.6g} Hz; a gap is a step "
             f"over {_ms(tb.gap_threshold)}); split the recording into segments with "
-            f"--split-gaps (mapping {mapping} time_base.gaps: split)")
+            f"<<split_gaps>> (mapping {mapping} time_base.gaps: split)")
     limit = tb.tolerance * tb.h
     beyond = np.abs(tb.residual) > limit
     if beyond.any():
@@ -259,7 +259,7 @@ def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, colu
         if not sort:
             raise ArtefactError(f"{where}: rows out of time order: column {column!r} goes "
                                 f"back at {row(i)} ({shown(i)!r} after {shown(i - 1)!r}; "
-                                f"{back.size} such step(s)); sort them with --sort (mapping "
+                                f"{back.size} such step(s)); sort them with <<sort>> (mapping "
                                 f"{mapping} sort: true)")
         perm = np.argsort(t, kind="stable")
     ts = t if perm is None else t[perm]

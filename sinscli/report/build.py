@@ -185,9 +185,9 @@ def build_report(run_dir: Path | str, out_dir: Path | str, force: bool = False,
         raise ArtefactError(f"{out_dir}: is a file, expected a report folder")
     index = out_dir / "index.html"
     if index.exists() and not force:
-        raise ArtefactError(f"{index}: output exists (use --force to overwrite)")
+        raise ArtefactError(f"{index}: output exists (use <<force>> to overwrite)")
     if out_dir.is_dir() and any(out_dir.iterdir()) and not force:
-        raise ArtefactError(f"{out_dir}: folder is not empty (use --force to write the "
+        raise ArtefactError(f"{out_dir}: folder is not empty (use <<force>> to write the "
                             "report into it)")
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
