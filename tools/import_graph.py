@@ -466,7 +466,12 @@ def cycles(modules: dict[str, Module]) -> list[list[list[str]]]:
     """Per strongly connected component of the cycle graph (modules that import each
     other, directly or not), a shortest closed path ``[a, b, …, a]`` through each of its
     modules, duplicates dropped. An empty list means the graph is acyclic."""
-    graph = cycle_edges(modules)
+    return _cycle_paths(cycle_edges(modules))
+
+
+def _cycle_paths(graph) -> list[list[list[str]]]:
+    """Per strongly connected component of ``graph``, a shortest closed path through each
+    of its nodes, duplicates dropped."""
     out = []
     for comp in _sccs(graph):
         paths, seen = [], set()
@@ -526,17 +531,7 @@ def package_cycles(modules: dict[str, Module]) -> list[list[list[str]]]:
     graph: dict[str, dict[str, Edge]] = {n: {} for n in names}
     for (a, b), edges in package_edges(modules).items():
         graph[a][b] = edges[0]
-    out = []
-    for comp in _sccs(graph):
-        paths, seen = [], set()
-        for start in comp:
-            path = _shortest_cycle(graph, start, set(comp))
-            key = frozenset(zip(path, path[1:]))
-            if key not in seen:
-                seen.add(key)
-                paths.append(path)
-        out.append(paths)
-    return out
+    return _cycle_paths(graph)
 
 
 def layer_violations(modules: dict[str, Module]) -> list[str]:
