@@ -39,6 +39,7 @@ class Plan:
     rule: str | None            # rate-to-increment rule, or None
     batch_rows: int
     t0: float = np.nan          # the record's first stamp (read by the first pass)
+    window_data: object = None  # window_data(option, (t0, t1)): a window's data, read alone
 
     @property
     def increments(self) -> bool:

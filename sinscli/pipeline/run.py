@@ -29,41 +29,59 @@ record's own time stamp of its end.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
 from sinscli.errors import SinsError
+from sinscli.pipeline.passes import Plan, run_pass
 from sinscli.pipeline.spec import PipelineSpec
 
 __all__ = ["PipelineSpec", "execute", "integrate_file", "run_pipeline"]
 
 
-def execute(source, spec: PipelineSpec, make_sink, tick=None):
-    """Integrate the IMU table ``source`` (a :class:`~sinscli.stream.source.TableStream` or
-    :class:`~sinscli.stream.source.MemorySource`) as ``spec`` says.
+@dataclass
+class Resolved:
+    """What a run has resolved before its passes (:func:`resolve`): the plan every pass
+    shares, the IMU's initial attitude ``c0`` and the start of the integration ``c_init``
+    (the identity for a reference start), the mounting, the frame's rate, the bias, the
+    columns, and the metadata and summary lines gathered so far."""
 
-    Parameters
-    ----------
-    make_sink : callable(columns) -> sink with ``write``, ``close(meta)``, ``abandon``.
-    tick : called with (rows read, rows to read) after each batch of the pass that writes.
+    spec: PipelineSpec
+    plan: Plan
+    label: dict                 # the span: section, window or whole
+    t_start: float              # s, the instant of the initial attitude
+    c0: np.ndarray
+    source_label: str
+    mount: np.ndarray
+    frame_rate: np.ndarray | None
+    bias: np.ndarray
+    bias_info: dict | None
+    want: tuple
+    meta: dict = field(default_factory=dict)
+    lines: list = field(default_factory=list)
 
-    Returns
-    -------
-    meta : dict, the attitude's metadata (method, frame, update interval, span, time base,
-        calibration, bias, mounting, conversion, reference errors, initial attitude,
-        columns, every). lines : list of str, the summary lines (the initial attitude
-        first). sink : the sink, closed with ``meta``. rows : int, rows written.
-    """
-    from sinscli.attitude import dcm_from_euler, euler_from_dcm, quat_from_dcm
+    @property
+    def reference(self) -> bool:
+        return self.spec.initial == "reference"
+
+    @property
+    def c_init(self) -> np.ndarray:
+        return np.eye(3) if self.reference else self.c0
+
+
+def resolve(source, spec: PipelineSpec) -> Resolved:
+    """Everything decided before the first pass, each from the few rows it needs: the spec
+    checked, the span, the calibration (refused for other units or another layout), the
+    data kind and its conversion, the initial attitude, the frame, the bias, the columns."""
+    from sinscli.attitude import dcm_from_euler
     from sinscli.integrators import get_method
     from sinscli.integrators.attitude_table import initial_from_meta
     from sinscli.io.schemas import REF_Q, T, TRUTH_Q
     from sinscli.pipeline import calibration as cal
-    from sinscli.pipeline import history
-    from sinscli.pipeline.output import Output, default_columns
-    from sinscli.pipeline.passes import Plan, run_pass
+    from sinscli.pipeline.output import default_columns
     from sinscli.pipeline.rows import read_rows, span_rows, window_reader
     from sinscli.pipeline.steps import converts, frame_of, gyro_bias, initial_attitude
-    from sinscli.pipeline.timebase import TimeBaseCheck
     from sinscli.stream.source import BATCH_ROWS
 
     spec.validate()
@@ -91,6 +109,11 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
     increments = kind == "increment"
     converts(spec, m, kind)
     truth, ref = source.has(*TRUTH_Q), source.has(*REF_Q)
+    if (spec.initial == "reference" or spec.estimate_mounting is not None) and not ref:
+        reference = spec.initial == "reference"
+        raise SinsError(f"the record has no reference attitude (columns {', '.join(REF_Q)})",
+                        option="initial" if reference else "estimate_mounting",
+                        value="reference" if reference else spec.estimate_mounting, file=path)
     head = read_rows(source, [T, *(TRUTH_Q if truth else ())], max(a - 1, 0), a + 1)
     t_start = (head[T][0] if a > 0 else head[T][0] - h) if increments else head[T][-1]
     mount = np.eye(3)
@@ -112,8 +135,10 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
     c0, source_label, alignment = initial_attitude(spec, conv, mount, t_start, h, truth_start, a)
     lat, frame_rate = frame_of(spec, alignment, conv)
     out_meta["latitude_deg"] = lat
-    window_data = window_reader(source, doc, h)
-    bias, bias_info = gyro_bias(spec, alignment, window_data, h)
+    plan = Plan(source, m, h, kind, a, b, conv, doc, truth, ref, spec.rate_to_increment,
+                batch_rows)
+    plan.window_data = window_reader(source, doc, h)
+    bias, bias_info = gyro_bias(spec, alignment, plan.window_data, h)
     if bias_info is not None:
         bias_info.pop("needs_attitude")
     want = tuple(spec.columns) if spec.columns is not None else default_columns(truth, ref,
@@ -123,78 +148,107 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
             what = ("truth", TRUTH_Q) if c.startswith("err_") else ("reference attitude", REF_Q)
             raise SinsError(f"the record has no {what[0]} columns ({', '.join(what[1])})",
                             option="columns", value=c, file=path)
-    plan = Plan(source, m, h, kind, a, b, conv, doc, truth, ref, spec.rate_to_increment,
-                batch_rows)
-    reference = spec.initial == "reference"
-    if (reference or spec.estimate_mounting is not None) and not ref:
-        raise SinsError(f"the record has no reference attitude (columns {', '.join(REF_Q)})",
-                        option="initial" if reference else "estimate_mounting",
-                        value="reference" if reference else spec.estimate_mounting, file=path)
-    c_init = np.eye(3) if reference else c0
+    return Resolved(spec, plan, label, float(t_start), c0, source_label, mount, frame_rate,
+                    bias, bias_info, want, out_meta, lines)
+
+
+def execute(source, spec: PipelineSpec, make_sink, tick=None):
+    """Integrate the IMU table ``source`` (a :class:`~sinscli.stream.source.TableStream` or
+    :class:`~sinscli.stream.source.MemorySource`) as ``spec`` says: :func:`resolve`, the
+    whole-history passes the spec needs, then the pass that writes.
+
+    Parameters
+    ----------
+    make_sink : callable(columns) -> sink with ``write``, ``close(meta)``, ``abandon``.
+    tick : called with (rows read, rows to read) after each batch of the pass that writes.
+
+    Returns
+    -------
+    meta : dict, the attitude's metadata (method, frame, update interval, span, time base,
+        calibration, bias, mounting, conversion, reference errors, initial attitude,
+        columns, every). lines : list of str, the summary lines (the initial attitude
+        first). sink : the sink, for the driver to close with ``meta``. rows : int, rows
+        written.
+    """
+    from sinscli.pipeline import history
+    from sinscli.pipeline.output import Output
+    from sinscli.pipeline.timebase import TimeBaseCheck
+
+    r = resolve(source, spec)
+    plan = r.plan
     stages = spec.history_passes()
     if "bias" in stages:
-        bias = history.window_bias(plan, spec, window_data, c_init, frame_rate)
-        bias_info.update(bias_rad_s=bias.tolist(), passes=3)
+        r.bias = history.window_bias(plan, spec, plan.window_data, r.c_init, r.frame_rate)
+        r.bias_info.update(bias_rad_s=r.bias.tolist(), passes=3)
     est = c0_fit = transform = coning_info = None
     if "mounting" in stages:
-        mount, c0_fit, est = history.fit_mounting(plan, spec, bias, c_init, frame_rate,
-                                                  reference, conv, path)
-    if reference:
-        c0, anchor, transform = history.reference_start(plan, bias, mount, frame_rate, path,
-                                                        c0_fit)
+        r.mount, c0_fit, est = history.fit_mounting(plan, spec, r.bias, r.c_init, r.frame_rate,
+                                                    r.reference, plan.conv, source.path)
+    if r.reference:
+        r.c0, anchor, transform = history.reference_start(plan, r.bias, r.mount, r.frame_rate,
+                                                          source.path, c0_fit)
         w = spec.estimate_mounting
-        source_label = (f"reference (ref_q at its first fix, t = {anchor:g} s, through the "
-                        "gyros)" if anchor is not None else
-                        f"reference (fitted with the mounting over {w[0]:g}–{w[1]:g} s, "
-                        "through the gyros)")
+        r.source_label = (f"reference (ref_q at its first fix, t = {anchor:g} s, through the "
+                          "gyros)" if anchor is not None else
+                          f"reference (fitted with the mounting over {w[0]:g}–{w[1]:g} s, "
+                          "through the gyros)")
     if "coning" in stages:
-        transform, coning_info = history.coning(plan, spec, bias, c_init, frame_rate)
-    sink = make_sink(("t", *[c for c in want if c != "t"]))
+        transform, coning_info = history.coning(plan, spec, r.bias, r.c_init, r.frame_rate)
+    sink = make_sink(("t", *[c for c in r.want if c != "t"]))
     given = spec.mounting_euler_deg is not None
-    output = Output(plan, sink, want, spec.every,
-                    mount=mount if (given or est is not None) else None, transform=transform,
+    output = Output(plan, sink, r.want, spec.every,
+                    mount=r.mount if (given or est is not None) else None, transform=transform,
                     use_quat=not given and est is None)
-    timebase = TimeBaseCheck(h, meta, first_row=a)
+    timebase = TimeBaseCheck(plan.h, source.meta, first_row=plan.a)
     convert = history._convert(plan)
-    run_pass(plan, bias, c_init, None if reference else frame_rate, output,
-             None if tick is None else (lambda rows: tick(rows, b - max(a - 1, 0))),
-             timebase, convert)
-    out_meta["time_base"] = timebase.result()
+    rows = plan.b - max(plan.a - 1, 0)
+    run_pass(plan, r.bias, r.c_init, None if r.reference else r.frame_rate, output,
+             None if tick is None else (lambda done: tick(done, rows)), timebase, convert)
+    r.meta["time_base"] = timebase.result()
     if convert is not None:
-        out_meta["rate_to_increment"] = convert.estimate()
+        r.meta["rate_to_increment"] = convert.estimate()
     if coning_info is not None:
         from sinscli.drift.compensation import summary_line
 
-        out_meta["coning_compensation"] = coning_info()
-        lines.append(summary_line(out_meta["coning_compensation"]))
+        r.meta["coning_compensation"] = coning_info()
+        r.lines.append(summary_line(r.meta["coning_compensation"]))
     if est is not None:
-        lines.append(est["summary"])
-    if ref:
-        out_meta["reference"] = output.ref_stats.info()
-        lines.append(out_meta["reference"]["summary"])
-    if bias_info is not None:
-        out_meta["gyro_bias"] = bias_info
-        lines.append(f"gyro bias removed: [{', '.join(f'{v:.4g}' for v in bias)}] rad/s "
-                     f"({bias_info['source']})")
+        r.lines.append(est["summary"])
+    if plan.ref:
+        r.meta["reference"] = output.ref_stats.info()
+        r.lines.append(r.meta["reference"]["summary"])
+    _finish(r, est, output, sink)
+    return r.meta, r.lines, sink, output.written
+
+
+def _finish(r: Resolved, est, output, sink) -> None:
+    """The metadata and lines of the bias, the mounting, the span and the initial attitude."""
+    from sinscli.attitude import euler_from_dcm, quat_from_dcm
+
+    plan, spec, conv = r.plan, r.spec, r.plan.conv
+    if r.bias_info is not None:
+        r.meta["gyro_bias"] = r.bias_info
+        r.lines.append(f"gyro bias removed: [{', '.join(f'{v:.4g}' for v in r.bias)}] rad/s "
+                       f"({r.bias_info['source']})")
     if est is not None:
-        out_meta["mounting"] = est
-    elif given:
+        r.meta["mounting"] = est
+    elif spec.mounting_euler_deg is not None:
         from sinscli.pipeline.mounting import describe
 
-        out_meta["mounting"] = {"given": True, **describe(mount, conv)}
-    b0 = c0 @ mount
+        r.meta["mounting"] = {"given": True, **describe(r.mount, conv)}
+    b0 = r.c0 @ r.mount
     euler_deg = [float(v) + 0.0 for v in np.degrees(euler_from_dcm(b0, conv))]
-    t_end = output.t_end if output.t_end is not None else t_start
-    out_meta.update({
-        "method": m.name, "frame": conv, "update_interval_s": m.span * h,
-        "span": {**label, "rows": [a, b], "t_start_s": float(t_start), "t_end_s": float(t_end)},
-        "initial_attitude": {"source": source_label, "frame": conv, "euler_deg": euler_deg,
+    t_end = output.t_end if output.t_end is not None else r.t_start
+    r.meta.update({
+        "method": plan.method.name, "frame": conv, "update_interval_s": plan.T,
+        "span": {**r.label, "rows": [plan.a, plan.b], "t_start_s": r.t_start,
+                 "t_end_s": float(t_end)},
+        "initial_attitude": {"source": r.source_label, "frame": conv, "euler_deg": euler_deg,
                              "q": [float(v) for v in quat_from_dcm(b0)]},
         "columns": list(sink.names), "every": int(spec.every),
-        "streamed": {"batch_rows": int(batch_rows)}})
-    lines.insert(0, f"initial attitude: {source_label}: yaw {euler_deg[0]:.6g}, pitch "
-                    f"{euler_deg[1]:.6g}, roll {euler_deg[2]:.6g} deg ({conv})")
-    return out_meta, lines, sink, output.written
+        "streamed": {"batch_rows": int(plan.batch_rows)}})
+    r.lines.insert(0, f"initial attitude: {r.source_label}: yaw {euler_deg[0]:.6g}, pitch "
+                      f"{euler_deg[1]:.6g}, roll {euler_deg[2]:.6g} deg ({conv})")
 
 
 def integrate_file(path, spec: PipelineSpec, output_tmp, tick=None, extra_meta=None):
