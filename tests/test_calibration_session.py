@@ -62,10 +62,10 @@ def test_section_column_missing():
 def test_overlapping_sections_refused():
     """A label that comes back after another one (interleaved, i.e. overlapping) sections."""
     labels = np.array(["", "a", "a", "b", "a", ""], dtype=object)
-    with pytest.raises(CalibrationError, match=r"s.parquet: section 'a' appears twice \(rows 1-2 "
-                       r"and 4-4\); sections must be contiguous and must not overlap"):
-        find_sections(labels, "s.parquet")
-    assert find_sections(np.array(["a", "a", None, "b"], dtype=object), "s").ranges == \
+    with pytest.raises(CalibrationError, match=r"^section 'a' appears twice \(rows 1-2 "
+                       r"and 4-4\); sections must be contiguous and must not overlap$"):
+        find_sections(labels)
+    assert find_sections(np.array(["a", "a", None, "b"], dtype=object)).ranges == \
         {"a": (0, 2), "b": (3, 4)}
 
 
@@ -96,12 +96,12 @@ def test_quietest_hold_rule_without_noise_spec():
     data.loc[rows, "accel_y"] += np.random.default_rng(0).normal(0, 0.2, rows.size)
     with pytest.raises(CalibrationError, match=r"section 'z_a' is not static: accel std 0.\d+ "
                        r"m/s\^2 on axis y exceeds .* \(3 x the quietest static hold's\)"):
-        session_observations(Table(data, meta), _schedule(table), "s.parquet")
+        session_observations(Table(data, meta), _schedule(table))
 
 
 def _schedule(table):
     from sinscli.calibration.session import session_schedule
-    return session_schedule(table.meta, "s")
+    return session_schedule(table.meta)
 
 
 def test_no_schedule_in_metadata():

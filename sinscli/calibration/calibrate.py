@@ -14,6 +14,7 @@ from sinscli.calibration.estimators import Design, get_method
 from sinscli.calibration.schedules import Schedule
 from sinscli.calibration.session import SESSION_KEY, session_observations, session_schedule, \
     signals
+from sinscli.errors import SinsError
 
 MODEL = "U = bias + matrix @ x (x: true input, IMU axes); calibrated x = inv(matrix) @ (U - bias)"
 
@@ -138,19 +139,22 @@ def calibrate_table(table, where: str, method: str | None = None,
         A failed check (one line with the measured figure and the likely cause).
     """
     from sinscli.calibration.sanity import scale_factor_check, session_plausibility
-    from sinscli.plausibility.base import enforce
+    from sinscli.plausibility.base import enforce, located
 
-    if schedule is None:
-        schedule = session_schedule(table.meta, where)
-    name = method or schedule.method
-    m = get_method(name, where)
-    plausibility = session_plausibility(table, schedule, where, no_check)
-    obs, sections = session_observations(table, schedule, where, check_static)
+    try:
+        if schedule is None:
+            schedule = session_schedule(table.meta)
+        name = method or schedule.method
+        m = get_method(name)
+        plausibility = session_plausibility(table, schedule, where, no_check)
+        obs, sections = session_observations(table, schedule, check_static)
+    except SinsError as exc:
+        raise exc.located(where)
     design = Design.from_schedule(schedule, obs.duration_s, where, name)
     est = m.estimate(obs, design)
-    plausibility.update(enforce([scale_factor_check(est, where)], no_check))
+    plausibility.update(enforce(located([scale_factor_check(est)], where), no_check))
     units = table.units
-    gyro, accel, dt = signals(table, where)
+    gyro, accel, dt = signals(table)
     arrays = {"gyro": gyro, "accel": accel}
     body = {
         "method": name,

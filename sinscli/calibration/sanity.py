@@ -41,8 +41,9 @@ def _unit_mixup(k: float, table: dict) -> str | None:
     return f"{ratio:.4g} is the ratio of two units: values in {a!r} read as {b!r}"
 
 
-def scale_factor_check(est, where: str) -> Finding:
-    """The ``scale-factor`` check on an :class:`~sinscli.calibration.estimators.Estimate`.
+def scale_factor_check(est) -> Finding:
+    """The ``scale-factor`` check on an :class:`~sinscli.calibration.estimators.Estimate`
+    (its message names no file: :func:`sinscli.plausibility.base.located` adds it).
 
     Returns
     -------
@@ -76,7 +77,7 @@ def scale_factor_check(est, where: str) -> Finding:
         mix = _unit_mixup(k, CSV_GYRO_UNITS if triad == "gyro" else CSV_ACCEL_UNITS)
         cause = mix or ("the schedule does not describe this recording (positions, turn "
                         "angles, rates or section labels)")
-    msg = (f"{where}: {triad} scale factor of axis {_XYZ[j]} estimated {k:.4g} (matrix "
+    msg = (f"{triad} scale factor of axis {_XYZ[j]} estimated {k:.4g} (matrix "
            f"diagonal, nominal 1, accepted within 1 +- {SCALE_TOLERANCE:g}): {cause}")
     return Finding("scale-factor", "failed", record, msg)
 
@@ -113,7 +114,7 @@ def session_plausibility(table, schedule, where: str, no_check=()) -> dict:
     from sinscli.plausibility.base import enforce
     from sinscli.plausibility.recording import Recording, check_recording
 
-    gyro, accel, dt = signals(table, where)
+    gyro, accel, dt = signals(table)
     g_unit, a_unit = declared_units(table.meta, table.units, dt)
     labels = table.data[SECTION].to_numpy() if SECTION in table.data else None
     rec = Recording(where=where, dt=dt, rate_key="sample_interval_s in the metadata",

@@ -159,7 +159,7 @@ class Sections:
     ranges: dict[str, tuple[int, int]]
 
 
-def find_sections(labels: np.ndarray, where: str) -> Sections:
+def find_sections(labels: np.ndarray) -> Sections:
     """Contiguous runs of non-empty labels; a label in two runs is refused."""
     lab = np.asarray(["" if (v is None or (isinstance(v, float) and np.isnan(v))) else str(v)
                       for v in labels], dtype=object)
@@ -176,23 +176,24 @@ def find_sections(labels: np.ndarray, where: str) -> Sections:
         if name in ranges:
             a, b = ranges[name]
             raise CalibrationError(
-                f"{where}: section {name!r} appears twice (rows {a}-{b - 1} and {s}-{e - 1}); "
+                f"section {name!r} appears twice (rows {a}-{b - 1} and {s}-{e - 1}); "
                 "sections must be contiguous and must not overlap")
         ranges[name] = (int(s), int(e))
     return Sections(ranges)
 
 
-def session_schedule(meta: dict, where: str) -> Schedule:
-    """The schedule stored in a session's metadata."""
+def session_schedule(meta: dict) -> Schedule:
+    """The schedule stored in a session's metadata (errors name no file: the caller adds
+    it, :meth:`~sinscli.errors.SinsError.located`)."""
     sess = meta.get(SESSION_KEY)
     if not isinstance(sess, dict) or not isinstance(sess.get("schedule"), dict):
         raise CalibrationError(
-            f"{where}: no calibration schedule in the metadata (simulate with `sinscli simulate "
+            "no calibration schedule in the metadata (simulate with `sinscli simulate "
             "calibration`, import with a mapping that names a schedule, or pass <<schedule>>)")
-    return schedule_from_dict(sess["schedule"], f"{where}: metadata schedule")
+    return schedule_from_dict(sess["schedule"], "metadata schedule")
 
 
-def signals(table, where: str):
+def signals(table):
     """Gyro rate (rad/s or raw) and specific force (m/s^2 or raw) arrays of an IMU table.
 
     Increments are divided by the sample interval.
@@ -210,7 +211,7 @@ def signals(table, where: str):
     return gyro, accel, dt
 
 
-def session_observations(table, schedule: Schedule, where: str, check_static: bool = True):
+def session_observations(table, schedule: Schedule, check_static: bool = True):
     """Per-position means, standard errors and sample counts of a session table.
 
     Refuses: a missing ``section`` column, a schedule position with no section, a section
@@ -225,17 +226,17 @@ def session_observations(table, schedule: Schedule, where: str, check_static: bo
     """
     data, meta = table.data, table.meta
     if SECTION not in data.columns:
-        raise CalibrationError(f"{where}: no {SECTION!r} column (a calibration session labels "
+        raise CalibrationError(f"no {SECTION!r} column (a calibration session labels "
                                "each sample with its position)")
-    sections = find_sections(data[SECTION].to_numpy(), where)
+    sections = find_sections(data[SECTION].to_numpy())
     needed = schedule.names
     missing = [n for n in needed if n not in sections.ranges]
     if missing:
         which = "section" if len(missing) == 1 else "sections"
         raise CalibrationError(
-            f"{where}: {which} {', '.join(map(repr, missing))} missing (schedule "
+            f"{which} {', '.join(map(repr, missing))} missing (schedule "
             f"{schedule.spec.name} needs {', '.join(needed)})")
-    gyro, accel, dt = signals(table, where)
+    gyro, accel, dt = signals(table)
     n_pos = len(needed)
     means = {"gyro": np.zeros((n_pos, 3)), "accel": np.zeros((n_pos, 3))}
     stds = {"gyro": np.zeros((n_pos, 3)), "accel": np.zeros((n_pos, 3))}
@@ -243,7 +244,7 @@ def session_observations(table, schedule: Schedule, where: str, check_static: bo
     for p, name in enumerate(needed):
         a, b = sections.ranges[name]
         if b - a < 2:
-            raise CalibrationError(f"{where}: section {name!r} has {b - a} sample(s), need at "
+            raise CalibrationError(f"section {name!r} has {b - a} sample(s), need at "
                                    "least 2")
         counts[p] = b - a
         for key, arr in (("gyro", gyro), ("accel", accel)):
@@ -253,7 +254,7 @@ def session_observations(table, schedule: Schedule, where: str, check_static: bo
             means[key][p] = seg.mean(axis=0)
             stds[key][p] = seg.std(axis=0, ddof=1)
     if check_static:
-        check_static_positions(schedule, stds, accel is not None, meta, where)
+        check_static_positions(schedule, stds, accel is not None, meta)
     obs = Observations(
         names=needed, duration_s=counts * dt,
         gyro=means["gyro"], accel=means["accel"] if accel is not None else None,
@@ -263,8 +264,7 @@ def session_observations(table, schedule: Schedule, where: str, check_static: bo
     return obs, sections
 
 
-def check_static_positions(schedule: Schedule, stds: dict, have_accel: bool, meta: dict,
-                           where: str) -> None:
+def check_static_positions(schedule: Schedule, stds: dict, have_accel: bool, meta: dict) -> None:
     """Refuse a static position whose sample scatter is far above the noise."""
     static = [p for p, k in enumerate(schedule.kinds) if k == "static"]
     if not static:
@@ -289,5 +289,5 @@ def check_static_positions(schedule: Schedule, stds: dict, have_accel: bool, met
             name = schedule.names[static[i]]
             unit = units.get(f"{triad}_{'xyz'[j]}", "")
             raise CalibrationError(
-                f"{where}: section {name!r} is not static: {triad} std {s[i, j]:.3g} {unit} on "
+                f"section {name!r} is not static: {triad} std {s[i, j]:.3g} {unit} on "
                 f"axis {'xyz'[j]} exceeds {limit[j]:.3g} {unit} ({how})")

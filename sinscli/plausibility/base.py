@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -79,6 +80,13 @@ class Finding:
     status: str
     record: dict
     message: str | None = None
+
+
+def located(findings: list[Finding], file) -> list[Finding]:
+    """``findings`` with each refusal prefixed by the file it concerns (the checks name
+    none: they look at arrays); an overriding record keeps the prefixed message."""
+    return [f if f.message is None else dataclasses.replace(f, message=f"{file}: {f.message}")
+            for f in findings]
 
 
 def enforce(findings: list[Finding], off=(), inherited: dict | None = None) -> dict:

@@ -42,13 +42,11 @@ def _log_dist(target: float):
 
 # -- sample rate -------------------------------------------------------------------------
 
-def check_sample_rate(where: str, dt: float, declared: Declared | None,
-                      key: str) -> Finding:
+def check_sample_rate(dt: float, declared: Declared | None, key: str) -> Finding:
     """The sample rate ``1/dt`` must lie in :data:`RATE_BAND_HZ`.
 
     Parameters
     ----------
-    where : the file, for messages
     dt : sample interval, s (the import's fitted time base, :mod:`sinscli.recordings.time_base`)
     declared : the time column's declared unit (factors to s), or None when the rate was
         given directly
@@ -60,7 +58,7 @@ def check_sample_rate(where: str, dt: float, declared: Declared | None,
               "what": f"sample rate from the {key}"}
     if lo <= rate <= hi:
         return Finding("sample-rate", "passed", record)
-    msg = (f"{where}: the {key} gives a sample rate of {_num(rate)} Hz, outside the "
+    msg = (f"the {key} gives a sample rate of {_num(rate)} Hz, outside the "
            f"plausible IMU band {_hz(lo)} ... {_hz(hi)}")
     if declared is not None:
         step = dt / declared.factors[declared.unit]      # the interval in the column's unit
@@ -79,7 +77,7 @@ def check_sample_rate(where: str, dt: float, declared: Declared | None,
 
 # -- accelerometer -------------------------------------------------------------------------
 
-def check_accel(where: str, accel: np.ndarray | None, static_rows: np.ndarray | None,
+def check_accel(accel: np.ndarray | None, static_rows: np.ndarray | None,
                 gravity: float, gravity_what: str, declared: Declared | None) -> Finding:
     """The median |f| at rest must be near the local gravity (:data:`ACCEL_BAND`).
 
@@ -107,7 +105,7 @@ def check_accel(where: str, accel: np.ndarray | None, static_rows: np.ndarray | 
         return Finding("accel-units", "passed", record)
     fit = _fit(declared, measured, lambda v: lo * gravity <= v <= hi * gravity,
                _log_dist(gravity), "m/s^2")
-    msg = (f"{where}: median |f| {what} is {_num(measured)} m/s^2 with {declared.says()}, "
+    msg = (f"median |f| {what} is {_num(measured)} m/s^2 with {declared.says()}, "
            f"{measured / gravity:.3g} times the {gravity_what} {_num(gravity)} m/s^2; {fit}")
     return Finding("accel-units", "failed", record, msg)
 
@@ -138,7 +136,7 @@ def motions(gyro: np.ndarray, dt: float, rows: dict, schedule) -> list[Motion]:
     return out
 
 
-def check_gyro(where: str, gyro: np.ndarray, moving: list[Motion],
+def check_gyro(gyro: np.ndarray, moving: list[Motion],
                static_rows: list[np.ndarray], declared: Declared | None) -> Finding:
     """The gyro's magnitude must fit the schedule (or, without motion, a bias ceiling; or,
     without a schedule, a range ceiling). ``gyro`` is (N, 3) rad/s as declared."""
@@ -164,7 +162,7 @@ def check_gyro(where: str, gyro: np.ndarray, moving: list[Motion],
         want = math.degrees(np.linalg.norm(m.commanded))
         fit = _fit(declared, got, lambda v: lo * want <= v <= hi * want, _log_dist(want),
                    "deg")
-        msg = (f"{where}: the gyro integrates {_num(got)} deg over section {m.name!r} where "
+        msg = (f"the gyro integrates {_num(got)} deg over section {m.name!r} where "
                f"the schedule turns {_num(want)} deg ({ratio:.3g} times, median of "
                f"{len(moving)} moving section(s)) with {declared.says()}; {fit}")
         return Finding("gyro-units", "failed", record, msg)
@@ -182,12 +180,12 @@ def check_gyro(where: str, gyro: np.ndarray, moving: list[Motion],
         return Finding("gyro-units", "passed", record)
     # the largest reading under the ceiling: the smallest change of unit that fits
     fit = _fit(declared, reading, lambda v: v <= ceiling, lambda v: -v, "rad/s")
-    msg = (f"{where}: the gyro reads {_num(reading)} rad/s ({what}) with {declared.says()}, "
+    msg = (f"the gyro reads {_num(reading)} rad/s ({what}) with {declared.says()}, "
            f"above {_num(ceiling)} rad/s ({math.degrees(ceiling):g} deg/s, {beyond}); {fit}")
     return Finding("gyro-units", "failed", record, msg)
 
 
-def check_direction(where: str, moving: list[Motion]) -> Finding:
+def check_direction(moving: list[Motion]) -> Finding:
     """No moving section may turn against the schedule's rotation, nor any axis against
     its commanded component in most of the sections where that component is significant."""
     if not moving:
@@ -217,14 +215,14 @@ def check_direction(where: str, moving: list[Motion]) -> Finding:
         u = m.commanded / np.linalg.norm(m.commanded)
         u = u if u[np.argmax(np.abs(u))] > 0 else -u    # about +x rather than -x
         about = _axis_text(u)
-        msg = (f"{where}: the schedule turns {math.degrees(m.commanded @ u):+.4g} "
+        msg = (f"the schedule turns {math.degrees(m.commanded @ u):+.4g} "
                f"deg about {about} in section {m.name!r} but the gyro integrates "
                f"{math.degrees(m.integrated @ u):+.4g} deg ({len(against)} of {len(moving)} "
                f"moving section(s) reversed): {cause}")
     else:
         j, rev, n_sig = axes[0]
         m = rev[0]
-        msg = (f"{where}: the schedule turns {math.degrees(m.commanded[j]):+.4g} deg about "
+        msg = (f"the schedule turns {math.degrees(m.commanded[j]):+.4g} deg about "
                f"{_XYZ[j]} in section {m.name!r} but the gyro integrates "
                f"{math.degrees(m.integrated[j]):+.4g} deg about {_XYZ[j]} (reversed in "
                f"{len(rev)} of {n_sig} section(s) turning about {_XYZ[j]}): {cause}")

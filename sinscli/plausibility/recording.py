@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sinscli.plausibility.base import Declared, Finding
+from sinscli.plausibility.base import Declared, Finding, located
 from sinscli.plausibility.checks import check_accel, check_direction, check_gyro, \
     check_sample_rate, motions
 
@@ -70,7 +70,7 @@ class Recording:
 
 
 def check_recording(rec: Recording) -> list[Finding]:
-    """Every check of :data:`CHECKS` on one recording, in order."""
+    """Every check of :data:`CHECKS` on one recording, in order (messages name its file)."""
     sched = rec.schedule
     rows = locate(rec.labels, sched)
     static = [rows[p.name] for p in (sched.positions if sched else ())
@@ -78,10 +78,10 @@ def check_recording(rec: Recording) -> list[Finding]:
     moving = motions(rec.gyro, rec.dt, rows, sched) if sched is not None else []
     g, g_what = site_gravity(sched)
     static_rows = np.concatenate(static) if static else None
-    direction = (check_direction(rec.where, moving) if sched is not None else
+    direction = (check_direction(moving) if sched is not None else
                  Finding("rotation-direction", "not applicable",
                          {"reason": "no schedule: nothing says how the recording turns"}))
-    return [check_sample_rate(rec.where, rec.dt, rec.time, rec.rate_key),
-            check_accel(rec.where, rec.accel, static_rows, g, g_what, rec.accel_unit),
-            check_gyro(rec.where, rec.gyro, moving, static, rec.gyro_unit),
-            direction]
+    return located([check_sample_rate(rec.dt, rec.time, rec.rate_key),
+                    check_accel(rec.accel, static_rows, g, g_what, rec.accel_unit),
+                    check_gyro(rec.gyro, moving, static, rec.gyro_unit),
+                    direction], rec.where)
