@@ -203,12 +203,11 @@ def test_a_layout_other_than_the_study_is_refused_by_name():
     from sinscli.report.calibration import calibration_rows
 
     with pytest.raises(ArtefactError, match="not a calibration_study of one triad"):
-        calibration_rows({"kind": "calibration_study", "results": [{"triad": "gyro"}]}, "f.yaml")
-    with pytest.raises(ArtefactError, match=r"f.yaml: methods.spatial.cases.noise: no number 'rms'"):
+        calibration_rows({"kind": "calibration_study", "results": [{"triad": "gyro"}]})
+    with pytest.raises(ArtefactError, match=r"^methods.spatial.cases.noise: no number 'rms'$"):
         calibration_rows({"triad": "gyro", "units": {"error": "rad/s"},
                           "methods": {"spatial": {"method": "spatial",
-                                                  "cases": {"noise": {"err_rms": 1.0}}}}},
-                         "f.yaml")
+                                                  "cases": {"noise": {"err_rms": 1.0}}}}})
 
 
 def test_tables_say_reproduced_or_not_beside_both_numbers(tmp_path):

@@ -44,14 +44,15 @@ def is_study_of(triad: str):
     return accept
 
 
-def _stat(stats: dict, key: str, where: str) -> float:
+def _stat(stats: dict, key: str, at: str) -> float:
+    """``stats[key]`` as a number; ``at``: the key path of ``stats`` in the document."""
     value = stats.get(key)
     if not isinstance(value, (int, float)):
-        raise ArtefactError(f"{where}: no number {key!r}")
+        raise ArtefactError(f"{at}: no number {key!r}", key=f"{at}.{key}")
     return float(value)
 
 
-def calibration_rows(doc: dict, where: str = "calibration study") -> list[dict]:
+def calibration_rows(doc: dict) -> list[dict]:
     """Flatten a calibration_study document into rows ``{triad, method, thesis_method,
     label, factor, mean, rms, units}`` (layout in the module docstring).
 
@@ -59,22 +60,22 @@ def calibration_rows(doc: dict, where: str = "calibration study") -> list[dict]:
     when the study renamed the method; methods the thesis does not name keep their label.
     ``factor`` is a thesis column name, :data:`~sinscli.report.thesis.ALL_TOGETHER` or
     :data:`~sinscli.report.thesis.TOTAL`. Cases outside the thesis (stand factors) are
-    left out.
+    left out. Errors name no file (the caller adds it, :meth:`Sources.about`).
     """
     triad = doc.get("triad")
     if triad not in TRIADS or not isinstance(doc.get("methods"), dict):
-        raise ArtefactError(f"{where}: not a calibration_study of one triad {TRIADS} "
+        raise ArtefactError(f"not a calibration_study of one triad {TRIADS} "
                             "with 'methods'")
     units = doc.get("units")
     units = units.get("error") if isinstance(units, dict) else units
     if not isinstance(units, str):
-        raise ArtefactError(f"{where}: no error units ('units: {{error: ...}}')")
+        raise ArtefactError("no error units ('units: {error: ...}')", key="units")
     factor_names = {**thesis.FACTORS, thesis.ALL_CASE: thesis.ALL_TOGETHER}
     rows = []
     for label, ms in doc["methods"].items():
-        here = f"{where}: methods.{label}"
+        here = f"methods.{label}"
         if not isinstance(ms, dict) or not isinstance(ms.get("method"), str):
-            raise ArtefactError(f"{here}: no estimator name 'method'")
+            raise ArtefactError(f"{here}: no estimator name 'method'", key=f"{here}.method")
         estimator = ms["method"]
         th = THESIS_LABELS.get(estimator)
         if th is None:
@@ -113,14 +114,14 @@ def _study_config(doc: dict, src: Sources) -> dict:
     return info
 
 
-def _scale(units: str, triad: str, where) -> float:
+def _scale(units: str, triad: str) -> float:
     """Factor from the study's error units to the thesis's."""
     if triad == "gyro":
         if units not in _TO_DEG_S:
-            raise ArtefactError(f"{where}: gyro error units {units!r} not understood")
+            raise ArtefactError(f"gyro error units {units!r} not understood")
         return _TO_DEG_S[units]
     if units not in _ACCEL_UNITS:
-        raise ArtefactError(f"{where}: accelerometer error units {units!r}, expected m/s^2")
+        raise ArtefactError(f"accelerometer error units {units!r}, expected m/s^2")
     return 1.0
 
 
@@ -135,15 +136,17 @@ def calibration_table(src: Sources, triad: str) -> Output:
 
     doc = src.yaml("study")
     where = src.path("study")
-    rows = [r for r in calibration_rows(doc, str(where)) if r["triad"] == triad]
+    with src.about("study"):
+        rows = [r for r in calibration_rows(doc) if r["triad"] == triad]
     if not rows:
-        raise ArtefactError(f"{where}: no {triad} results in the calibration_study")
+        raise ArtefactError(f"no {triad} results in the calibration_study", file=where)
     ref = thesis.THESIS_TABLES[triad]
     units = ref["units"]
     ours: dict[tuple[str, str], dict] = {}
     thesis_of: dict[str, str | None] = {}
     for r in rows:
-        s = _scale(r["units"], triad, where)
+        with src.about("study"):
+            s = _scale(r["units"], triad)
         ours[(r["method"], r["factor"])] = {"rms": r["rms"] * s, "mean": r["mean"] * s}
         thesis_of[r["method"]] = r["thesis_method"]
 

@@ -30,11 +30,12 @@ import glob
 import importlib
 import os
 import pkgutil
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from sinscli.errors import ArtefactError
+from sinscli.errors import ArtefactError, SinsError
 
 
 @dataclass(frozen=True)
@@ -221,6 +222,15 @@ class Sources:
         if name not in self.paths:
             raise ArtefactError(self.absent.get(name, f"input {name!r} not available"))
         return self.paths[name]
+
+    @contextmanager
+    def about(self, name: str):
+        """Errors raised inside that name no file name the file of input ``name``
+        (:meth:`~sinscli.errors.SinsError.located`)."""
+        try:
+            yield
+        except SinsError as exc:
+            raise exc.located(self.path(name))
 
     def table(self, name: str):
         if name not in self._cache:

@@ -35,35 +35,36 @@ def resolved_rows(df, floor: float) -> np.ndarray:
                     df["drift_stderr"].to_numpy(dtype=float), floor)
 
 
-def need(df, column_values: dict, where) -> None:
-    """Refuse a sweep without a column, or without rows of a given value in it."""
+def need(df, column_values: dict) -> None:
+    """Refuse a sweep without a column, or without rows of a given value in it (the
+    errors here name no file: the caller adds it, e.g. :meth:`Sources.about`)."""
     for col, val in column_values.items():
         if col not in df.columns:
-            raise ArtefactError(f"{where}: missing column {col!r}")
+            raise ArtefactError(f"missing column {col!r}")
         if val is not None and not (df[col] == val).any():
             have = ", ".join(sorted(map(str, df[col].unique()))[:8])
-            raise ArtefactError(f"{where}: no rows with {col} = {val!r} (has: {have})")
+            raise ArtefactError(f"no rows with {col} = {val!r} (has: {have})")
 
 
-def thesis_method(df, alias: str, where) -> str:
+def thesis_method(df, alias: str) -> str:
     """The registry name, as found in the sweep, of a method the thesis names (alias)."""
     name = canonical(alias)
-    need(df, {"method": None}, where)
+    need(df, {"method": None})
     if not (df["method"] == name).any():
         have = ", ".join(sorted(map(str, df["method"].unique()))[:8])
-        raise ArtefactError(f"{where}: no rows of {alias} ({name}) in column 'method' "
+        raise ArtefactError(f"no rows of {alias} ({name}) in column 'method' "
                             f"(has: {have})")
     return name
 
 
-def single(df, column: str, where):
+def single(df, column: str):
     """The one value of ``column`` in a sweep; ArtefactError naming the column if the rows
     hold several (an item that cannot show them apart must not average them)."""
-    need(df, {column: None}, where)
+    need(df, {column: None})
     values = df[column].unique()
     if len(values) != 1:
         shown = ", ".join(fmt(v, 4) for v in sorted(values)[:6])
-        raise ArtefactError(f"{where}: column {column!r} holds {len(values)} values ({shown}); "
+        raise ArtefactError(f"column {column!r} holds {len(values)} values ({shown}); "
                             "this item shows one — sweep one value per artefact")
     return values[0]
 
@@ -79,11 +80,11 @@ def facet_label(key: dict) -> str:
     return ", ".join(_FACET_TEXT.get(c, lambda v, c=c: f"{c} = {v}")(v) for c, v in key.items())
 
 
-def facets(df, columns, where) -> list[tuple[dict, object]]:
+def facets(df, columns) -> list[tuple[dict, object]]:
     """The sweep split by every distinct combination of ``columns`` (in order of first
     appearance): a list of (``{column: value}``, rows)."""
     for c in columns:
-        need(df, {c: None}, where)
+        need(df, {c: None})
     out = []
     for values, g in df.groupby(list(columns), sort=False):
         values = values if isinstance(values, tuple) else (values,)

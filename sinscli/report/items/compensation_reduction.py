@@ -28,10 +28,10 @@ def reduction(df):
     return np.where(off, 1.0, r), low, off
 
 
-def grid(df, where):
+def grid(df):
     """Rows (amplitude, ε), columns COLUMNS_HZ: log10 factor, factor, lower-bound flags."""
     if "drift_compensated" not in df.columns:
-        raise ArtefactError(f"{where}: no drift_compensated column (run sweep-coning with "
+        raise ArtefactError("no drift_compensated column (run sweep-coning with "
                             "--coning-compensation)")
     r, low, off = reduction(df)
     df = df.assign(_r=r, _lb=low, _off=off)
@@ -85,7 +85,8 @@ def compensation_reduction(src: Sources) -> Output:
     im = None
     for ax, (name, title) in zip(axes, sets):
         df = src.table(name).data
-        rows, cols, val, lb, nothing = grid(df, src.path(name))
+        with src.about(name):
+            rows, cols, val, lb, nothing = grid(df)
         im = _panel(ax, rows, cols, val, lb, nothing, title)
         r, low, off = reduction(df)
         eps = np.degrees(df["epsilon"].to_numpy(float))

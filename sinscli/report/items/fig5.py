@@ -35,7 +35,8 @@ def fig5_delta_vs_mu(src: Sources) -> Output:
     fits = src.yaml("fits") if src.has("fits") else None
     methods = list(dict.fromkeys(df["method"]))
     col = colours(methods)
-    groups = facets(df, ("amplitude", "epsilon"), src.path("sweep"))
+    with src.about("sweep"):
+        groups = facets(df, ("amplitude", "epsilon"))
 
     fig = new_figure(7.8 if len(groups) == 1 else 5.2 * len(groups), 5.6)
     measured, notes = [], []

@@ -24,11 +24,11 @@ _FACET_COLOURS = ["#d62728", "#9467bd", "#8c564b", "#17becf", "#bcbd22"]
         sweep=parquet("fig5/sweep.parquet", "coning_sweep"))
 def fig6_ratio(src: Sources) -> Output:
     tab = src.table("sweep")
-    where = src.path("sweep")
-    panov = thesis_method(tab.data, thesis.PANOV, where)
-    saks3 = thesis_method(tab.data, thesis.SAKS3, where)
+    with src.about("sweep"):
+        panov = thesis_method(tab.data, thesis.PANOV)
+        saks3 = thesis_method(tab.data, thesis.SAKS3)
+        groups = facets(tab.data, ("amplitude", "epsilon"))
     floor = fit_floor(tab.meta.get("config"))
-    groups = facets(tab.data, ("amplitude", "epsilon"), where)
 
     fig = new_figure(7.6, 4.6)
     ax = fig.subplots()

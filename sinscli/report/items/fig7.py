@@ -33,16 +33,14 @@ def _deg_h(delta, amp, w):
 def fig7_drift_vs_frequency(src: Sources) -> Output:
     tab = src.table("sweep")
     df = tab.data
-    where = src.path("sweep")
     fits = src.yaml("fits")
     methods = list(dict.fromkeys(df["method"]))
     saks3 = canonical(thesis.SAKS3)
     name = saks3 if saks3 in methods else methods[0]
     g = df[df["method"] == name].sort_values("frequency_hz")
     # the models take one h, one amplitude and one ε: several would be mixed on one curve
-    h = float(single(g, "h", where))
-    amp = float(single(g, "amplitude", where))
-    eps = float(single(g, "epsilon", where))
+    with src.about("sweep"):
+        h, amp, eps = (float(single(g, c)) for c in ("h", "amplitude", "epsilon"))
     f = g["frequency_hz"].to_numpy(float)
     drift = g["drift_deg_h"].to_numpy(float)
     w = 2 * np.pi * f

@@ -14,10 +14,10 @@ from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet
 
 
-def _period(meta: dict, where: str):
+def _period(meta: dict):
     info = meta.get("coning_compensation")
     if not info or not info.get("estimates"):
-        raise ArtefactError(f"{where}: no 'coning_compensation' metadata (integrate it with "
+        raise ArtefactError("no 'coning_compensation' metadata (integrate it with "
                             "--coning-compensation)")
     e = [x for x in info["estimates"] if x.get("drift_resolved")] or info["estimates"]
     return float(2 * np.pi / np.median([x["omega"] for x in e])), info, e
@@ -36,7 +36,8 @@ def fig9_compensation(src: Sources) -> Output:
         if "err_yaw" not in tab.data.columns:
             raise ArtefactError(f"{src.path(name)}: no err_yaw column (integrate a record "
                                 "with truth)")
-    period, info, est = _period(c.meta, src.path("compensated"))
+    with src.about("compensated"):
+        period, info, est = _period(c.meta)
     t = a.data["t"].to_numpy(float)
     ya, yc = a.data["err_yaw"].to_numpy(float), c.data["err_yaw"].to_numpy(float)
     tc = c.data["t"].to_numpy(float)

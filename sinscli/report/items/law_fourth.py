@@ -37,10 +37,10 @@ def near_resonance(span: int, mu) -> np.ndarray:
     return out
 
 
-def _laws(df, where):
+def _laws(df):
     for col in ("delta_law", "delta_law2"):
         if col not in df.columns:
-            raise ArtefactError(f"{where}: no column {col!r} (a sweep written before the "
+            raise ArtefactError(f"no column {col!r} (a sweep written before the "
                                 "fourth-order law, coning_sweep version < 2)")
     return df["delta_law"].to_numpy(float), df["delta_law2"].to_numpy(float)
 
@@ -58,8 +58,8 @@ def _family(name) -> str:
 def law_fourth_vs_simulation(src: Sources) -> Output:
     tab = src.table("sweep")
     df = tab.data
-    where = src.path("sweep")
-    law4, law2 = _laws(df, where)
+    with src.about("sweep"):
+        law4, law2 = _laws(df)
     df = df.assign(_law4=law4, _law2=law2, _family=[_family(n) for n in df["method"]])
     floor = fit_floor(tab.meta.get("config"))
     families = list(dict.fromkeys(df["_family"]))
@@ -155,7 +155,8 @@ def law_fourth_amplitude_range(src: Sources) -> Output:
 
     tab = src.table("sweep")
     df = tab.data
-    _laws(df, src.path("sweep"))
+    with src.about("sweep"):
+        _laws(df)
     floor = fit_floor(tab.meta.get("config"))
     rows = []
     for (name, eps), g in df.groupby(["method", "epsilon"], sort=False):

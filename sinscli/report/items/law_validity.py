@@ -50,17 +50,18 @@ def law_validity(src: Sources) -> Output:
     import pandas as pd
 
     tab = src.table("sweep")
-    where = src.path("sweep")
     cfg = tab.meta.get("config") or {}
     floor = fit_floor(cfg)
     lo = float((cfg.get("fit") or {}).get("mu_min", 0.01))
     hi = float((cfg.get("fit") or {}).get("mu_max", 0.1))
     if "delta_law" not in tab.data.columns:
-        raise ArtefactError(f"{where}: no column 'delta_law' (sweep written without laws)")
+        raise ArtefactError("no column 'delta_law' (sweep written without laws)",
+                            file=src.path("sweep"))
     two_term = "delta_law2" in tab.data.columns
     order = "second + fourth" if two_term else "second"
     left_out = "sixth" if two_term else "fourth"
-    groups = facets(tab.data, ("amplitude", "epsilon"), where)
+    with src.about("sweep"):
+        groups = facets(tab.data, ("amplitude", "epsilon"))
     rows, measured = [], []
     for key, df in groups:
         prefix = f"{facet_label(key)}: " if len(groups) > 1 else ""

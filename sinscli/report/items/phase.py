@@ -33,7 +33,8 @@ def phase_delta_vs_epsilon(src: Sources) -> Output:
     floor = fit_floor(tab.meta.get("config"))
     methods = list(dict.fromkeys(df["method"]))
     col = colours(methods)
-    groups = facets(df, ("mu", "amplitude"), src.path("sweep"))
+    with src.about("sweep"):
+        groups = facets(df, ("mu", "amplitude"))
     fig = new_figure(7.6 if len(groups) == 1 else 5.2 * len(groups), 5.0)
     measured = []
     for ax, (key, g) in zip(panels(fig, len(groups)), groups):
