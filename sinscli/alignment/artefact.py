@@ -138,51 +138,52 @@ class Alignment:
         }
 
 
-def _vector(doc: dict, key: str, shape: tuple, where) -> np.ndarray:
+def _vector(doc: dict, key: str, shape: tuple) -> np.ndarray:
     try:
         v = np.asarray(doc[key], dtype=float)
     except (TypeError, ValueError):
-        raise ArtefactError(f"{where}: key {key!r} does not hold numbers") from None
+        raise ArtefactError(f"key {key!r} does not hold numbers") from None
     if v.shape != shape or not np.all(np.isfinite(v)):
-        raise ArtefactError(f"{where}: key {key!r} must be {'x'.join(map(str, shape))} finite "
+        raise ArtefactError(f"key {key!r} must be {'x'.join(map(str, shape))} finite "
                             f"numbers (got shape {v.shape})")
     return v
 
 
-def from_dict(doc: dict, where: Path | str = "alignment") -> Alignment:
+def from_dict(doc: dict) -> Alignment:
     """An :class:`Alignment` from an artefact's document, checked: the DCM orthonormal,
     the quaternion the same rotation, the Euler angles the same attitude, known frame and
-    heading status (each failure one line naming the file and key)."""
+    heading status (each failure one line naming the key; :func:`read_alignment` adds the
+    file)."""
     from sinscli.attitude import (CONVENTIONS, dcm_from_euler, dcm_from_quat,
                                   orthonormality_error)
 
-    c = _vector(doc, "dcm", (3, 3), where)
-    q = _vector(doc, "quaternion", (4,), where)
+    c = _vector(doc, "dcm", (3, 3))
+    q = _vector(doc, "quaternion", (4,))
     err = float(orthonormality_error(c))
     if err > 1e-9:
-        raise ArtefactError(f"{where}: key 'dcm' is not orthonormal (|C^T C - I| = {err:.3g})")
+        raise ArtefactError(f"key 'dcm' is not orthonormal (|C^T C - I| = {err:.3g})")
     if abs(np.linalg.norm(q) - 1.0) > 1e-9:
-        raise ArtefactError(f"{where}: key 'quaternion' is not a unit quaternion "
+        raise ArtefactError(f"key 'quaternion' is not a unit quaternion "
                             f"(|q| = {np.linalg.norm(q):.12g})")
     if np.abs(dcm_from_quat(q) - c).max() > 1e-9:
-        raise ArtefactError(f"{where}: keys 'dcm' and 'quaternion' disagree "
+        raise ArtefactError(f"keys 'dcm' and 'quaternion' disagree "
                             f"(by {np.abs(dcm_from_quat(q) - c).max():.3g})")
     frame = doc.get("frame")
     if frame not in CONVENTIONS:
-        raise ArtefactError(f"{where}: key 'frame' is {frame!r}; known: {', '.join(CONVENTIONS)}")
+        raise ArtefactError(f"key 'frame' is {frame!r}; known: {', '.join(CONVENTIONS)}")
     e = doc.get("euler_deg")
     if not isinstance(e, dict) or any(k not in e for k in _ANGLES):
-        raise ArtefactError(f"{where}: key 'euler_deg' must hold yaw, pitch and roll")
-    euler = np.radians([float(_vector(e, k, (), where)) for k in _ANGLES])
+        raise ArtefactError("key 'euler_deg' must hold yaw, pitch and roll")
+    euler = np.radians([float(_vector(e, k, ())) for k in _ANGLES])
     if np.abs(dcm_from_euler(euler, frame) - c).max() > 1e-8:
-        raise ArtefactError(f"{where}: keys 'euler_deg' and 'dcm' disagree")
+        raise ArtefactError("keys 'euler_deg' and 'dcm' disagree")
     heading = doc.get("heading")
     if heading not in HEADINGS:
-        raise ArtefactError(f"{where}: key 'heading' is {heading!r}; expected one of "
+        raise ArtefactError(f"key 'heading' is {heading!r}; expected one of "
                             f"{', '.join(HEADINGS)}")
     w = doc.get("window")
     if not isinstance(w, dict) or any(k not in w for k in ("t_start_s", "t_end_s", "samples")):
-        raise ArtefactError(f"{where}: key 'window' must hold t_start_s, t_end_s, samples")
+        raise ArtefactError("key 'window' must hold t_start_s, t_end_s, samples")
     acc = doc.get("expected_accuracy_deg") or {}
     return Alignment(
         dcm=c, quaternion=q, euler=euler, frame=frame,
@@ -191,10 +192,10 @@ def from_dict(doc: dict, where: Path | str = "alignment") -> Alignment:
         window=Window(float(w["t_start_s"]), float(w["t_end_s"]), int(w["samples"]),
                       float(w.get("duration_s", w["t_end_s"] - w["t_start_s"])),
                       str(w.get("found", "given"))),
-        gyro_bias=_vector(doc, "gyro_bias_rad_s", (3,), where),
-        gyro_mean=_vector(doc, "gyro_mean_rad_s", (3,), where) if "gyro_mean_rad_s" in doc
+        gyro_bias=_vector(doc, "gyro_bias_rad_s", (3,)),
+        gyro_mean=_vector(doc, "gyro_mean_rad_s", (3,)) if "gyro_mean_rad_s" in doc
         else np.full(3, np.nan),
-        accel_mean=_vector(doc, "accel_mean_m_s2", (3,), where),
+        accel_mean=_vector(doc, "accel_mean_m_s2", (3,)),
         heading=heading, heading_reason=str(doc.get("heading_reason", "")),
         expected_accuracy={k: (None if v is None else float(np.radians(v)))
                            for k, v in acc.items()},
@@ -222,7 +223,7 @@ def read_alignment(path: Path | str) -> Alignment:
 
     try:
         doc = read_yaml_artefact(path, KIND)
-        return dataclasses.replace(from_dict(doc, path), path=Path(path))
+        return dataclasses.replace(from_dict(doc), path=Path(path))
     except ArtefactError as exc:
         raise exc.located(path)
 
