@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from sinscli.config import to_dict
-from sinscli.errors import ArtefactError, ConfigError
+from sinscli.errors import ArtefactError, ConfigError, SinsError
 from sinscli.io.atomic import require_file
 from sinscli.io.schemas import (ACCEL, ACCEL_KIND_UNITS, GYRO, GYRO_KIND_UNITS, REF_Q,
                                 SECTION, T)
@@ -136,9 +136,12 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
     t0_meta: dict = {}
     if cols.time:
         values, ints, factor, text = _time(source, mapping, n, mp)
-        perm, order_info = time_base.order(values if ints is None else ints,
-                                           sort or mapping.sort, source.row, str(path),
-                                           cols.time, mp, text)
+        try:
+            perm, order_info = time_base.order(values if ints is None else ints,
+                                               sort or mapping.sort, source.row, cols.time, mp,
+                                               text)
+        except SinsError as exc:
+            raise exc.located(path)
         if perm is not None:
             values = values[perm]
             ints = ints[perm] if ints is not None else None
@@ -169,7 +172,10 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
         return a if a is None or perm is None else a[perm]
 
     gyro, accel, ref_values, labels = take(gyro), take(accel), take(ref_values), take(labels)
-    time_base.enforce(tb, t, row, t0, str(path), split, mp)
+    try:
+        time_base.enforce(tb, t, row, t0, split, mp)
+    except SinsError as exc:
+        raise exc.located(path)
 
     # -- the table ---------------------------------------------------------------------------
     g_kind, g_factor = CSV_GYRO_UNITS[mapping.gyro_unit]
@@ -196,12 +202,17 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
     if ref is not None:
         from sinscli.recordings.reference import convert
 
-        q, meta["reference"] = convert(ref_values, ref, mapping.frame, str(path), ref_labels,
-                                       row)
+        try:
+            q, meta["reference"] = convert(ref_values, ref, mapping.frame, ref_labels, row)
+        except SinsError as exc:
+            raise exc.located(path)
         data.update({c: q[:, j] for j, c in enumerate(REF_Q)})
         units.update({c: "-" for c in REF_Q})
-    sat = _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, tb.h, t, row,
-                      str(path), mp)
+    try:
+        sat = _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, tb.h, t,
+                          row, mp)
+    except SinsError as exc:
+        raise exc.located(path)
     if sat:
         meta["saturation"] = sat
     schedule = _schedule(mapping, base, mp, meta, resolve_schedule)
@@ -222,7 +233,7 @@ def import_recording(path: Path | str, mapping_path: Path | str, no_check=(),
     return out
 
 
-def _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, h, t, row, where, mp):
+def _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, h, t, row, mp):
     g_rate = gyro / h if g_kind == "increment" else gyro
     g_unit, g_f = saturation.gyro_display(mapping.gyro_unit)
     sensors = [("gyro", g_rate, g_labels, mapping.gyro_range, g_unit, g_f, "gyro_range")]
@@ -232,7 +243,7 @@ def _saturation(mapping, gyro, g_kind, g_labels, accel, a_kind, a_labels, h, t, 
         full = mapping.accel_range_g / a_f if mapping.accel_range_g is not None else None
         sensors.append(("accel", a_rate, a_labels, full, a_unit, a_f, "accel_range_g"))
     return saturation.check(sensors, mapping.saturation_fraction, mapping.saturation, t, row,
-                            where, mp)
+                            mp)
 
 
 def _schedule(mapping: Mapping, base: Path, mp: str, meta: dict, resolve_schedule):

@@ -79,8 +79,7 @@ def default_sequence(convention: str) -> str:
     return "".join("XYZ"[i] for i in get_convention(convention).sequence)
 
 
-def convert(values: np.ndarray, ref: ReferenceMap, frame: str, where: str, labels: list[str],
-            row) -> tuple[np.ndarray, dict]:
+def convert(values: np.ndarray, ref: ReferenceMap, frame: str, labels: list[str], row) -> tuple[np.ndarray, dict]:
     """Reference attitude rows -> scalar-first quaternions body -> reference in ``frame``.
 
     Parameters
@@ -89,7 +88,8 @@ def convert(values: np.ndarray, ref: ReferenceMap, frame: str, where: str, label
         NaN where the reference had no fix
     ref : the mapping's ``reference``
     frame : the record's convention
-    where, labels, row : the file, the columns' names and a row namer, for messages
+    labels, row : the columns' names and a row namer, for messages (which name no file:
+        the caller adds it)
 
     Returns
     -------
@@ -114,7 +114,7 @@ def convert(values: np.ndarray, ref: ReferenceMap, frame: str, where: str, label
         bad = np.abs(norm - 1.0) > NORM_TOLERANCE
         if bad.any():
             k = int(np.flatnonzero(fix)[int(np.argmax(bad))])
-            raise ArtefactError(f"{where}: reference quaternion {', '.join(labels)} has norm "
+            raise ArtefactError(f"reference quaternion {', '.join(labels)} has norm "
                                 f"{norm[int(np.argmax(bad))]:.6g} at {row(k)} ({int(bad.sum())} "
                                 f"row(s) off 1 by more than {NORM_TOLERANCE:g}): not a unit "
                                 "quaternion; check reference.columns and reference.order")

@@ -35,7 +35,7 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def check(sensors: list[tuple[str, np.ndarray, list[str], float | None, str, float, str]],
-          fraction: float, policy: str, t: np.ndarray, row, where: str, mapping: str) -> dict:
+          fraction: float, policy: str, t: np.ndarray, row, mapping: str) -> dict:
     """Find samples at the rail and refuse or flag them.
 
     Parameters
@@ -55,7 +55,8 @@ def check(sensors: list[tuple[str, np.ndarray, list[str], float | None, str, flo
     Raises
     ------
     ArtefactError
-        ``policy`` refuse and a sample at the rail.
+        ``policy`` refuse and a sample at the rail (not naming the file: the caller adds
+        it).
     """
     out: dict = {}
     for key, values, labels, full, unit, factor, range_key in sensors:
@@ -79,7 +80,7 @@ def check(sensors: list[tuple[str, np.ndarray, list[str], float | None, str, flo
             i, j = (int(v) for v in np.argwhere(hit)[0])
             v = values[i, j] * factor
             raise ArtefactError(
-                f"{where}: {key} column {labels[j]!r} is at the rail at {row(i)} "
+                f"{key} column {labels[j]!r} is at the rail at {row(i)} "
                 f"(t = {t[i]:.6g} s): {v:.5g} {unit}, |value| >= {fraction:g} x the range "
                 f"{full * factor:g} {unit} ({range_key}, mapping {mapping}); "
                 f"{int(hit.any(axis=1).sum())} sample(s) saturated in "

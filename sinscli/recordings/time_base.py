@@ -204,22 +204,23 @@ def _ms(v: float) -> str:
     return f"{v * 1e3:.4g} ms" if abs(v) < 1.0 else f"{v:.6g} s"
 
 
-def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, where: str,
-            split: bool, mapping: str) -> None:
+def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, split: bool,
+            mapping: str) -> None:
     """Refuse gaps (unless ``split``) and jitter beyond the tolerance, in one line.
 
     Raises
     ------
     ArtefactError
         Naming the first gap (its time, length, missing samples) and how many there are;
-        or the first stamp beyond the tolerance (row, time, residual, tolerance, rms).
+        or the first stamp beyond the tolerance (row, time, residual, tolerance, rms); not
+        the file (the caller adds it).
     """
     found = gaps(tb, t, row, t0)
     if found and not split:
         g = found[0]
         clock = f" ({g['source_t_s']:.9g} s on the recording's clock)" if t0 != 0.0 else ""
         raise ArtefactError(
-            f"{where}: {len(found)} gap(s) in {tb.source}, the first after {g['after_row']} "
+            f"{len(found)} gap(s) in {tb.source}, the first after {g['after_row']} "
             f"at t = {g['t_s']:.6g} s{clock}: {_ms(g['length_s'])} without a sample "
             f"(about {g['missing_samples']} missing at {1.0 / tb.h:.6g} Hz; a gap is a step "
             f"over {_ms(tb.gap_threshold)}); split the recording into segments with "
@@ -230,15 +231,15 @@ def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, w
         i = int(np.argmax(beyond))
         rms = float(np.sqrt(np.mean(tb.residual ** 2)))
         raise ArtefactError(
-            f"{where}: {tb.source} jitters beyond the tolerance: the stamp at {row(i)} "
+            f"{tb.source} jitters beyond the tolerance: the stamp at {row(i)} "
             f"(t = {t[i]:.6g} s) is {_ms(float(tb.residual[i]))} off the fitted uniform grid, "
             f"more than {tb.tolerance:g} x the {_ms(tb.h)} sample interval = {_ms(limit)} "
             f"({int(beyond.sum())} stamp(s) beyond it; residual rms {_ms(rms)}); a larger "
             f"tolerance, below 0.5, is mapping {mapping} time_base.jitter_tolerance")
 
 
-def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, column: str,
-          mapping: str, text: list[str] | None = None) -> tuple[np.ndarray | None, dict]:
+def order(t: np.ndarray, sort: bool, row: Callable[[int], str], column: str, mapping: str,
+          text: list[str] | None = None) -> tuple[np.ndarray | None, dict]:
     """Rows in time order: None if they already are, else the stable sorting permutation
     (when ``sort``); and what was done, for the metadata.
 
@@ -246,7 +247,8 @@ def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, colu
     ------
     ArtefactError
         A row earlier than the one before it (not ``sort``; naming the first), or two rows
-        with the same stamp (always: sorting cannot order them).
+        with the same stamp (always: sorting cannot order them); not the file (the caller
+        adds it).
     """
     def shown(i: int):
         return text[i] if text is not None else t[i].item()
@@ -257,7 +259,7 @@ def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, colu
     if back.size:
         i = int(back[0]) + 1
         if not sort:
-            raise ArtefactError(f"{where}: rows out of time order: column {column!r} goes "
+            raise ArtefactError(f"rows out of time order: column {column!r} goes "
                                 f"back at {row(i)} ({shown(i)!r} after {shown(i - 1)!r}; "
                                 f"{back.size} such step(s)); sort them with <<sort>> (mapping "
                                 f"{mapping} sort: true)")
@@ -267,7 +269,7 @@ def order(t: np.ndarray, sort: bool, row: Callable[[int], str], where: str, colu
     if same.size:
         j = int(same[0])
         a, b = (j, j + 1) if perm is None else (int(perm[j]), int(perm[j + 1]))
-        raise ArtefactError(f"{where}: column {column!r} repeats the stamp {shown(a)!r} at "
+        raise ArtefactError(f"column {column!r} repeats the stamp {shown(a)!r} at "
                             f"{row(a)} and {row(b)} ({same.size} repeated stamp(s)): two "
                             "samples cannot share one instant")
     info = {"sorted": perm is not None, "steps_back": int(back.size)}
