@@ -37,23 +37,19 @@ class Attitude:
     @classmethod
     def load(cls, path: Path | str) -> "Attitude":
         """Read an attitude Parquet (``sinscli integrate``'s output)."""
-        from sinscli.io import read_table
+        from sinscli.artefacts.table import read
 
-        try:
-            table = read_table(path, "attitude")
-        except SinsError as exc:
-            raise exc.located(path)
+        table = read(path, "attitude")
         return cls(table.data, table.meta, path=Path(path))
 
     def save(self, path: Path | str, force: bool = False) -> Path:
         """Write the attitude Parquet (atomic; refused if it exists unless ``force``)."""
+        from sinscli.artefacts.table import file_meta
         from sinscli.integrators.attitude_table import ATTITUDE
         from sinscli.io import write_table
 
-        meta = {k: v for k, v in self.meta.items()
-                if k not in ("units", "schema", "schema_version", "package_version")}
-        out = write_table(path, self.data, "attitude", {**ATTITUDE.units(), **self.units}, meta,
-                          force=force)
+        out = write_table(path, self.data, "attitude", {**ATTITUDE.units(), **self.units},
+                          file_meta(self.meta), force=force)
         self.path = Path(out)
         return self.path
 

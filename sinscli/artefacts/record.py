@@ -38,26 +38,20 @@ class Record:
     @classmethod
     def load(cls, path: Path | str) -> "Record":
         """Read and validate an IMU Parquet (ArtefactError naming the file and column)."""
-        from sinscli.io import read_table
+        from sinscli.artefacts.table import read
 
-        try:
-            table = read_table(path, "imu")
-        except SinsError as exc:
-            raise exc.located(path)
+        table = read(path, "imu")
         return cls(table.data, table.meta, Path(path))
 
     def save(self, path: Path | str, force: bool = False) -> Path:
         """Write the record as an IMU Parquet (atomic); refused if ``path`` exists unless
         ``force``. Returns the path."""
+        from sinscli.artefacts.table import file_meta
         from sinscli.io import write_table
 
-        out = write_table(path, self.data, "imu", self.units, self._file_meta(), force=force)
+        out = write_table(path, self.data, "imu", self.units, file_meta(self.meta), force=force)
         self.path = Path(out)
         return self.path
-
-    def _file_meta(self) -> dict:
-        return {k: v for k, v in self.meta.items()
-                if k not in ("units", "schema", "schema_version", "package_version")}
 
     @property
     def table(self):
