@@ -70,7 +70,10 @@ def _connect(scheduler: Scheduler, n_tasks: int):
         with dask.config.set(NANNY_ENV):
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    host="127.0.0.1", dashboard_address=None,
-                                   silence_logs=logging.ERROR,
+                                   # as in this process (_quiet_logs): a worker's closing
+                                   # chatter (a heartbeat after the scheduler left) stays
+                                   # off stderr; what matters reaches the user as our errors
+                                   silence_logs=logging.CRITICAL,
                                    preload=["sinscli.distributed.worker_setup"],
                                    # its HTTP server (health, metrics) on a free loopback
                                    # port, not the dashboard's 8787 another cluster may hold
