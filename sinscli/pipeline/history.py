@@ -22,14 +22,6 @@ from sinscli.errors import SinsError
 from sinscli.pipeline.passes import Stage, Stop, run_pass
 
 
-def _convert(plan):
-    if plan.rule is None:
-        return None
-    from sinscli.pipeline.conversion import StreamedConversion
-
-    return StreamedConversion(plan.rule, plan.h)
-
-
 def frame_turn(plan, j: np.ndarray, frame_rate) -> np.ndarray:
     """E_k (k, 3, 3): the reference frame's turn from the start to updates ``j``."""
     from sinscli.attitude import dcm_from_rotvec
@@ -51,7 +43,7 @@ def window_bias(plan, spec, window_data, c_init, frame_rate) -> np.ndarray:
     bias = np.zeros(3)
     for _ in range(2):
         window = WindowAttitudes(s)
-        run_pass(plan, bias, c_init, frame_rate, window, convert=_convert(plan))
+        run_pass(plan, bias, c_init, frame_rate, window, convert=plan.conversion())
         if not window.kept:
             raise SinsError("with <<earth_rate>> the window must lie in the span integrated "
                             "(its attitude is needed to take the Earth's rate out)",
@@ -153,7 +145,7 @@ def reference_start(plan, bias, mount, frame_rate, path, c0=None):
     anchor = None
     if c0 is None:
         first = FirstFix()
-        run_pass(plan, bias, np.eye(3), None, first, convert=_convert(plan))
+        run_pass(plan, bias, np.eye(3), None, first, convert=plan.conversion())
         if first.found is None:
             raise SinsError("the record has no reference fix in the span integrated (ref_q "
                             "columns all NaN there)", option="initial", value="reference",
@@ -181,7 +173,7 @@ def fit_mounting(plan, spec, bias, c_init, frame_rate, reference: bool, conv: st
     tol = 1e-9 * max(1.0, abs(t0), abs(t1))
     window = FixesIn(t0, t1, tol)
     run_pass(plan, bias, np.eye(3) if reference else c_init, None if reference else frame_rate,
-             window, convert=_convert(plan))
+             window, convert=plan.conversion())
     ends = window.ends
 
     def bad(text):
@@ -255,7 +247,7 @@ def coning(plan, spec, bias, c_init, frame_rate):
         t_before = float(t[-1])
     drift = plan_drift(sliding.finish(), m, h, model)
     axis = ConeAxis(drift.n_body)
-    run_pass(plan, bias, c_init, frame_rate, Attitudes(axis.add), convert=_convert(plan))
+    run_pass(plan, bias, c_init, frame_rate, Attitudes(axis.add), convert=plan.conversion())
     correction = Correction(drift, axis.reference())
 
     def info():

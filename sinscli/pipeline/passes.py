@@ -53,6 +53,14 @@ class Plan:
     def T(self) -> float:
         return self.method.span * self.h
 
+    def conversion(self):
+        """A fresh rate-to-increment conversion for one pass (None: no rule)."""
+        if self.rule is None:
+            return None
+        from sinscli.pipeline.conversion import StreamedConversion
+
+        return StreamedConversion(self.rule, self.h)
+
 
 @dataclass
 class Block:

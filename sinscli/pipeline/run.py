@@ -200,7 +200,7 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
                     mount=r.mount if (given or est is not None) else None, transform=transform,
                     use_quat=not given and est is None)
     timebase = TimeBaseCheck(plan.h, source.meta, first_row=plan.a)
-    convert = history._convert(plan)
+    convert = plan.conversion()
     rows = plan.b - max(plan.a - 1, 0)
     run_pass(plan, r.bias, r.c_init, None if r.reference else r.frame_rate, output,
              None if tick is None else (lambda done: tick(done, rows)), timebase, convert)
