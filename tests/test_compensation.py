@@ -190,6 +190,29 @@ def test_sliding_windows_cover_record():
     assert len(ests) == 5 and all(e.coning for e in ests)
 
 
+@pytest.mark.parametrize("window_s,piece", [(1.0, 1), (0.37, 333), (None, 97), (50.0, 500)])
+def test_sliding_windows_over_pieces_are_the_windows_of_the_record(window_s, piece):
+    """The streamed estimator (pieces of any size, as the integration's passes give it) has
+    the windows of the record: the truth's frequency and amplitudes in every window, and
+    the same estimates whatever the pieces (the window holding the whole record included)."""
+    from sinscli.drift.coning_estimate import SlidingConing
+
+    omega = 2 * np.pi * 20
+    _, _, t, rate = _record(ThesisConing(A, A, omega, np.pi / 2), 3.0)
+    one = SlidingConing(t[0], t[-1], window_s, None, "increment", H, H)
+    one.push(t, rate)
+    whole = one.finish()
+    sliced = SlidingConing(t[0], t[-1], window_s, None, "increment", H, H)
+    for a in range(0, len(t), piece):
+        sliced.push(t[a:a + piece], rate[a:a + piece])
+    assert [repr(e) for e in sliced.finish()] == [repr(e) for e in whole]
+    expected = 1 if window_s is None or window_s >= t[-1] - t[0] else None
+    assert expected is None or len(whole) == expected
+    for e in whole:
+        assert e.coning and e.omega == pytest.approx(omega, rel=1e-6)
+        assert e.theta_m == pytest.approx(A, rel=1e-3) and e.phi_m == pytest.approx(A, rel=1e-3)
+
+
 def test_phase_study_error_grows_with_noise_and_shrinks_with_window():
     from sinscli.drift.phase_study import phase_study
 
