@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from sinscli.errors import SinsError
-from sinscli.pipeline.passes import Stage, Stop, run_pass
+from sinscli.pipeline.passes import Stage, Stop, run_pass, span_gyro
 
 
 def frame_turn(plan, j: np.ndarray, frame_rate) -> np.ndarray:
@@ -212,7 +212,6 @@ def coning(plan, spec, bias, c_init, frame_rate):
                                             plan_drift, resolve_model)
     from sinscli.drift.coning_estimate import SlidingConing
     from sinscli.io.schemas import GYRO, T
-    from sinscli.pipeline import calibration as cal
     from sinscli.pipeline.rows import read_rows
 
     m, h, a, b, src = plan.method, plan.h, plan.a, plan.b, plan.source
@@ -225,25 +224,15 @@ def coning(plan, spec, bias, c_init, frame_rate):
 
         require_memory(CONING_BYTES_PER_SAMPLE * (b - a), f"{src.path}: {b - a} gyro samples "
                        "in one coning window", "give a shorter <<coning_window_s>>")
-    doc = plan.calibration
-    lo = max(a - 1, 0)
     t_before = None
-    for first, cols in src.batches([T, *GYRO], lo, b, plan.batch_rows):
-        t = cols[T]
-        if first == 0:
-            t_before = float(t[0]) - h
-        skip = max(a - first, 0)
-        if skip:
-            t_before = float(t[skip - 1])
-        g = np.stack([cols[c][skip:] for c in GYRO], axis=1)
-        t = t[skip:]
+    for first, cols in src.batches([T, *GYRO], max(a - 1, 0), b, plan.batch_rows):
+        g, t, t_before, step = span_gyro(plan, first, cols, t_before)
         if not len(t):
             continue
-        step = np.diff(t, prepend=t_before)
-        if doc is not None and isinstance(doc.get("gyro"), dict):
-            g, _ = cal.calibrate_outputs(doc, "gyro", g, src.meta["gyro_kind"], step)
-        rate = g / step[:, None] if plan.increments else g
-        sliding.push(t, rate - bias)
+        g = np.stack(g, axis=1)
+        if plan.increments:
+            g = g / (np.diff(t, prepend=t_before) if step is None else step)[:, None]
+        sliding.push(t, g - bias)
         t_before = float(t[-1])
     drift = plan_drift(sliding.finish(), m, h, model)
     axis = ConeAxis(drift.n_body)

@@ -113,6 +113,34 @@ class Block:
         return out
 
 
+def span_gyro(plan: Plan, first: int, cols: dict, t_before: float | None):
+    """The span's gyro outputs in a batch read from row ``first`` (the row before the span
+    is read for its stamp only): ([x, y, z] columns, calibrated when the plan has a gyro
+    calibration; their stamps (n,) s; the stamp before the first of them, s; the sample
+    intervals (n,) s when the calibration needed them, else None). ``t_before`` is the
+    stamp before this batch's first row (None for the record's first batch)."""
+    from sinscli.io.schemas import GYRO, T
+    from sinscli.pipeline import calibration as cal
+
+    t = cols[T]
+    if first == 0:
+        t_before = float(t[0]) - plan.h         # the record's first row covers h
+    skip = max(plan.a - first, 0)               # the row before the span
+    if skip:
+        t_before = float(t[skip - 1])
+    end = max(min(plan.b - first, len(t)), skip)
+    g = [cols[c][skip:end] for c in GYRO]
+    t = t[skip:end]
+    step = None
+    doc = plan.calibration
+    if len(t) and doc is not None and isinstance(doc.get("gyro"), dict):
+        step = np.diff(t, prepend=t_before)
+        g3, _ = cal.calibrate_outputs(doc, "gyro", np.stack(g, axis=1),
+                                      plan.source.meta["gyro_kind"], step)
+        g = [g3[:, 0], g3[:, 1], g3[:, 2]]
+    return g, t, t_before, step
+
+
 class _Rows:
     """Per-row columns (stamps, truth, reference) of the rows read and still needed."""
 
@@ -169,7 +197,6 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, stage: Stage, tick=None, time
     is called with the rows read so far. Returns the number of updates integrated.
     """
     from sinscli.io.schemas import GYRO, REF_Q, T, TRUTH_Q
-    from sinscli.pipeline import calibration as cal
     from sinscli.stream.engine import AttitudeStream
     from sinscli.stream.prepare import gyro_samples
     from sinscli.stream.threads import Prefetch
@@ -212,8 +239,6 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, stage: Stage, tick=None, time
     # them (a NaN in the accelerometers is bad input even where they are not used)
     names += [c for c in src.numeric if c not in names]
     t_before = None
-    doc = plan.calibration
-    calibrate = doc is not None and isinstance(doc.get("gyro"), dict)
     # a rate method's last stamps may lie a few rows past the span: read them (not their gyros)
     stop = min(b + m.span, src.rows)
     source = Prefetch(src.batches(names, read_from, stop, plan.batch_rows), depth=2)
@@ -222,24 +247,13 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, stage: Stage, tick=None, time
             t = cols[T]
             if first == 0:
                 plan.t0 = float(t[0])
-                t_before = float(t[0]) - h      # the record's first row covers h
             rows.extend(first, cols)
             last_t[0] = float(t[-1])
-            skip = max(a - first, 0)            # the row before the span: stamps and truth
-            if skip:
-                t_before = float(t[skip - 1])
-            end = max(min(b - first, len(t)), skip)
-            g = [cols[c][skip:end] for c in GYRO]
-            t = t[skip:end]
+            g, t, t_before, _ = span_gyro(plan, first, cols, t_before)
             if not len(t):
                 continue
             if timebase is not None:
                 timebase.add(t)
-            if calibrate:
-                step = np.diff(t, prepend=t_before)
-                g3, _ = cal.calibrate_outputs(doc, "gyro", np.stack(g, axis=1),
-                                              src.meta["gyro_kind"], step)
-                g = [g3[:, 0], g3[:, 1], g3[:, 2]]
             v = gyro_samples(*g, t, t_before, bias, plan.increments)
             t_before = float(t[-1])
             if convert is not None:       # N rates to N − 1 increments, over the actual stamps
