@@ -37,7 +37,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
     "domain": ("sinscli.attitude", "sinscli.earth", "sinscli.config", "sinscli.sensors",
                "sinscli.motion", "sinscli.integrators", "sinscli.stream", "sinscli.drift",
                "sinscli.alignment", "sinscli.calibration", "sinscli.noise",
-               "sinscli.plausibility"),
+               "sinscli.plausibility", "sinscli.advise"),
     "recordings": ("sinscli.recordings",),
     "pipelines": ("sinscli.pipeline",),
     "api": ("sinscli.artefacts", "sinscli.api", "sinscli.api_simulate"),

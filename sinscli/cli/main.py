@@ -23,6 +23,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "info": ("sinscli.cli.info", "info", "Show an artefact's schema, metadata and columns."),
     "align": ("sinscli.cli.align", "align", "Initial attitude by leveling and gyrocompassing."),
     "noise": ("sinscli.cli.noise", "noise", "Allan deviation and noise terms of a static record."),
+    "advise": ("sinscli.cli.advise", "advise", "Method and gyro rate that meet a drift budget."),
 }
 
 

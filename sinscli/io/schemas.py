@@ -141,7 +141,8 @@ def register_schema(schema: Schema) -> Schema:
 
 #: modules that register further schemas when imported (read lazily: they pull numpy)
 SCHEMA_MODULES = ("sinscli.calibration.tables", "sinscli.drift.sweep",
-                  "sinscli.integrators.attitude_table", "sinscli.noise.curve")
+                  "sinscli.integrators.attitude_table", "sinscli.noise.curve",
+                  "sinscli.advise.report")
 
 #: the module whose ``CONVENTIONS`` names the frames a table's metadata ``frame`` may give:
 #: the attitude conventions, a layer above this one, so read by name when a table is

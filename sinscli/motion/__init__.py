@@ -7,6 +7,7 @@ Every motion gives, at any times, the exact DCM body -> reference (default conve
 
 from sinscli.motion.base import Motion, gyro_samples
 from sinscli.motion.models import ClassicalCone, ConstantRotation, FixedBase, ThesisConing
+from sinscli.motion.multi import MultiConing
 
 __all__ = ["Motion", "gyro_samples", "ThesisConing", "ClassicalCone", "ConstantRotation",
-           "FixedBase"]
+           "FixedBase", "MultiConing"]

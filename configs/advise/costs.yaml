@@ -1,0 +1,72 @@
+kind: advise_costs
+version: 1
+sinscli_version: 0.1.0
+ends_with: end
+machine:
+  cpu: AMD EPYC
+  logical_cpus: 2
+  note: development VM, 2 vCPUs shared with other jobs while measured (numbers noisy, within about 2x)
+  system: Linux-6.18.44-fc-v5701-x86_64-with-glibc2.36
+  python: 3.11.7
+  numpy: 2.4.6
+  numba: 0.68.1
+  measured: '2026-12-23'
+  how: integrate() on 300000 samples of coning in memory, median of 3, one thread;
+    benchmarks/bench_costs.py
+ns_per_sample:
+  poisson-rect: 168.82
+  poisson-trap: 1242.96
+  poisson-heun: 619.13
+  poisson-rk4: 742.65
+  poisson-rk4-hold: 1233.23
+  poisson-picard-s1n1: 14.68
+  poisson-picard-s1n2: 32.85
+  poisson-picard-s1n3: 47.49
+  poisson-picard-s1n4: 50.98
+  poisson-picard-s2n1: 22.65
+  poisson-picard-s2n2: 14.85
+  poisson-picard-s2n3: 17.74
+  poisson-picard-s2n4: 23.89
+  poisson-picard-s3n1: 8.58
+  poisson-picard-s3n2: 11.57
+  poisson-picard-s3n3: 20.06
+  poisson-picard-s3n4: 30.34
+  poisson-picard-s4n1: 22.83
+  poisson-picard-s4n2: 27.41
+  poisson-picard-s4n3: 51.15
+  poisson-picard-s4n4: 80.01
+  poisson-picard-rate-s1n1: 183.97
+  poisson-picard-rate-s1n2: 148.29
+  poisson-picard-rate-s1n3: 144.63
+  poisson-picard-rate-s1n4: 230.29
+  poisson-picard-rate-s2n1: 70.56
+  poisson-picard-rate-s2n2: 107.93
+  poisson-picard-rate-s2n3: 135.37
+  poisson-picard-rate-s2n4: 79.58
+  poisson-picard-rate-s3n1: 40.3
+  poisson-picard-rate-s3n2: 52.22
+  poisson-picard-rate-s3n3: 112.55
+  poisson-picard-rate-s3n4: 90.1
+  poisson-picard-rate-s4n1: 37.91
+  poisson-picard-rate-s4n2: 43.81
+  poisson-picard-rate-s4n3: 63.8
+  poisson-picard-rate-s4n4: 83.37
+  bortz-1sample: 334.24
+  bortz-1sample-prev: 352.08
+  bortz-2sample: 201.71
+  bortz-poly-s3: 82.0
+  bortz-opt-s3: 73.23
+  bortz-poly-s4: 68.3
+  bortz-opt-s4: 68.42
+  bortz-opt-s4-even: 68.69
+  bortz-picard-s1n4: 570.15
+  bortz-picard-s2n4: 416.63
+  bortz-picard-s3n4: 326.54
+  bortz-picard-s4n4: 353.63
+  quat-rk4: 416.93
+  quat-picard-s1n4: 364.59
+  quat-picard-s2n4: 301.35
+  quat-picard-s3n4: 227.22
+  quat-picard-s4n4: 256.35
+compensation_ns_per_sample: 11707.36
+end: true

@@ -1,0 +1,145 @@
+"""The options (method × rate × compensation), their Pareto front of cost against drift,
+the advice, and the rate a method needs when no candidate meets the budget."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from sinscli.advise.costs import Costs
+from sinscli.advise.environment import MAX_MU
+from sinscli.advise.predict import dominant, drifts, method_list, summarise
+
+#: rates (Hz) searched for the rate a method needs: a log grid, then bisection
+SOLVE_MAX_HZ = 1e6
+SOLVE_POINTS = 25
+
+
+@dataclass(frozen=True)
+class Advice:
+    """``options``: one row per (method, rate, compensated); ``pareto``: its front;
+    ``best``: the advised row (None if no option meets the budget); ``closest``: the row
+    of least bound; ``needed``: per method and compensation, the lowest rate meeting the
+    budget and its cost (the cheapest first), when nothing meets it."""
+
+    options: pd.DataFrame
+    pareto: pd.DataFrame
+    best: pd.Series | None
+    closest: pd.Series
+    needed: pd.DataFrame | None
+    budget_deg_h: float
+    dominant: int
+
+
+def _solve_rate(method, comps, k_dom, tol, budget, compensated, f_max):
+    """Lowest rate (Hz, ≥ the fastest component's ω so that μ ≤ 1) whose bound meets
+    ``budget``, or NaN if none up to :data:`SOLVE_MAX_HZ`."""
+    key = "bound_comp_deg_h" if compensated else "bound_deg_h"
+    lo = f_max / MAX_MU
+
+    def bound(r):
+        return summarise(drifts(method, comps, np.atleast_1d(r)), k_dom, tol)[key]
+
+    grid = np.geomspace(lo, SOLVE_MAX_HZ, SOLVE_POINTS)
+    b = bound(grid)
+    ok = np.nonzero(b <= budget)[0]
+    if not len(ok):
+        return float("nan")
+    i = ok[0]
+    if i == 0:
+        return float(grid[0])
+    a, c = np.log(grid[i - 1]), np.log(grid[i])
+    for _ in range(30):                     # bisection on log rate
+        mid = 0.5 * (a + c)
+        if bound(np.exp(mid))[0] <= budget:
+            c = mid
+        else:
+            a = mid
+    return float(np.exp(c))
+
+
+def advise(env, costs: Costs, compensation: bool = True) -> Advice:
+    """Every option of ``env`` (:class:`~sinscli.advise.environment.Environment`) and the
+    advice: the cheapest option (least % of a core) whose bound meets the budget."""
+    comps = env.components
+    f_max = max(c.frequency for c in comps)
+    rates = np.asarray([r for r in env.rates_hz if f_max / r <= MAX_MU], float)
+    k_dom = dominant(comps)
+    budget = env.budget_deg_h
+    rows = []
+    for m in method_list(env.methods):
+        s = summarise(drifts(m, comps, rates), k_dom, env.law_tolerance)
+        ns = costs.of(m)
+        for j, r in enumerate(rates):
+            for comp in ((False, True) if compensation else (False,)):
+                drift = s["drift_comp_deg_h" if comp else "drift_deg_h"][j]
+                bound = s["bound_comp_deg_h" if comp else "bound_deg_h"][j]
+                cost = ns + (costs.compensation_ns if comp else 0.0)
+                rows.append({"method": m.name, "alias": m.aliases[0] if m.aliases else "",
+                             "rate_hz": float(r), "compensated": comp,
+                             "drift_deg_h": float(drift), "bound_deg_h": float(bound),
+                             "margin": budget / bound if bound > 0 else float("inf"),
+                             "meets": bool(bound <= budget), "ns_per_sample": cost,
+                             "core_pct": Costs.core_pct(cost, r)})
+    options = pd.DataFrame(rows)
+    pareto = pareto_front(options)
+    meets = options[options["meets"] & np.isfinite(options["core_pct"])]
+    best = None
+    if len(meets):
+        best = meets.sort_values(["core_pct", "margin"], ascending=[True, False]).iloc[0]
+    closest = options.sort_values(["bound_deg_h", "core_pct"]).iloc[0]
+    needed = None
+    if best is None:
+        out = []
+        for m in method_list(env.methods):
+            for comp in ((False, True) if compensation else (False,)):
+                r = _solve_rate(m, comps, k_dom, env.law_tolerance, budget, comp, f_max)
+                cost = costs.of(m) + (costs.compensation_ns if comp else 0.0)
+                out.append({"method": m.name, "compensated": comp, "rate_hz": r,
+                            "core_pct": Costs.core_pct(cost, r)})
+        needed = pd.DataFrame(out).dropna(subset=["rate_hz"]).sort_values("core_pct")
+    return Advice(options, pareto, best, closest, needed, budget, k_dom)
+
+
+def pareto_front(options: pd.DataFrame) -> pd.DataFrame:
+    """The options no other beats on both cost (% of a core) and bound (°/h)."""
+    o = options[np.isfinite(options["core_pct"])].sort_values(["core_pct", "bound_deg_h"])
+    keep, best = [], np.inf
+    for i, b in zip(o.index, o["bound_deg_h"]):
+        if b < best:
+            keep.append(i)
+            best = b
+    return o.loc[keep].reset_index(drop=True)
+
+
+def frequency_limit(method, comp, rate_hz: float, budget_deg_h: float, tol: float,
+                    f_min_hz: float = 0.01) -> float:
+    """Highest frequency (Hz) up to which ``method`` at ``rate_hz`` keeps the bound
+    (1 + tol)|D| of a component shaped as ``comp`` (its amplitudes and ε) within the
+    budget: the first crossing above ``f_min_hz`` on a log grid up to μ = 1, refined by
+    bisection. NaN if it fails already at ``f_min_hz``; the μ = 1 limit if it never does."""
+    from dataclasses import replace
+
+    from sinscli.advise.predict import component_drift_deg_h
+
+    def bound(f):
+        c = replace(comp, frequency=2 * np.pi * f)
+        return (1 + tol) * abs(float(component_drift_deg_h(method, c, [rate_hz])[0]))
+
+    grid = np.geomspace(f_min_hz, rate_hz / (2 * np.pi), 60)
+    over = [bound(f) > budget_deg_h for f in grid]
+    if over[0]:
+        return float("nan")
+    if not any(over):
+        return float(grid[-1])
+    i = over.index(True)
+    a, c = np.log(grid[i - 1]), np.log(grid[i])
+    for _ in range(40):
+        mid = 0.5 * (a + c)
+        if bound(np.exp(mid)) > budget_deg_h:
+            c = mid
+        else:
+            a = mid
+    return float(np.exp(a))
