@@ -27,6 +27,8 @@ SLOW_MODULES = {
 }
 #: "module::test" (every parametrisation) or "module::test[id]" (that one)
 SLOW_TESTS = {
+    "test_advise::test_random_environments_advice_holds_in_simulation":
+        "20 environments advised and simulated (20 s)",
     "test_bad_input_catalogue::test_kernels_work_when_install_and_home_cannot_be_written":
         "a child interpreter that compiles the kernels with no cache (25 s)",
     "test_calibration_coverage::test_ferraris_session_scatter_coverage": "a Monte Carlo (5 s)",

@@ -1,0 +1,245 @@
+"""sinscli advise: the drift formula, the multi-component truth and its additivity, the
+advice and its Pareto front, the coning estimate from a record, Fig. 7's question, and
+random environments (slow) — every prediction checked by simulation on exact motion."""
+
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from sinscli.advise.advice import advise, frequency_limit, pareto_front
+from sinscli.advise.costs import load_costs
+from sinscli.advise.environment import Component, environment_from_dict
+from sinscli.advise.predict import component_drift_deg_h
+from sinscli.advise.record import components_from_rates
+from sinscli.advise.verify import simulate
+from sinscli.cli.main import cli
+from sinscli.drift.measure import coning_drift
+from sinscli.integrators import get_method
+from sinscli.motion import MultiConing, ThesisConing, gyro_samples
+
+DEG = math.pi / 180
+
+
+def comp(theta, phi, f_hz, eps):
+    return Component(theta, phi, 2 * math.pi * f_hz, eps)
+
+
+def test_one_component_multiconing_is_the_thesis_coning():
+    a = MultiConing((0.1,), (0.07,), (3.0,), (0.6,))
+    b = ThesisConing(0.1, 0.07, 3.0, 0.6)
+    t = np.linspace(0, 5, 101)
+    assert np.allclose(a.dcm(t), b.dcm(t), atol=1e-15)
+    assert np.allclose(a.rate(t), b.rate(t), atol=1e-14)
+    assert np.allclose(a.increments(t[:-1], t[1:]), b.increments(t[:-1], t[1:]), atol=1e-15)
+
+
+def test_multiconing_rate_is_the_derivative_of_its_attitude():
+    # Cᵀ dC/dt = [w×] by central differences, for a sum of three components
+    m = MultiConing((0.1, 0.03, 0.2), (0.05, 0.1, 0.02), (2.0, 17.0, 41.0), (1.0, -0.4, 2.0))
+    t = np.linspace(0.1, 2, 40)
+    d = 1e-6
+    dc = (m.dcm(t + d) - m.dcm(t - d)) / (2 * d)
+    w = np.einsum("nji,njk->nik", m.dcm(t), dc)
+    got = np.stack([w[:, 2, 1], w[:, 0, 2], w[:, 1, 0]], axis=1)
+    assert np.allclose(got, m.rate(t), rtol=0, atol=1e-7 * np.abs(m.rate(t)).max())
+    from scipy.integrate import quad
+
+    inc = m.increments(t[:-1], t[1:])            # against adaptive quadrature of the rate
+    ref = [[quad(lambda s: m.rate(np.array([s]))[0, k], a, b, epsabs=1e-14, epsrel=1e-14)[0]
+            for k in range(3)] for a, b in zip(t[:-1:4], t[1::4])]
+    assert np.allclose(inc[::4], ref, rtol=0, atol=1e-13)
+
+
+def test_degrees_per_hour_from_delta_is_the_sweep_measurement():
+    # D = δ θφω (rad/s) from measure.py; the law's δ against a simulated drift
+    m = get_method("SAKS3h4")
+    c = comp(1 * DEG, 1 * DEG, 10.0, math.pi / 2)
+    r = coning_drift(m, c.theta, c.phi, c.frequency, c.epsilon, 1 / 200, 20)
+    measured = math.degrees(r.drift) * 3600
+    assert component_drift_deg_h(m, c, [200.0])[0] == pytest.approx(measured, rel=1e-3)
+    assert measured == pytest.approx(1.296e6 * r.delta * c.theta * c.phi * 10.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", ["SAKS3h4", "bortz-2sample", "poisson-rk4"])
+def test_two_components_drift_is_the_sum_of_their_drifts(name):
+    m = get_method(name)
+    c1, c2 = comp(1 * DEG, 1 * DEG, 10.0, math.pi / 2), comp(0.05, 0.08, 37.3, 0.7)
+    rate = 400.0
+    both = simulate(m, [c1, c2], rate)["drift_deg_h"]
+    alone = sum(simulate(m, [c], rate)["drift_deg_h"] for c in (c1, c2))
+    law = sum(component_drift_deg_h(m, c, [rate])[0] for c in (c1, c2))
+    assert both == pytest.approx(alone, rel=2e-3)
+    assert both == pytest.approx(law, rel=5e-3)
+
+
+def _env(**kw):
+    raw = {"components": [{"theta_deg": 1.0, "phi_deg": 1.0, "frequency_hz": 12.0,
+                           "epsilon_deg": 90},
+                          {"theta_deg": 0.1, "phi_deg": 0.05, "frequency_hz": 85.0,
+                           "epsilon_deg": 40}],
+           "budget_deg_h": 1e-2, "rates_hz": [200, 400, 1000, 2000, 4000]}
+    raw.update(kw)
+    return environment_from_dict(raw)
+
+
+def test_advice_is_the_cheapest_option_within_budget_and_the_front_is_a_front():
+    adv = advise(_env(), load_costs())
+    o = adv.options
+    assert adv.best is not None and adv.best["bound_deg_h"] <= adv.budget_deg_h
+    assert adv.best["core_pct"] == pytest.approx(o[o["meets"]]["core_pct"].min())
+    p = adv.pareto
+    assert np.all(np.diff(p["core_pct"]) >= 0) and np.all(np.diff(p["bound_deg_h"]) < 0)
+    for _, r in o.iterrows():                   # nothing beats a front point on both
+        beats = (p["core_pct"] >= r["core_pct"]) & (p["bound_deg_h"] > r["bound_deg_h"])
+        strictly = beats & ((p["core_pct"] > r["core_pct"]) | (p["bound_deg_h"] > r["bound_deg_h"]))
+        assert not np.any(strictly & (p["core_pct"] > r["core_pct"]))
+    assert len(pareto_front(o)) == len(p)
+    # the bound is (1 + tol) Σ|D_k| of the components' laws
+    m = get_method(adv.best["method"])
+    d = [component_drift_deg_h(m, c, [adv.best["rate_hz"]])[0] for c in _env().components]
+    if not adv.best["compensated"]:
+        assert adv.best["bound_deg_h"] == pytest.approx(1.05 * sum(map(abs, d)), rel=1e-12)
+
+
+def test_no_method_meets_the_budget_the_rate_needed_is_solved_from_the_law():
+    env = environment_from_dict({"components": [{"theta_deg": 1.0, "phi_deg": 1.0,
+                                                 "frequency_hz": 12.0}],
+                                 "budget_deg_h": 1e-9, "rates_hz": [100, 200],
+                                 "methods": ["SAKS3h4", "bortz-opt-s4"]})
+    adv = advise(env, load_costs(), compensation=False)
+    assert adv.best is None and adv.needed is not None and len(adv.needed)
+    n = adv.needed.iloc[0]
+    m = get_method(n["method"])
+
+    def bound(r):
+        return 1.05 * sum(abs(component_drift_deg_h(m, c, [r])[0]) for c in env.components)
+    assert bound(n["rate_hz"]) <= 1e-9 < bound(0.99 * n["rate_hz"])
+    # and a simulation at that rate meets it
+    s = simulate(m, env.components, n["rate_hz"], periods=10)
+    assert abs(s["drift_deg_h"]) <= 1e-9
+
+
+def test_fourth_order_cross_term_between_components_is_not_in_the_laws():
+    # A known limit of D = Σ D_k: bortz-opt-s4 at 10.3 kHz, 1° at 12 Hz + 0.1°/0.05° at
+    # 85 Hz drifts 3.8e-8 °/h where the components' laws sum to 9.5e-10 (each component
+    # alone matches its law). The excess scales as (a₁ a₂)²: a fourth-order cross term.
+    m = get_method("bortz-opt-s4")
+
+    def excess(a1, a2):
+        cs = [comp(a1 * DEG, a1 * DEG, 12.0, math.pi / 2),
+              comp(0.1 * a2 * DEG, 0.05 * a2 * DEG, 85.0, 40 * DEG)]
+        law = sum(component_drift_deg_h(m, c, [10255.0])[0] for c in cs)
+        return simulate(m, cs, 10255.0)["drift_deg_h"] - law, law
+    e11, law = excess(1, 1)
+    assert e11 > 10 * law
+    assert excess(0.5, 1)[0] == pytest.approx(e11 / 4, rel=0.05)
+    assert excess(1, 0.5)[0] == pytest.approx(e11 / 4, rel=0.05)
+
+
+def test_components_estimated_from_the_gyros_of_a_two_component_motion():
+    truth = [comp(0.02, 0.03, 7.0, 1.1), comp(0.004, 0.002, 31.0, -0.5)]
+    m = MultiConing(*zip(*[(c.theta, c.phi, c.frequency, c.epsilon) for c in truth]))
+    h = 1e-3
+    inc = gyro_samples(m, h, 20000, "increment")
+    found, ests = components_from_rates(np.arange(1, 20001) * h, inc / h, "increment", h)
+    assert len(found) == 2
+    for f, c in zip(found, truth):
+        assert f.frequency == pytest.approx(c.frequency, rel=1e-4)
+        assert f.theta == pytest.approx(c.theta, rel=2e-2)
+        assert f.phi == pytest.approx(c.phi, rel=2e-2)
+        assert f.epsilon == pytest.approx(c.epsilon, abs=2e-2)
+
+
+def test_fig7_question_answered_and_checked_by_simulation():
+    # SAKS3h4 at 200 Hz, 1°, ε = 90°, budget 1e-3 °/h: the law's limit, then simulation
+    m = get_method("SAKS3h4")
+    c = comp(1 * DEG, 1 * DEG, 1.0, math.pi / 2)
+    f = frequency_limit(m, c, 200.0, 1e-3, 0.0)
+    assert 2.5 < f < 3.3                          # configs/thesis/README.md: 1e-3 at 2.9 Hz
+    below = simulate(m, [comp(1 * DEG, 1 * DEG, 0.97 * f, math.pi / 2)], 200.0)
+    above = simulate(m, [comp(1 * DEG, 1 * DEG, 1.03 * f, math.pi / 2)], 200.0)
+    assert abs(below["drift_deg_h"]) < 1e-3 < abs(above["drift_deg_h"])
+    # at 60 Hz: the advised method and rate meet it in simulation
+    env = environment_from_dict({"components": [{"theta_deg": 1, "phi_deg": 1,
+                                                 "frequency_hz": 60, "epsilon_deg": 90}],
+                                 "budget_deg_h": 1e-3,
+                                 "rates_hz": [200, 400, 800, 1000, 1600, 2000, 3200, 4000]})
+    adv = advise(env, load_costs())
+    b = adv.best
+    s = simulate(get_method(b["method"]), env.components, b["rate_hz"], b["compensated"])
+    assert abs(s["drift_deg_h"]) <= 1e-3
+    assert s["drift_deg_h"] == pytest.approx(b["drift_deg_h"], rel=0.05) or b["compensated"]
+
+
+def test_cli_advise_writes_its_outputs_and_names_a_bad_key(tmp_path):
+    env = tmp_path / "env.yaml"
+    env.write_text("components:\n  - {theta_deg: 1, phi_deg: 1, frequency_hz: 20}\n"
+                   "budget_deg_h: 0.01\nrates_hz: [400, 1000]\n")
+    r = CliRunner().invoke(cli, ["advise", "-e", str(env), "-o", str(tmp_path / "a.yaml"),
+                                 "--table", str(tmp_path / "a.parquet"),
+                                 "--figure", str(tmp_path / "a.png")])
+    assert r.exit_code == 0, r.output
+    assert "advice:" in r.output
+    from sinscli.io.parquet import read_table
+    from sinscli.io.yaml_io import read_yaml_artefact
+
+    doc = read_yaml_artefact(tmp_path / "a.yaml", "advise")
+    t = read_table(tmp_path / "a.parquet", "advise_options").data
+    assert doc["best"]["method"] in set(t["method"]) and t["pareto"].sum() == len(doc["pareto"])
+    assert (tmp_path / "a.png").stat().st_size > 10000
+    env.write_text("components:\n  - {theta_deg: 1, phi_deg: 1, frequncy_hz: 20}\n"
+                   "budget_deg_h: 0.01\nrates_hz: [400]\n")
+    r = CliRunner().invoke(cli, ["advise", "-e", str(env)])
+    assert r.exit_code == 1
+    line = r.output.strip().splitlines()[-1]
+    assert str(env) in line and "components[0].frequncy_hz" in line
+
+
+def test_cli_from_record(tmp_path):
+    cfg = tmp_path / "m.yaml"
+    cfg.write_text("motion: {kind: coning, theta_m: 0.01, phi_m: 0.01, omega_hz: 20, "
+                   "epsilon_deg: 90}\nsample_interval: 0.001\nduration: 2.0\n"
+                   "gyro_kind: increment\n")
+    rec = tmp_path / "rec.parquet"
+    r = CliRunner().invoke(cli, ["simulate", "motion", "-c", str(cfg), "-o", str(rec)])
+    assert r.exit_code == 0, r.output
+    r = CliRunner().invoke(cli, ["advise", "--from-record", str(rec), "--budget-deg-h",
+                                 "1e-3", "--rates-hz", "200,1000", "--verify"])
+    assert r.exit_code == 0, r.output
+    assert "record pass 1: component: 20 Hz" in r.output
+    assert "verify" in r.output
+
+
+@pytest.mark.slow
+def test_random_environments_advice_holds_in_simulation():
+    """20 environments: 1–3 components, 0.01–0.2 rad, 1–200 Hz, rates 100–4000 Hz; the
+    budget set at 1–3× some option's bound. The advised option's simulated drift is
+    within the budget and, uncompensated, within 5 % of the predicted drift."""
+    rng = np.random.default_rng(7)
+    grid = [100, 200, 400, 500, 800, 1000, 1600, 2000, 3200, 4000]
+    costs = load_costs()
+    failures = []
+    for case in range(20):
+        n = int(rng.integers(1, 4))
+        comps = [{"theta": float(rng.uniform(0.01, 0.2)), "phi": float(rng.uniform(0.01, 0.2)),
+                  "frequency_hz": float(np.exp(rng.uniform(0, np.log(200)))),
+                  "epsilon": float(rng.uniform(-np.pi, np.pi))} for _ in range(n)]
+        top = max(c["frequency_hz"] for c in comps)
+        rates = sorted({4000, *[r for r in rng.choice(grid, 4, replace=False).tolist()
+                                if 2 * np.pi * top / r <= 1.0]})
+        raw = {"components": comps, "budget_deg_h": 1.0, "rates_hz": rates}
+        probe = advise(environment_from_dict(raw), costs)
+        pick = probe.options.iloc[int(rng.integers(len(probe.options)))]
+        raw["budget_deg_h"] = float(pick["bound_deg_h"] * rng.uniform(1, 3))
+        env = environment_from_dict(raw)
+        b = advise(env, costs).best
+        m = get_method(b["method"])
+        s = simulate(m, env.components, b["rate_hz"], compensated=bool(b["compensated"]))
+        rel = s["drift_deg_h"] / b["drift_deg_h"] - 1 if b["drift_deg_h"] else float("nan")
+        ok = abs(s["drift_deg_h"]) <= env.budget_deg_h and (b["compensated"] or abs(rel) < 0.05)
+        if not ok:
+            failures.append((case, b["method"], b["rate_hz"], bool(b["compensated"]),
+                             env.budget_deg_h, b["drift_deg_h"], s["drift_deg_h"], comps))
+    assert not failures, failures
