@@ -25,6 +25,13 @@ J = ORDER + 1
 N_PHASE = 16
 
 
+def n_phase(order: int) -> int:
+    """Phases per period that make means and shifts exact for jets to λ^``order``: the
+    λ^r coefficients have harmonics |n| ≤ r, distinct on n phases while 2·order < n
+    (:data:`N_PHASE` up to order 7, so that the lower orders keep their grid)."""
+    return max(N_PHASE, 2 * order + 2)
+
+
 def zeros(shape, order: int = ORDER) -> np.ndarray:
     return np.zeros((order + 1, *shape))
 

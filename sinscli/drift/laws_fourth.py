@@ -41,11 +41,14 @@ where the drift of a high-order method is below ~1e-16 relative to the data (for
 4-sample sets, whose δ₄ ∝ μ⁶, below μ ≈ 0.02, where their drift at 0.1 rad is of sixth
 order anyway).
 
-Higher orders. The same evaluation with jets to λ⁶ (``order=6``) gives the sixth-order
-term too, complete for every method whose transition is a polynomial of degree ≤ 4 in its
-data (all registered ones but the trapezoidal rule, whose declared words stop at degree
-4). It is not part of the law (``delta_law`` is δ₂ + δ₄); it explains the points where
-the two-term law fails at 0.1 rad (tests/test_drift_fourth.py).
+Higher orders. The same evaluation with jets to λ⁶ or λ⁸ (``order=6``, ``8``) gives the
+sixth- and eighth-order terms, complete for every registered method: their transitions
+are polynomials of degree ≤ 4 in the data, and the trapezoidal rule declares its words to
+degree 8 (:attr:`sinscli.integrators.SecondOrderForm.beyond`). Past order 7 the phase
+grid grows (:func:`sinscli.drift.jets.n_phase`: 2·order + 2 phases keep the means and
+shifts exact). :func:`delta_law` here stays δ₂ + δ₄; the law to eighth order, tabulated
+for speed, is :mod:`sinscli.drift.law_table` (the one sweep-coning prints), within 1 % of
+the simulation at 0.1 rad wherever it resolves the drift (tests/test_drift_sixth.py).
 
 Classical cone. The same, with C(t) the cone's attitude and the error read as F's
 rotation about z, ½(F₁₀ − F₀₁) (:func:`cone_terms`).
@@ -148,7 +151,7 @@ class ConeMotionJet:
 
 def _increments(motion, start, stop):
     """∫ w dt over phases [start, stop] (arrays of one shape), harmonic by harmonic."""
-    grid = jets.phase_grid()
+    grid = jets.phase_grid(jets.n_phase(motion.order))
     spec = np.fft.fft(motion.rate(grid), axis=1) / len(grid)        # (J, n, 3)
     n = np.fft.fftfreq(len(grid), 1.0 / len(grid))
     safe = np.where(n == 0, 1.0, n)
@@ -212,7 +215,7 @@ def _generators(v, output):
 
 
 def _word_sum(words, G):
-    """Σ over words of degree 1..4 of w[i1..ir] G_i1 ⋯ G_ir (Horner from the right).
+    """Σ over words of degree 1..len(words) of w[i1..ir] G_i1 ⋯ G_ir (Horner from the right).
     G: (J, p, …, n, n) jets; returns (J, …, n, n).
 
     Step r forms, for each prefix i1..i_{r−1}, Σ_{i_r} G_{i_r} (w[i1..i_r] I + tail[i1..i_r]),
@@ -224,7 +227,8 @@ def _word_sum(words, G):
     rest = G.ndim - 4                    # axes between the letter and the matrix axes
     nonzero_g = [k for k in range(1, K + 1) if G[k].any()]
     tail = None                          # Σ over the last letters, indexed by the prefix
-    for r in range(4, 0, -1):
+    words = words[:K]                    # a word of degree > K is O(λ^(K+1))
+    for r in range(len(words), 0, -1):
         top = K - (r - 1)
         w = words[r - 1].reshape((p,) * r + (1,) * rest + (1, 1))
         acc = None
@@ -293,7 +297,7 @@ def floquet(H, kappa):
 def drift_per_update(method, motion, mu):
     """Jet (J, nμ) of the error's growth per update: yaw (rad) or z rotation (rad)."""
     mu = np.atleast_1d(np.asarray(mu, dtype=float))
-    phase = jets.phase_grid()
+    phase = jets.phase_grid(jets.n_phase(motion.order))
     kappa = method.span * mu
     c_now = _shared(("dcm", motion, phase.tobytes()),
                     lambda: motion.dcm(phase)[:, None])                # (J, 1, nφ, 3, 3)

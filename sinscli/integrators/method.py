@@ -57,6 +57,10 @@ class SecondOrderForm:
         default) for a transition with no such terms.
     higher : or a function giving (cubic, quartic), called the first time they are needed
         (the Picard words take ~2 ms a method to derive: not at every start-up).
+    beyond : word weights of degree 5, 6, … ((p,)·r arrays) of a transition that is not a
+        polynomial of degree ≤ 4 (the implicit trapezoidal rule): the drift laws past the
+        fourth order in amplitude need them (a term of order 2r needs the words of degree
+        < 2r + 1).
     """
 
     tau: np.ndarray
@@ -67,6 +71,7 @@ class SecondOrderForm:
     cubic: np.ndarray | None = None
     quartic: np.ndarray | None = None
     higher: Callable[[], tuple] | None = field(default=None, compare=False, repr=False)
+    beyond: tuple = field(default=(), compare=False, repr=False)
 
     def __post_init__(self):
         for key in ("tau", "alpha", "gamma"):
@@ -89,12 +94,13 @@ class SecondOrderForm:
             object.__setattr__(self, key, w)
 
     def words(self, output: str) -> list[np.ndarray]:
-        """The word weights of degree 1..4 of the transition (``output`` dcm or quat) or
-        of [φ×] (rotvec): the second-order weights written as words."""
+        """The word weights of degree 1..4 (and those of :attr:`beyond`) of the transition
+        (``output`` dcm or quat) or of [φ×] (rotvec): the second-order weights written as
+        words."""
         if self.higher is not None and self.cubic is None:
             self._set_higher(*self.higher())
         second = 0.5 * (self.gamma - self.gamma.T) if output == "rotvec" else self.gamma
-        return [self.alpha, second, self.cubic, self.quartic]
+        return [self.alpha, second, self.cubic, self.quartic, *self.beyond]
 
 
 @dataclass(frozen=True, kw_only=True)

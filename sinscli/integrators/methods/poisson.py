@@ -82,6 +82,23 @@ def _trap_words():
     return g_mul(g_add((1.0, one), (1.0, letter(0, 2, 0.5))), series)
 
 
+def _trap_beyond(top: int = 8):
+    """Its words of degree 5..``top``: (½)^r (V1^r + V0 V1^(r−1))."""
+    out = []
+    for r in range(5, top + 1):
+        w = np.zeros((2,) * r)
+        w[(1,) * r] = w[(0,) + (1,) * (r - 1)] = 0.5 ** r
+        out.append(w)
+    return tuple(out)
+
+
+def _trap_form():
+    f = form_from_words(_trap_words(), (0, 1), "rate", True)
+    return SecondOrderForm(tau=f.tau, alpha=f.alpha, gamma=f.gamma, cubic=f.cubic,
+                           quartic=f.quartic, data="rate", symmetric_defect=True,
+                           beyond=_trap_beyond())
+
+
 def _classic(name, span, nodes, order, description, transition, law, input="rate"):
     register(Method(name=name, equation="poisson", input=input, span=span, nodes=nodes,
                     order=order, order_means=RULE_ORDER, output="dcm",
@@ -94,7 +111,7 @@ _classic("poisson-rect", 1, (0,), 1, "Rectangles (Euler): A = I + h[w_k×], left
                                 symmetric_defect=True))
 _classic("poisson-trap", 1, (0, 1), 2,
          "Trapezoids (implicit, solved exactly): A = (I + h/2 W_k)(I − h/2 W_{k+1})⁻¹.", _trap,
-         form_from_words(_trap_words(), (0, 1), "rate", True))
+         _trap_form())
 _classic("poisson-heun", 1, (0, 1), 2,
          "Predictor–corrector: Euler predictor, trapezoidal corrector (Heun).", _heun,
          SecondOrderForm(tau=(0, 1), alpha=(0.5, 0.5), gamma=[[0, 0.5], [0, 0]], data="rate",
