@@ -30,7 +30,9 @@ So   δ = [½F sin ε Σγ_ij sin Δ_ij − ½ sin ε (κ − sin κ) + ½(|ĝ|�
 For Poisson Picard with n = 3 the second-order defect vanishes and the leading cos ε
 term is of fourth order (−¼(θ_m² + φ_m²) sin⁴(κ/2) cos ε / κ at small μ); it is why odd
 orders peak at ε = 0. That term and every other of fourth order in the amplitudes are in
-:mod:`sinscli.drift.laws_fourth`; :func:`delta_law` adds them to the law here.
+:mod:`sinscli.drift.laws_fourth`; :func:`delta_law` adds them to the law here. The law to
+eighth order, which holds to 1 % at 0.1 rad, and its fast evaluator and range of validity
+are :mod:`sinscli.drift.law_table` (``law_terms``, ``delta_law_full``, ``validity``).
 
 Each method's α, γ and node times are given where it is registered
 (:class:`sinscli.integrators.SecondOrderForm`, the modules of

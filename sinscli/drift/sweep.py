@@ -224,22 +224,22 @@ LAW_BLOCK = 64
 
 
 def _laws(m, mu, eps, a, stop=None):
-    """(δ₂ + δ₄, δ₂) of method ``m`` over the array ``mu``, in blocks of
-    :data:`LAW_BLOCK`; None if ``stop`` is set on the way."""
-    from sinscli.drift.laws import fourth_order_delta, small_amplitude_delta
+    """(δ to eighth order in the amplitudes, δ₂) of method ``m`` over the array ``mu``,
+    in blocks of :data:`LAW_BLOCK`; None if ``stop`` is set on the way."""
+    from sinscli.drift.law_table import law_terms
 
     law, law2 = np.empty(len(mu)), np.empty(len(mu))
     for block in np.array_split(np.arange(len(mu)), -(-len(mu) // LAW_BLOCK)):
         if stop is not None and stop.is_set():
             return None
-        d2 = small_amplitude_delta(m, mu[block], eps)
-        law2[block] = d2
-        law[block] = d2 + fourth_order_delta(m, mu[block], eps, a, a)
+        t = law_terms(m, mu[block], eps, a, a)
+        law2[block] = t["d2"]
+        law[block] = t["d2"] + t["d4"] + t["d6"] + t["d8"]
     return law, law2
 
 
 def law_table(cfg: SweepConfig, stop=None) -> dict | None:
-    """{(method, amplitude, ε): (μ, two-term law, second-order law)} over the sweep's grid
+    """{(method, amplitude, ε): (μ, law to eighth order, second-order law)} over the sweep's grid
     (μ = ω h as :func:`sinscli.drift.measure.coning_drift` forms it), for the methods
     with a law; None if ``stop`` (a threading.Event) is set before it is done."""
     from sinscli.drift.laws import has_law
@@ -259,14 +259,14 @@ def law_table(cfg: SweepConfig, stop=None) -> dict | None:
 
 
 def add_laws(df, cfg: SweepConfig, table: dict | None = None) -> None:
-    """Fill the columns ``delta_law`` (the two-term law, second + fourth order in the
-    amplitudes: :func:`sinscli.drift.laws.delta_law`) and ``delta_law2`` (its second-order
-    part alone, so that the sweep shows what the fourth-order terms do) of a sweep table,
+    """Fill the columns ``delta_law`` (the law to eighth order in the amplitudes,
+    :func:`sinscli.drift.law_table.delta_law_full`) and ``delta_law2`` (its second-order
+    part alone, so that the sweep shows what the higher-order terms do) of a sweep table,
     in place: NaN for a method without a law.
 
     The law is evaluated once per (method, amplitude, ε) over all the μ of the sweep (in
-    blocks of :data:`LAW_BLOCK`), not per point: the fourth-order term's cost is mostly
-    per call; ``table`` (:func:`law_table`) holds them computed beforehand, used where
+    blocks of :data:`LAW_BLOCK`), not per point (the tabulated coefficient functions,
+    interpolated; the direct evaluation outside their μ range costs mostly per call); ``table`` (:func:`law_table`) holds them computed beforehand, used where
     its μ are the rows'. Each μ's value is the same, bit for bit, as a call at that μ
     alone (the evaluation is elementwise over μ), so the table does not depend on how
     the points were split into tasks, run or resumed."""
@@ -294,12 +294,13 @@ def add_laws(df, cfg: SweepConfig, table: dict | None = None) -> None:
 
 
 #: rows of a coning-drift sweep (`sinscli sweep-coning`), one per method and grid point.
-#: Version 2: ``delta_law`` is the two-term law (second + fourth order in the amplitudes,
-#: :func:`sinscli.drift.laws.delta_law`) and ``delta_law2`` its second-order part; in a
-#: version-1 table ``delta_law`` was the second-order law alone and ``delta_law2`` absent.
+#: Version 3: ``delta_law`` is the law to eighth order in the amplitudes
+#: (:func:`sinscli.drift.law_table.delta_law_full`) and ``delta_law2`` its second-order
+#: part; in version 2 ``delta_law`` was the two-term law (second + fourth order), in
+#: version 1 the second-order law alone (``delta_law2`` absent).
 SWEEP = register_schema(Schema(
     name="coning_sweep",
-    version=2,
+    version=3,
     columns=(Column("method", ("-",), kind="str"), Column("equation", ("-",), kind="str"),
              Column("amplitude", ("rad",)), Column("epsilon", ("rad",)),
              Column("omega", ("rad/s",)), Column("frequency_hz", ("Hz",)), Column("h", ("s",)),

@@ -25,6 +25,18 @@ def fit_floor(config: dict | None) -> float:
         return DEFAULT_FLOOR
 
 
+def law_order(meta: dict | None, has_law2: bool = True) -> tuple[str, str]:
+    """(orders the column ``delta_law`` holds, the first order it leaves out), by the
+    coning_sweep schema version: 3, to eighth order; 2, second + fourth; 1 (or no
+    ``delta_law2`` column), second."""
+    version = (meta or {}).get("schema_version", 3)
+    if not has_law2 or version == 1:
+        return "second", "fourth"
+    if version == 2:
+        return "second + fourth", "sixth"
+    return "second to eighth", "tenth"
+
+
 def resolved_rows(df, floor: float) -> np.ndarray:
     """(n,) bool: the rows of a sweep whose drift is measured (:func:`sinscli.drift.models.
     resolved`); without a ``drift_stderr`` column only the floor applies."""

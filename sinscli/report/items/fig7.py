@@ -70,7 +70,7 @@ def fig7_drift_vs_frequency(src: Sources) -> Output:
     law = g["delta_law"].to_numpy(float) if "delta_law" in g.columns else np.full(len(g), np.nan)
     if np.isfinite(law).any():
         ax.plot(f, np.abs(_deg_h(law, amp, w)), color="k", lw=0.7, ls="-.",
-                label="closed-form law, second + fourth order in amplitude")
+                label="closed-form law (column delta_law)")
     ax.axhline(L, color="#d62728", ls=":", lw=1.3,
                label=f"precision laser gyro accuracy (assumed {L:g} °/h)")
     ax.set_yscale("log")

@@ -14,7 +14,7 @@ from sinscli.report import thesis
 from sinscli.report.format import fmt, method, percent
 from sinscli.report.plotting import new_figure
 from sinscli.report.registry import Output, Sources, figure, parquet, table
-from sinscli.report.sweeps import fit_floor, resolved_rows
+from sinscli.report.sweeps import fit_floor, law_order, resolved_rows
 
 #: the two-term law "holds" where |δ/δ_law − 1| ≤ this
 TOL = 0.01
@@ -61,6 +61,7 @@ def law_fourth_vs_simulation(src: Sources) -> Output:
     with src.about("sweep"):
         law4, law2 = _laws(df)
     df = df.assign(_law4=law4, _law2=law2, _family=[_family(n) for n in df["method"]])
+    order, left_out = law_order(tab.meta)
     floor = fit_floor(tab.meta.get("config"))
     families = list(dict.fromkeys(df["_family"]))
     cols = min(3, len(families))
@@ -98,7 +99,7 @@ def law_fourth_vs_simulation(src: Sources) -> Output:
         ax.grid(True, which="major", alpha=0.3)
         if len(names) <= 8:
             ax.legend(fontsize=6, loc="upper right")
-        measured.append(f"{fam}: two-term law within {percent(TOL)} at {n_ok} of {n_all} "
+        measured.append(f"{fam}: law ({order} order) within {percent(TOL)} at {n_ok} of {n_all} "
                         f"resolved points with {fmt(MU_RANGE[0], 2)} ≤ μ ≤ {fmt(MU_RANGE[1], 2)}; "
                         f"worst |δ/δ_law − 1| = {fmt(worst4, 3)} (second order alone: "
                         f"{fmt(worst2, 3)})")
@@ -111,15 +112,15 @@ def law_fourth_vs_simulation(src: Sources) -> Output:
     amp = sorted(set(np.round(df["amplitude"].to_numpy(float), 12)))
     eps = sorted(set(np.round(np.degrees(df["epsilon"].to_numpy(float)), 6)))
     fig.suptitle(f"Laws against simulation, θ_m = φ_m = {', '.join(fmt(a, 3) for a in amp)} rad, "
-                 f"ε = {', '.join(f'{e:g}°' for e in eps)}: dotted second order, solid second "
-                 "+ fourth", fontsize=9)
+                 f"ε = {', '.join(f'{e:g}°' for e in eps)}: dotted second order, solid {order}",
+                 fontsize=9)
     caption = ("Relative deviation of the simulated drift δ from the closed-form law at the "
                "resolved points of the all-methods sweep, per method family (one colour per "
                "method): dotted, the law of second order in the amplitudes (column delta_law2); "
-               "solid, the two-term law of second + fourth order (delta_law), both exact in μ. "
+               f"solid, the law of {order} order (delta_law), both exact in μ. "
                f"The dashed line is {percent(TOL)}. Where the solid line stays above it a term of "
-               "sixth order in the amplitudes matters (the residual scales as a⁴ in δ; the "
-               "points are listed in tests/test_drift_fourth.py), or, for first-order methods "
+               f"{left_out} order in the amplitudes matters, or the point is near a resonance "
+               "or barely measured (tests/test_drift_sixth.py), or, for first-order methods "
                "at large μ, the yaw error over the record is no longer small.")
     return Output(figure=fig, measured=measured, caption=caption, config=tab.meta.get("config"))
 
@@ -158,6 +159,7 @@ def law_fourth_amplitude_range(src: Sources) -> Output:
     with src.about("sweep"):
         _laws(df)
     floor = fit_floor(tab.meta.get("config"))
+    order, left_out = law_order(tab.meta)
     rows = []
     for (name, eps), g in df.groupby(["method", "epsilon"], sort=False):
         m = method(name)
@@ -183,12 +185,12 @@ def law_fourth_amplitude_range(src: Sources) -> Output:
     caption = (f"Per method and phase ε of the law_amplitude sweep (θ_m = φ_m = a ∈ "
                f"{', '.join(fmt(a, 3) for a in amps)} rad): the largest a up to which every "
                f"resolved point with {fmt(MU_RANGE[0], 2)} ≤ μ ≤ {fmt(MU_RANGE[1], 2)} is within "
-               f"{percent(TOL)} of the two-term law (second + fourth order in the amplitudes), "
+               f"{percent(TOL)} of the law in column delta_law ({order} order in the amplitudes), "
                "the first a at which one is not, and the same for the second-order law alone. "
                "Blank: at no amplitude of the sweep (or no resolved point). Points near a "
                f"resonance (nκ within {NEAR_RESONANCE:g} rad of a multiple of 2π, n ≤ 4, κ = "
                "s·μ) are not judged: a 20-period record does not average the phases there. "
-               "Beyond the range a sixth-order term matters — first where δ₂ and δ₄ nearly "
+               f"Beyond the range a {left_out}-order term matters — first where δ₂ and δ₄ nearly "
                "cancel (δ changes sign with μ or a), since any left-out term is then large "
                "against δ; for first-order methods at large μ the yaw error over the record "
                "stops being small.")

@@ -1,10 +1,10 @@
 """Where the closed-form drift laws hold: δ/δ_law of every method in the all-methods sweep.
 
-The laws (:func:`sinscli.drift.laws.delta_law`, column ``delta_law``) are of second plus
-fourth order in the amplitudes and exact in μ, so at one amplitude a ratio δ/δ_law away
-from 1 at resolved points is the work of the sixth- (and higher-) order amplitude terms the
-law leaves out. (In a sweep of schema version 1, ``delta_law`` was the second-order law
-alone; the caption says which the table holds.)
+The laws (column ``delta_law``: :func:`sinscli.drift.law_table.delta_law_full`, to eighth
+order in the amplitudes, in a sweep of schema version 3; second + fourth order in version
+2, second alone in version 1 — :func:`sinscli.report.sweeps.law_order`) are exact in μ, so
+at one amplitude a ratio δ/δ_law away from 1 at resolved points is the work of the
+amplitude terms the law leaves out; the caption says which the table holds.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from sinscli.errors import ArtefactError
 from sinscli.report import thesis
 from sinscli.report.format import canonical, fmt, fmt_short, percent, short
 from sinscli.report.registry import Output, Sources, parquet, table
-from sinscli.report.sweeps import facet_label, facets, fit_floor, resolved_rows
+from sinscli.report.sweeps import facet_label, facets, fit_floor, law_order, resolved_rows
 
 #: |δ/δ_law − 1| up to which the law describes the simulation
 LAW_TOL = 0.10
@@ -57,9 +57,7 @@ def law_validity(src: Sources) -> Output:
     if "delta_law" not in tab.data.columns:
         raise ArtefactError("no column 'delta_law' (sweep written without laws)",
                             file=src.path("sweep"))
-    two_term = "delta_law2" in tab.data.columns
-    order = "second + fourth" if two_term else "second"
-    left_out = "sixth" if two_term else "fourth"
+    order, left_out = law_order(tab.meta, "delta_law2" in tab.data.columns)
     with src.about("sweep"):
         groups = facets(tab.data, ("amplitude", "epsilon"))
     rows, measured = [], []
