@@ -57,6 +57,8 @@ SLOW_TESTS = {
     "test_drift_fourth::test_sympy_fourth_order_coefficient_of_three_approximations_at_zero_phase":
         "sympy series (2 s)",
     "test_drift_fourth::test_sympy_words_of_picard_and_bortz": "sympy series (15 s)",
+    "test_drift_sixth::test_eighth_order_law_within_one_percent_long_record":
+        "20-period simulations of every method at 36 points (0.5 s each, 30 s in all)",
     "test_law_speed_equivalence::test_vectorised_law_equals_the_law_point_by_point":
         "the law point by point (2.5 s)",
     "test_noise_cli::test_artefacts_and_their_names": "a child interpreter (`sinscli info`)",

@@ -10,7 +10,8 @@ import pandas as pd
 import pytest
 
 from sinscli.drift import jets, sweep
-from sinscli.drift.laws import fourth_order_delta, small_amplitude_delta
+from sinscli.drift.law_table import delta_law_full
+from sinscli.drift.laws import small_amplitude_delta
 from sinscli.drift.sweep import MuGrid, SweepConfig, add_laws, law_table
 
 METHODS = ("poisson-rect", "poisson-rk4", "poisson-picard-s4n4", "poisson-picard-rate-s3n2",
@@ -41,9 +42,9 @@ def test_vectorised_law_equals_the_law_point_by_point(cfg):
     for row in df.itertuples():
         m = methods[row.method]
         law2 = float(small_amplitude_delta(m, row.mu, row.epsilon))
-        law = law2 + float(fourth_order_delta(m, row.mu, row.epsilon, row.amplitude,
-                                              row.amplitude))
-        assert row.delta_law2 == pytest.approx(law2, rel=1e-12, abs=0)
+        law = float(delta_law_full(m, np.array([row.mu]), row.epsilon, row.amplitude)[0])
+        # δ₂ as A sin ε + B cos ε (law_table) against the closed form at ε: rounding
+        assert row.delta_law2 == pytest.approx(law2, rel=1e-9, abs=1e-18)
         assert row.delta_law == pytest.approx(law, rel=1e-12, abs=0)
 
 

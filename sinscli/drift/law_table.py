@@ -161,7 +161,8 @@ def _harmonic_sum(c, eps):
     return out
 
 
-def law_terms(method, mu, epsilon, theta_m: float = 1.0, phi_m: float | None = None) -> dict:
+def law_terms(method, mu, epsilon, theta_m: float = 1.0, phi_m: float | None = None,
+              exact: bool = False) -> dict:
     """The terms of the drift law δ = d2 + d4 + d6 + d8, each of the shape of ``mu``.
 
     Parameters
@@ -173,6 +174,7 @@ def law_terms(method, mu, epsilon, theta_m: float = 1.0, phi_m: float | None = N
     theta_m, phi_m : amplitudes (rad); ``phi_m`` defaults to ``theta_m``. With the default
         1, d4, d6, d8 are the coefficient functions c₄, c₆, c₈ (δ = d2 + a² d4 + a⁴ d6 + a⁶ d8
         for θ_m = φ_m = a).
+    exact : evaluate the jets directly (~10 ms per μ) instead of the table.
 
     Returns
     -------
@@ -194,11 +196,12 @@ def law_terms(method, mu, epsilon, theta_m: float = 1.0, phi_m: float | None = N
     if theta_m * phi_m == 0:
         return out
     inside = (mu >= MU_MIN) & (mu <= MU_MAX)
-    if theta_m == phi_m and inside.any():
+    tabled = theta_m == phi_m and not exact
+    if tabled and inside.any():
         c = _interp(method_table(method), mu[inside])          # (3, 15, n)
         for i, k in enumerate(("d4", "d6", "d8")):
             out[k][inside] = theta_m ** (2 * i + 2) * _harmonic_sum(c[i], eps[inside])
-    direct = ~inside if theta_m == phi_m else np.ones(mu.shape, bool)
+    direct = ~inside if tabled else np.ones(mu.shape, bool)
     if direct.any():
         from sinscli.drift.laws_fourth import thesis_terms
 
@@ -210,10 +213,24 @@ def law_terms(method, mu, epsilon, theta_m: float = 1.0, phi_m: float | None = N
     return out
 
 
-def delta_law_full(method, mu, epsilon, theta_m: float, phi_m: float | None = None):
-    """δ to eighth order in the amplitudes (:func:`law_terms` summed); shape of ``mu``."""
-    t = law_terms(method, mu, epsilon, theta_m, phi_m)
+def delta_law_full(method, mu, epsilon, theta_m: float, phi_m: float | None = None,
+                   exact: bool = True):
+    """δ to eighth order in the amplitudes (:func:`law_terms` summed, by default evaluated
+    directly: the law sweep-coning prints); shape of ``mu``."""
+    t = law_terms(method, mu, epsilon, theta_m, phi_m, exact=exact)
     return t["d2"] + t["d4"] + t["d6"] + t["d8"]
+
+
+def resonance_distance(kappa, n_max: int = 7) -> np.ndarray:
+    """min over 1 ≤ n ≤ ``n_max``, m ≥ 1 of |nκ − 2πm| (rad): the small divisors
+    e^{inκ} − 1 of the terms to eighth order (n ≤ 7) are poles of their coefficient
+    functions, which the table's grid does not resolve."""
+    kappa = np.asarray(kappa, dtype=float)
+    out = np.full(kappa.shape, np.inf)
+    for n in range(1, n_max + 1):
+        m = np.maximum(np.round(n * kappa / (2 * np.pi)), 1)
+        out = np.minimum(out, np.abs(n * kappa - 2 * np.pi * m))
+    return out
 
 
 def validity(method, mu, epsilon, theta_m: float, phi_m: float | None = None,
@@ -232,7 +249,7 @@ def validity(method, mu, epsilon, theta_m: float, phi_m: float | None = None,
     with np.errstate(divide="ignore", invalid="ignore"):
         tail = np.where(total != 0, np.abs(t["d8"]) / np.abs(total), np.inf)
     kappa = method.span * np.asarray(mu, dtype=float)
-    res = np.min([np.abs(n * kappa - 2 * np.pi) for n in range(1, 5)], axis=0)
+    res = resonance_distance(kappa)
     valid = (tail <= tol) & (kappa <= KAPPA_MAX) & (res >= RESONANCE_BAND)
     return {"valid": valid, "tail": tail, "kappa": kappa, "resonance": res}
 

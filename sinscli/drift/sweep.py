@@ -232,7 +232,7 @@ def _laws(m, mu, eps, a, stop=None):
     for block in np.array_split(np.arange(len(mu)), -(-len(mu) // LAW_BLOCK)):
         if stop is not None and stop.is_set():
             return None
-        t = law_terms(m, mu[block], eps, a, a)
+        t = law_terms(m, mu[block], eps, a, a, exact=True)
         law2[block] = t["d2"]
         law[block] = t["d2"] + t["d4"] + t["d6"] + t["d8"]
     return law, law2
