@@ -22,9 +22,13 @@ Table. They are tabulated on :data:`N_MU` points equally spaced in ln μ over
 [:data:`MU_MIN`, :data:`MU_MAX`] (file ``sinscli/drift/data/law_coefficients.npz``, made by
 ``tools/make_law_table.py``, keyed by a fingerprint of each method's words; a method
 whose words changed, or that the file lacks, is tabulated on first use in the process,
-~10 s). Between grid points, 4-point Lagrange interpolation in ln μ: for a power law μ^N
-its relative error is ≈ (N h)⁴/384·(9/16)·… ≤ 2e-5 for N ≤ 8 (h = ln μ step, 0.058);
-measured against the direct evaluation (tests/test_law_table.py). Outside the range, the
+~15 s). Between grid points, 4-point Lagrange interpolation in ln μ. Its error, measured
+against the direct evaluation midway between nodes over μ = 0.01…0.5 (tests/test_law_table.py):
+median 2e-4 of the sum of the terms' magnitudes, worst 3 % for the one-sample methods, and
+where δ₂ and δ₄ cancel it is amplified (bortz-poly-s4, ε = 90°, μ = 0.136: δ is 1.5 % of δ₂
+and the table's δ misses the simulation by 1.7 %). The table is a design tool's quick
+estimate; ``exact=True`` (and :func:`delta_law_full`, the law sweep-coning prints)
+evaluates the jets directly. A denser or pole-aware grid is left to do. Outside the range, the
 direct evaluation (exact, ~10 ms per μ). Unequal amplitudes θ_m ≠ φ_m are evaluated
 directly too (the table holds the θ_m = φ_m combinations only).
 
