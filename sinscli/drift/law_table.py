@@ -42,7 +42,7 @@ at ε = 45°, μ ≈ 0.14; the two-term law ~200 points). :func:`validity` flags
 prediction outside the range where |δ₈| exceeds the tolerance of |δ|, or κ = span·μ > 2
 (the tested range; beyond it the resonances 3κ, 2κ ≈ 2π of the normal form's divisors
 e^{inκ} − 1 come within reach and the series stops converging), or within
-:data:`RESONANCE_BAND` of nκ = 2π (n ≤ 4), where the table's grid does not resolve the
+:data:`RESONANCE_BAND` of nκ = 2πm (n ≤ 7, :func:`resonance_distance`), where the table's grid does not resolve the
 coefficient functions' poles and no phase-averaged law holds over records shorter than
 the beat period 2π/|nκ − 2π| updates.
 """
@@ -245,7 +245,7 @@ def validity(method, mu, epsilon, theta_m: float, phi_m: float | None = None,
     -------
     {"valid": bool array, "tail": |d8| / |δ| (the last term carried, a bound on the
     truncation error where the series converges), "kappa": span·μ, "resonance": distance
-    (rad) of the nearest nκ = 2π, n ≤ 4}, each of the shape of ``mu``. Valid: tail ≤
+    (rad) of the nearest nκ = 2πm, n ≤ 7}, each of the shape of ``mu``. Valid: tail ≤
     ``tol``, κ ≤ :data:`KAPPA_MAX` and resonance ≥ :data:`RESONANCE_BAND`.
     """
     t = law_terms(method, mu, epsilon, theta_m, phi_m)
