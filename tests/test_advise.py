@@ -15,6 +15,7 @@ from sinscli.advise.predict import component_drift_deg_h
 from sinscli.advise.record import components_from_rates
 from sinscli.advise.verify import simulate
 from sinscli.cli.main import cli
+from sinscli.drift.laws_multi import multi_drift
 from sinscli.drift.measure import coning_drift
 from sinscli.integrators import get_method
 from sinscli.motion import MultiConing, ThesisConing, gyro_samples
@@ -96,11 +97,15 @@ def test_advice_is_the_cheapest_option_within_budget_and_the_front_is_a_front():
         strictly = beats & ((p["core_pct"] > r["core_pct"]) | (p["bound_deg_h"] > r["bound_deg_h"]))
         assert not np.any(strictly & (p["core_pct"] > r["core_pct"]))
     assert len(pareto_front(o)) == len(p)
-    # the bound is (1 + tol) Σ|D_k| of the components' laws
+    # the bound is (1 + tol)(Σ|D_k| + |X|): the components' laws and the cross term X,
+    # the whole motion's law less their sum
     m = get_method(adv.best["method"])
-    d = [component_drift_deg_h(m, c, [adv.best["rate_hz"]])[0] for c in _env().components]
+    cs, r = _env().components, adv.best["rate_hz"]
+    d = [component_drift_deg_h(m, c, [r])[0] for c in cs]
+    x = multi_drift(m, cs, [1 / r]).drift_deg_h[0] - sum(d)
     if not adv.best["compensated"]:
-        assert adv.best["bound_deg_h"] == pytest.approx(1.05 * sum(map(abs, d)), rel=1e-12)
+        assert adv.best["bound_deg_h"] == pytest.approx(1.05 * (sum(map(abs, d)) + abs(x)),
+                                                        rel=1e-9)
 
 
 def test_no_method_meets_the_budget_the_rate_needed_is_solved_from_the_law():

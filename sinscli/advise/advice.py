@@ -10,7 +10,8 @@ import pandas as pd
 
 from sinscli.advise.costs import Costs
 from sinscli.advise.environment import MAX_MU
-from sinscli.advise.predict import dominant, drifts, method_list, summarise
+from sinscli.advise.predict import (check_commensurate, dominant, drifts, law_valid,
+                                    method_list, summarise)
 
 #: rates (Hz) searched for the rate a method needs: a log grid, then bisection
 SOLVE_MAX_HZ = 1e6
@@ -62,15 +63,19 @@ def _solve_rate(method, comps, k_dom, tol, budget, compensated, f_max):
 
 def advise(env, costs: Costs, compensation: bool = True) -> Advice:
     """Every option of ``env`` (:class:`~sinscli.advise.environment.Environment`) and the
-    advice: the cheapest option (least % of a core) whose bound meets the budget."""
+    advice: the cheapest option (least % of a core) whose bound meets the budget. An
+    option at a resonance of the law (:func:`~sinscli.advise.predict.law_valid`) does not
+    meet it: its drift is not predicted; commensurate components are refused."""
     comps = env.components
     f_max = max(c.frequency for c in comps)
     rates = np.asarray([r for r in env.rates_hz if f_max / r <= MAX_MU], float)
+    check_commensurate(comps)
     k_dom = dominant(comps)
     budget = env.budget_deg_h
     rows = []
     for m in method_list(env.methods):
         s = summarise(drifts(m, comps, rates), k_dom, env.law_tolerance)
+        valid = law_valid(m, comps, rates)
         ns = costs.of(m)
         for j, r in enumerate(rates):
             for comp in ((False, True) if compensation else (False,)):
@@ -81,7 +86,8 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
                              "rate_hz": float(r), "compensated": comp,
                              "drift_deg_h": float(drift), "bound_deg_h": float(bound),
                              "margin": budget / bound if bound > 0 else float("inf"),
-                             "meets": bool(bound <= budget), "ns_per_sample": cost,
+                             "meets": bool(bound <= budget and valid[j]),
+                             "ns_per_sample": cost,
                              "core_pct": Costs.core_pct(cost, r)})
     options = pd.DataFrame(rows)
     pareto = pareto_front(options)

@@ -1,17 +1,16 @@
 """Predicted drift of every method at every candidate rate for an environment.
 
 Several components. A method's yaw drift is, at second order in the amplitudes, a
-bilinear form in the gyro data averaged over updates (:mod:`sinscli.drift.laws`: the
-within-update term Σγ_ij v_i × v_j, the chained updates' cross products, the symmetric
-defect). With the data a sum of components at ω_k, every product of a component k with
-one l ≠ k carries the factor e^{i(ω_k ∓ ω_l) t}, which averages to zero over the record
-unless ω_k ∓ ω_l is a multiple of 2π/T (T the update interval: the sampled data alias)
-or under 1/L for a record of length L. So at second order the drift is the sum of the
-components' drifts, D = Σ_k D_k — for distinct frequencies, commensurate or not. At
-fourth order products of four components can be stationary (ω₁ − ω₁ + ω₂ − ω₂ = 0:
-component 2's amplitude changes component 1's fourth-order term; ω₁ = 3ω₂ gives another),
-so the sum is exact only to second order; ``tests/test_advise.py`` measures what is
-left by simulating :class:`sinscli.motion.MultiConing`.
+bilinear form in the gyro data averaged over updates (:mod:`sinscli.drift.laws`): products
+of a component k with one l ≠ k carry e^{i(ω_k ∓ ω_l) t} and average out, so at second
+order D = Σ_k D_k. At fourth order products a_k² a_l² are stationary (e^{i(ω_k − ω_k +
+ω_l − ω_l)t}): component l changes component k's fourth-order term. The environment's
+drift is therefore the law of the whole motion, :func:`sinscli.drift.laws_multi.multi_drift`
+(the normal form on the torus of the components' phases), written as the components' own
+laws D_k plus a cross row X = D − Σ_k D_k (:func:`drifts`). Commensurate frequencies
+(n·ω = 0 for some |n|₁ ≤ 4: beats, a periodic motion whose drift depends on the initial
+phases) have no phase-averaged law: :func:`check_commensurate` refuses them; an option
+near a resonance n·κ ≈ 2πm (:func:`law_valid`) is not advised.
 
 The budget is judged on the bound (1 + tol) Σ_k |D_k|: the sum's sign depends on the
 phases ε_k, which a designer seldom knows, and tol is the relative accuracy assumed of
@@ -74,12 +73,48 @@ def method_list(names):
 
 
 def drifts(method, components, rates_hz) -> np.ndarray:
-    """(n_components, n_rates) drifts (°/h) of ``method``."""
-    return np.stack([component_drift_deg_h(method, c, rates_hz) for c in components])
+    """Drifts (°/h) of ``method``: (n_components, n_rates) for one component, and for
+    several (n_components + 1, n_rates), the last row the cross term X = D − Σ_k D_k of
+    :func:`sinscli.drift.laws_multi.multi_drift` (so that the rows sum to D)."""
+    alone = np.stack([component_drift_deg_h(method, c, rates_hz) for c in components])
+    if len(components) == 1:
+        return alone
+    from sinscli.drift.laws_multi import multi_drift
+
+    rates = np.asarray(rates_hz, float)
+    total = multi_drift(method, components, 1.0 / rates).drift_deg_h
+    return np.concatenate([alone, (total - alone.sum(axis=0))[None]])
+
+
+def law_valid(method, components, rates_hz) -> np.ndarray:
+    """(n_rates,) bool: no resonance n·κ ≈ 2πm of the law at these rates
+    (:func:`sinscli.drift.laws_multi.resonance_free`)."""
+    from sinscli.drift.laws_multi import resonance_free
+
+    return resonance_free(method.span, [c.frequency for c in components],
+                          1.0 / np.asarray(rates_hz, float))
+
+
+def check_commensurate(components, where: str = "environment"):
+    """ConfigError when the components' frequencies are commensurate to fourth order."""
+    from sinscli.drift.laws_multi import commensurate
+    from sinscli.errors import ConfigError
+
+    if len(components) < 2:
+        return
+    n = commensurate([c.frequency for c in components])
+    if n is not None:
+        terms = " + ".join(f"{k}·f{i + 1}" for i, k in enumerate(n) if k)
+        freqs = ", ".join(f"f{i + 1} = {c.frequency_hz:g} Hz" for i, c in enumerate(components))
+        raise ConfigError(f"{where}: key 'components': commensurate frequencies ({terms} = 0; "
+                          f"{freqs}): the motion is periodic, its drift depends on the "
+                          "initial phases; no phase-averaged law")
 
 
 def summarise(d: np.ndarray, k_dom: int, tol: float) -> dict:
-    """Signed sums and bounds (°/h) over the components of ``d`` (n_components, n)."""
+    """Signed sums and bounds (°/h) over the rows of ``d`` (:func:`drifts`; the cross row
+    stays in the compensated sums: the estimator subtracts the dominant component's own
+    law)."""
     others = np.delete(d, k_dom, axis=0)
     return {"drift_deg_h": d.sum(axis=0),
             "bound_deg_h": (1 + tol) * np.abs(d).sum(axis=0),
