@@ -98,11 +98,11 @@ def test_advice_is_the_cheapest_option_within_budget_and_the_front_is_a_front():
         assert not np.any(strictly & (p["core_pct"] > r["core_pct"]))
     assert len(pareto_front(o)) == len(p)
     # the bound is (1 + tol)(Σ|D_k| + |X|): the components' laws and the cross term X,
-    # the whole motion's law less their sum
+    # the whole motion's law less their sum, each with its sixth-order term
     m = get_method(adv.best["method"])
     cs, r = _env().components, adv.best["rate_hz"]
-    d = [component_drift_deg_h(m, c, [r])[0] for c in cs]
-    x = multi_drift(m, cs, [1 / r]).drift_deg_h[0] - sum(d)
+    d = [multi_drift(m, [c], [1 / r], order=6).drift_deg_h[0] for c in cs]
+    x = multi_drift(m, cs, [1 / r], order=6).drift_deg_h[0] - sum(d)
     if not adv.best["compensated"]:
         assert adv.best["bound_deg_h"] == pytest.approx(1.05 * (sum(map(abs, d)) + abs(x)),
                                                         rel=1e-9)

@@ -10,8 +10,12 @@ import pandas as pd
 
 from sinscli.advise.costs import Costs
 from sinscli.advise.environment import MAX_MU
-from sinscli.advise.predict import (check_commensurate, dominant, drifts, law_valid,
-                                    method_list, summarise)
+from sinscli.advise.predict import (check_commensurate, dominant, drifts, drifts_sixth,
+                                    law_valid, method_list, summarise)
+
+#: candidates (cheapest first) whose laws are re-evaluated with the sixth-order term
+#: before one is advised
+REFINE_MAX = 12
 
 #: rates (Hz) searched for the rate a method needs: a log grid, then bisection
 SOLVE_MAX_HZ = 1e6
@@ -90,11 +94,8 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
                              "ns_per_sample": cost,
                              "core_pct": Costs.core_pct(cost, r)})
     options = pd.DataFrame(rows)
+    best = _refine(options, comps, k_dom, env.law_tolerance, budget)
     pareto = pareto_front(options)
-    meets = options[options["meets"] & np.isfinite(options["core_pct"])]
-    best = None
-    if len(meets):
-        best = meets.sort_values(["core_pct", "margin"], ascending=[True, False]).iloc[0]
     closest = options.sort_values(["bound_deg_h", "core_pct"]).iloc[0]
     needed = None
     if best is None:
@@ -107,6 +108,40 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
                             "core_pct": Costs.core_pct(cost, r)})
         needed = pd.DataFrame(out).dropna(subset=["rate_hz"]).sort_values("core_pct")
     return Advice(options, pareto, best, closest, needed, budget, k_dom)
+
+
+def _refine(options, comps, k_dom, tol, budget):
+    """The advised row: the candidates meeting the budget, cheapest first, re-evaluated
+    with the sixth-order term of the laws (:func:`~sinscli.advise.predict.drifts_sixth`;
+    at 0.1–0.2 rad it moves some drifts by several %, and decides those whose second and
+    fourth-order terms nearly cancel); the first that still meets it (``options`` updated
+    in place), or None. A candidate at a resonance of the sixth-order harmonics
+    (|n|₁ ≤ 6) is not advised (its ``meets`` cleared); one whose sixth-order term is
+    incomplete keeps its fourth-order law."""
+    from sinscli.integrators import get_method
+
+    for _ in range(REFINE_MAX):
+        meets = options[options["meets"] & np.isfinite(options["core_pct"])]
+        if not len(meets):
+            return None
+        i = meets.sort_values(["core_pct", "margin"], ascending=[True, False]).index[0]
+        row = options.loc[i]
+        d6, valid = drifts_sixth(get_method(row["method"]), comps, row["rate_hz"])
+        if not valid:
+            options.loc[i, "meets"] = False
+            continue
+        if d6 is None:
+            return options.loc[i]
+        s = summarise(d6, k_dom, tol)
+        key = "_comp_deg_h" if row["compensated"] else "_deg_h"
+        drift, bound = float(s["drift" + key][0]), float(s["bound" + key][0])
+        options.loc[i, ["drift_deg_h", "bound_deg_h", "margin", "meets"]] = [
+            drift, bound, budget / bound if bound > 0 else float("inf"), bound <= budget]
+        if bound <= budget:
+            return options.loc[i]
+    meets = options[options["meets"] & np.isfinite(options["core_pct"])]
+    return meets.sort_values(["core_pct", "margin"], ascending=[True, False]).iloc[0] \
+        if len(meets) else None
 
 
 def pareto_front(options: pd.DataFrame) -> pd.DataFrame:

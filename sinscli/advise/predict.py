@@ -86,6 +86,30 @@ def drifts(method, components, rates_hz) -> np.ndarray:
     return np.concatenate([alone, (total - alone.sum(axis=0))[None]])
 
 
+#: methods whose declared words stop at degree 4 although their transition does not: their
+#: sixth-order term is incomplete (:mod:`sinscli.drift.laws_fourth`)
+NO_SIXTH = ("poisson-trap",)
+
+
+def drifts_sixth(method, components, rate_hz: float):
+    """(rows, valid): the rows of :func:`drifts` at one rate with the sixth-order term of
+    every law (:func:`sinscli.drift.laws_multi.multi_drift` with ``order=6``), (n_rows, 1)
+    — None for :data:`NO_SIXTH` — and False at a resonance of the harmonics |n|₁ ≤ 6
+    (rows None: the sixth-order term, which matters at 0.1–0.2 rad, has no average)."""
+    from sinscli.drift.laws_multi import multi_drift
+
+    if method.name in NO_SIXTH:
+        return None, True
+    h = [1.0 / float(rate_hz)]
+    whole = multi_drift(method, components, h, order=6)
+    if not whole.valid[0]:
+        return None, False
+    if len(components) == 1:
+        return whole.drift_deg_h[None], True
+    alone = np.stack([multi_drift(method, [c], h, order=6).drift_deg_h for c in components])
+    return np.concatenate([alone, (whole.drift_deg_h - alone.sum(axis=0))[None]]), True
+
+
 def law_valid(method, components, rates_hz) -> np.ndarray:
     """(n_rates,) bool: no resonance n·κ ≈ 2πm of the law at these rates
     (:func:`sinscli.drift.laws_multi.resonance_free`)."""
