@@ -219,11 +219,13 @@ def test_cli_from_record(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
-    "measured 2026-12: 5 of 20 pass. (a) the two-term law is off at 0.1-0.2 rad for a single "
-    "component (poisson-picard-s4n4 0.028/0.194 rad 3.1 Hz at 800 Hz: law 5.2e-8, simulated "
-    "-7.1e-6 deg/h; s3n1 0.19 rad 20.5 Hz at 200 Hz: -36 %); (b) the fourth-order cross "
-    "term between components (s3n2 0.11/0.18 rad 6.2 Hz + 0.14/0.08 rad 15.6 Hz at 200 Hz: "
-    "sum of the components' drifts 217, together 723 deg/h). Strict: it fails once fixed."))
+    "measured 2026-12 with the multi-component law (laws_multi, sixth-order refinement): 17 "
+    "of 20 pass. The 3 failures are single components advised a first-order Poisson method "
+    "whose yaw error over the 20-period record is not small (the 'record' class of "
+    "tests/test_drift_fourth.py: the slope depends on the record length): s3n1 0.19/0.18 rad "
+    "20.5 Hz at 200 Hz law 744, simulated 974 +- 800 deg/h; s3n1 0.017/0.12 rad 2.4 Hz at "
+    "100 Hz law 220, simulated 244 (+11 %); s1n1 0.035/0.14 rad 81 Hz at 1 kHz law 5.33e4, "
+    "simulated 6.10e4 (+14 %). Strict: it fails once fixed."))
 def test_random_environments_advice_holds_in_simulation():
     """20 environments: 1–3 components, 0.01–0.2 rad, 1–200 Hz, rates 100–4000 Hz; the
     budget set at 1–3× some option's bound. The advised option's simulated drift is
