@@ -10,12 +10,16 @@ import pandas as pd
 
 from sinscli.advise.costs import Costs
 from sinscli.advise.environment import MAX_MU
+from sinscli.advise.environment import DEG_H_PER_RAD_S
 from sinscli.advise.predict import (check_commensurate, dominant, drifts, drifts_sixth,
                                     law_valid, method_list, summarise)
 
 #: candidates (cheapest first) whose laws are re-evaluated with the sixth-order term
 #: before one is advised
-REFINE_MAX = 12
+#: the linear regime of the laws: the error after LINEAR_PERIODS periods of the slowest
+#: component at most LINEAR_RAD (the sweep's resolved points, sinscli.drift.models)
+LINEAR_PERIODS = 20
+LINEAR_RAD = 0.05
 
 #: rates (Hz) searched for the rate a method needs: a log grid, then bisection
 SOLVE_MAX_HZ = 1e6
@@ -80,6 +84,11 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
     for m in method_list(env.methods):
         s = summarise(drifts(m, comps, rates), k_dom, env.law_tolerance)
         valid = law_valid(m, comps, rates)
+        # the laws are first order in the accumulated error: a method whose error reaches
+        # LINEAR_RAD within LINEAR_PERIODS periods of the slowest component has left that
+        # regime (its slope depends on the record: no drift rate to predict)
+        t_lin = LINEAR_PERIODS / min(c.frequency_hz for c in comps)
+        linear = s["bound_deg_h"] / DEG_H_PER_RAD_S * t_lin <= LINEAR_RAD
         ns = costs.of(m)
         for j, r in enumerate(rates):
             for comp in ((False, True) if compensation else (False,)):
@@ -90,7 +99,8 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
                              "rate_hz": float(r), "compensated": comp,
                              "drift_deg_h": float(drift), "bound_deg_h": float(bound),
                              "margin": budget / bound if bound > 0 else float("inf"),
-                             "meets": bool(bound <= budget and valid[j]),
+                             "in_range": bool(valid[j] and linear[j]),
+                             "meets": bool(bound <= budget and valid[j] and linear[j]),
                              "ns_per_sample": cost,
                              "core_pct": Costs.core_pct(cost, r)})
     options = pd.DataFrame(rows)
@@ -120,7 +130,7 @@ def _refine(options, comps, k_dom, tol, budget):
     incomplete keeps its fourth-order law."""
     from sinscli.integrators import get_method
 
-    for _ in range(REFINE_MAX):
+    while True:                 # every candidate is checked: none is advised unchecked
         meets = options[options["meets"] & np.isfinite(options["core_pct"])]
         if not len(meets):
             return None
@@ -139,9 +149,6 @@ def _refine(options, comps, k_dom, tol, budget):
             drift, bound, budget / bound if bound > 0 else float("inf"), bound <= budget]
         if bound <= budget:
             return options.loc[i]
-    meets = options[options["meets"] & np.isfinite(options["core_pct"])]
-    return meets.sort_values(["core_pct", "margin"], ascending=[True, False]).iloc[0] \
-        if len(meets) else None
 
 
 def pareto_front(options: pd.DataFrame) -> pd.DataFrame:
