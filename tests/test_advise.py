@@ -217,6 +217,45 @@ def test_cli_from_record(tmp_path):
     assert "verify" in r.output
 
 
+def test_orthogonality_defect_is_that_of_the_integrated_attitude_and_bounds_the_law():
+    """A first-order Poisson method leaves the rotations (AᵀA = I + |Φ|²I − ΦΦᵀ); the
+    defect estimated from the transitions is that of the integrated C (Cᵀ C − I, traceless
+    part) to first order, the law misses the simulated drift by ~0.4 × the defect, and
+    advise keeps an option out of range where the defect passes LINEAR_RAD."""
+    from sinscli.advise.advice import LINEAR_PERIODS, LINEAR_RAD
+    from sinscli.advise.defect import defect_growth
+    from sinscli.advise.verify import motion_of
+    from sinscli.integrators import integrate
+
+    c = Component(0.0174, 0.1222, 2 * math.pi * 2.41, 1.1176)
+    record = LINEAR_PERIODS / 2.41
+    seen = {}
+    for name, rate in (("poisson-picard-s3n1", 100.0), ("poisson-picard-s3n1", 800.0),
+                       ("poisson-picard-s3n2", 100.0)):
+        m, h = get_method(name), 1 / rate
+        d = defect_growth(m, [c], rate, record)
+        n = int(record / (m.span * h)) * m.span
+        mot = motion_of([c])
+        C = integrate(gyro_samples(mot, h, n, m.input), h, m, m.input,
+                      initial_dcm=mot.dcm(0.0)).dcm[-1]
+        e = C.T @ C - np.eye(3)
+        integrated = np.linalg.norm(e - np.trace(e) / 3 * np.eye(3), 2)
+        assert d == pytest.approx(integrated, rel=0.25 if d > 0.1 else 0.06)
+        law = component_drift_deg_h(m, c, [rate])[0]
+        sim = simulate(m, [c], rate)["drift_deg_h"]
+        seen[(name, rate)] = (d, abs(sim / law - 1))
+    big, small, n2 = seen.values()
+    assert big[0] > 0.2 and big[1] > 0.08              # 11 % off at a defect of 0.28
+    assert small[0] < LINEAR_RAD and small[1] < 0.02   # 1.3 % at 0.034
+    assert n2[0] < 1e-3 and n2[1] < 1e-3               # two approximations: no defect to speak of
+    env = environment_from_dict({"components": [{"theta": c.theta, "phi": c.phi,
+                                                 "frequency_hz": 2.41, "epsilon": c.epsilon}],
+                                 "budget_deg_h": 1e3, "rates_hz": [100, 800]})
+    o = advise(env, load_costs()).options.set_index(["method", "rate_hz", "compensated"])
+    assert not o.loc[("poisson-picard-s3n1", 100.0, False), "in_range"]
+    assert o.loc[("poisson-picard-s3n1", 800.0, False), "in_range"]
+
+
 @pytest.mark.slow
 def test_random_environments_advice_holds_in_simulation():
     """20 environments: 1–3 components, 0.01–0.2 rad, 1–200 Hz, rates 100–4000 Hz; the
@@ -242,6 +281,9 @@ def test_random_environments_advice_holds_in_simulation():
         raw["budget_deg_h"] = float(pick["bound_deg_h"] * rng.uniform(1, 3))
         env = environment_from_dict(raw)
         b = advise(env, costs).best
+        if b is None:                     # the picked option meets the budget: some must
+            failures.append((case, "no advice", env.budget_deg_h, comps))
+            continue
         m = get_method(b["method"])
         s = simulate(m, env.components, b["rate_hz"], compensated=bool(b["compensated"]))
         rel = s["drift_deg_h"] / b["drift_deg_h"] - 1 if b["drift_deg_h"] else float("nan")

@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from sinscli.advise.costs import Costs
+from sinscli.advise.defect import within_rotations
 from sinscli.advise.environment import MAX_MU
 from sinscli.advise.environment import DEG_H_PER_RAD_S
 from sinscli.advise.predict import (check_commensurate, dominant, drifts, drifts_sixth,
@@ -89,6 +90,9 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
         # regime (its slope depends on the record: no drift rate to predict)
         t_lin = LINEAR_PERIODS / min(c.frequency_hz for c in comps)
         linear = s["bound_deg_h"] / DEG_H_PER_RAD_S * t_lin <= LINEAR_RAD
+        # ... and so is the attitude's departure from the rotations (a Poisson method's
+        # unequal scaling of the axes, read as yaw: sinscli.advise.defect)
+        linear &= within_rotations(m, comps, rates, t_lin, LINEAR_RAD)
         ns = costs.of(m)
         for j, r in enumerate(rates):
             for comp in ((False, True) if compensation else (False,)):

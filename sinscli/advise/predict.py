@@ -94,14 +94,15 @@ NO_SIXTH = ("poisson-trap",)
 def drifts_sixth(method, components, rate_hz: float):
     """(rows, valid): the rows of :func:`drifts` at one rate with the sixth-order term of
     every law (:func:`sinscli.drift.laws_multi.multi_drift` with ``order=6``), (n_rows, 1)
-    — None for :data:`NO_SIXTH` — and False at a resonance of the harmonics |n|₁ ≤ 6
-    (rows None: the sixth-order term, which matters at 0.1–0.2 rad, has no average)."""
+    — None for :data:`NO_SIXTH` — and False at a resonance of the harmonics |n|₁ ≤ 5
+    that the sixth-order mean holds (rows None: the sixth-order term, which matters at
+    0.1–0.2 rad, has no average)."""
     from sinscli.drift.laws_multi import multi_drift
 
     if method.name in NO_SIXTH:
         return None, True
     h = [1.0 / float(rate_hz)]
-    whole = multi_drift(method, components, h, order=6)
+    whole = multi_drift(method, components, h, order=6, resonance_order=5)
     if not whole.valid[0]:
         return None, False
     if len(components) == 1:

@@ -302,11 +302,17 @@ def multi_motion(components, order: int = jets.ORDER) -> MultiMotionJet:
 
 
 def multi_drift(method, components, h, order: int = jets.ORDER,
-                min_beats: float = MIN_BEATS, record_periods: float = RECORD_PERIODS
-                ) -> MultiDrift:
+                min_beats: float = MIN_BEATS, record_periods: float = RECORD_PERIODS,
+                resonance_order: int | None = None) -> MultiDrift:
     """Yaw drift (rad/s, growing > 0) of ``method`` on the components' motion at gyro
     sample intervals ``h`` (s; array): the normal form on the torus of their phases, to
-    ``order`` (4, or 6 for the diagnostic sixth-order term) in the amplitudes."""
+    ``order`` (4, or 6 for the diagnostic sixth-order term) in the amplitudes.
+    ``resonance_order``: the harmonics |n|₁ judged for resonances (default ``order``).
+    The mean L_r is formed from Q_1 … Q_{r−1}, whose harmonics are |n|₁ ≤ r − 1; a
+    near-resonance of |n|₁ = r enlarges only Q_r, the λ^r periodic part (an oscillation
+    of the yaw, not its growth): at 5·f₂ − f₁ = 0.6 Hz (f = 75.2, 15.2, 6.8 Hz, 3200 Hz,
+    poisson-picard-s3n4, bortz-poly-s4, poisson-picard-s2n4) the sixth-order law is
+    within 1.5e-4 of the simulated drift over 20 periods of the slowest component."""
     if method.law is None:
         from sinscli.errors import SinsError
 
@@ -318,7 +324,8 @@ def multi_drift(method, components, h, order: int = jets.ORDER,
     terms = np.stack([d[r] / T for r in range(2, order + 1, 2)])
     det, n = detune(motion.omega, method.span, h, order)
     comm = commensurate(motion.omega, order)
-    valid = resonance_free(method.span, motion.omega, h, order, min_beats, record_periods)
+    valid = resonance_free(method.span, motion.omega, h, resonance_order or order,
+                           min_beats, record_periods) & np.isfinite(terms).all(axis=0)
     return MultiDrift(terms.sum(axis=0), terms, valid & (comm is None), det, n, comm)
 
 
