@@ -178,6 +178,27 @@ def test_fig7_question_answered_and_checked_by_simulation():
     assert s["drift_deg_h"] == pytest.approx(b["drift_deg_h"], rel=0.05) or b["compensated"]
 
 
+def test_compensation_advised_where_only_it_meets_the_budget_and_checked_by_simulation():
+    """SAKS3h4 at 200 Hz on 1° at 10 Hz plus 0.2°/0.1° at 17 Hz: the budget between the
+    compensated and the uncompensated bound; compensation is advised, the compensated
+    simulation meets the budget and equals the prediction (what is left: the weak
+    component and the cross term) to 1 %, the uncompensated one does not meet it."""
+    raw = {"components": [{"theta_deg": 1, "phi_deg": 1, "frequency_hz": 10, "epsilon_deg": 90},
+                          {"theta_deg": 0.2, "phi_deg": 0.1, "frequency_hz": 17.0,
+                           "epsilon_deg": 40}],
+           "budget_deg_h": 1.0, "rates_hz": [200], "methods": ["SAKS3h4"]}
+    o = advise(environment_from_dict(raw), load_costs()).options.set_index("compensated")
+    raw["budget_deg_h"] = float(np.sqrt(o.loc[False, "bound_deg_h"] * o.loc[True, "bound_deg_h"]))
+    env = environment_from_dict(raw)
+    b = advise(env, load_costs()).best
+    assert b is not None and b["compensated"]
+    m = get_method(b["method"])
+    comp = simulate(m, env.components, 200.0, compensated=True)["drift_deg_h"]
+    plain = simulate(m, env.components, 200.0)["drift_deg_h"]
+    assert abs(comp) <= env.budget_deg_h < abs(plain)
+    assert comp == pytest.approx(b["drift_deg_h"], rel=0.01)
+
+
 def test_cli_advise_writes_its_outputs_and_names_a_bad_key(tmp_path):
     env = tmp_path / "env.yaml"
     env.write_text("components:\n  - {theta_deg: 1, phi_deg: 1, frequency_hz: 20}\n"
@@ -200,6 +221,26 @@ def test_cli_advise_writes_its_outputs_and_names_a_bad_key(tmp_path):
     assert r.exit_code == 1
     line = r.output.strip().splitlines()[-1]
     assert str(env) in line and "components[0].frequncy_hz" in line
+
+
+def test_cli_advise_names_a_wrong_extension_and_writes_all_or_none(tmp_path, monkeypatch):
+    env = tmp_path / "env.yaml"
+    env.write_text("components:\n  - {theta_deg: 1, phi_deg: 1, frequency_hz: 20}\n"
+                   "budget_deg_h: 0.01\nrates_hz: [400, 1000]\n")
+    out = [tmp_path / "a.yaml", tmp_path / "a.parquet"]
+    r = CliRunner().invoke(cli, ["advise", "-e", str(env), "-o", str(out[0]), "--table",
+                                 str(out[1]), "--figure", str(tmp_path / "a.xyz")])
+    assert r.exit_code == 2 and "'--figure'" in r.output and ".png, .svg, .pdf" in r.output
+    import sinscli.advise.report as rep
+
+    def broken(*a, **k):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(rep, "write_parquet", broken)     # the second file fails: neither
+    r = CliRunner().invoke(cli, ["advise", "-e", str(env), "-o", str(out[0]), "--table",
+                                 str(out[1])])
+    assert r.exit_code != 0 and not any(p.exists() for p in out)
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["env.yaml"]
 
 
 def test_cli_from_record(tmp_path):

@@ -13,7 +13,8 @@ OPTIONS = register_schema(Schema(
     columns=(Column("method", ("-",), kind="str"), Column("alias", ("-",), kind="str"),
              Column("rate_hz", ("Hz",)), Column("compensated", ("-",), kind="int"),
              Column("drift_deg_h", ("deg/h",)), Column("bound_deg_h", ("deg/h",)),
-             Column("margin", ("-",)), Column("meets", ("-",), kind="int"),
+             Column("margin", ("-",)), Column("in_range", ("-",), kind="int"),
+             Column("meets", ("-",), kind="int"),
              Column("ns_per_sample", ("ns",)), Column("core_pct", ("%",)),
              Column("pareto", ("-",), kind="int")),
     nan_ok=("ns_per_sample", "core_pct")))
@@ -66,6 +67,7 @@ def _table(adv):
                     zip(df["method"], df["rate_hz"], df["compensated"])]
     df["compensated"] = df["compensated"].astype(int)
     df["meets"] = df["meets"].astype(int)
+    df["in_range"] = df["in_range"].astype(int)
     df["margin"] = df["margin"].replace(np.inf, 1e300)
     return df
 
@@ -137,7 +139,12 @@ def figure(path, adv, title: str = ""):
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    from pathlib import Path
+
+    from sinscli.io import atomic_path
+
+    with atomic_path(path, force=True) as tmp:      # the set's member: all files or none
+        fig.savefig(tmp, dpi=110, format=Path(path).suffix.lstrip(".") or "png")
     plt.close(fig)
 
 

@@ -35,10 +35,12 @@ def _rates(ctx, param, value):
               help="Cost table (`make bench` writes runs/bench/costs.yaml) "
                    "[default: the environment's 'costs', else configs/advise/costs.yaml].")
 @click.option("--no-compensation", is_flag=True, help="Leave out the coning compensation.")
-@click.option("-o", "--output", type=OutputFile(), default=None, help="YAML of the advice.")
-@click.option("--table", "table", type=OutputFile(), default=None,
+@click.option("-o", "--output", type=OutputFile((".yaml", ".yml")), default=None,
+              help="YAML of the advice.")
+@click.option("--table", "table", type=OutputFile((".parquet",)), default=None,
               help="Parquet of every option (method x rate x compensation).")
-@click.option("--figure", type=OutputFile(), default=None, help="PNG: cost against drift.")
+@click.option("--figure", type=OutputFile((".png", ".svg", ".pdf")), default=None,
+              help="Figure of cost against drift (.png, .svg or .pdf).")
 @click.option("--rows", type=click.IntRange(0), default=None,
               help="Print the cheapest N options meeting the budget besides the Pareto front.")
 @click.option("--verify", is_flag=True,
@@ -66,7 +68,7 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
     from sinscli.advise.session import resolve_environment
     from sinscli.cli.options import summary
     from sinscli.cli.outputs import prepare_outputs
-    from sinscli.io import write_yaml_artefact
+    from sinscli.io import atomic_set, write_yaml_artefact
 
     prepare_outputs([output, table, figure], [environment, record, costs], force)
     env, ests = resolve_environment(environment, record, budget_deg_h, rates_hz)
@@ -112,18 +114,19 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
                        f"+- {c['stderr_deg_h']:.2g} ({rel:+.2%})")
     meta = {"command": "advise", "environment": str(environment) if environment else None,
             "record": str(record) if record else None}
-    if output:
-        extra = {"verify": checks} if checks else {}
-        if ests is not None:
-            extra["record_estimates"] = [e.as_dict() for e in ests]
-        write_yaml_artefact(output, "advise", body(adv, env, cost, extra), force=force,
-                            meta=meta)
-    if table:
-        write_parquet(table, adv, meta, force=force)
-    if figure:
-        from sinscli.advise.report import figure as draw
+    with atomic_set(force):                       # every file asked for, or none
+        if output:
+            extra = {"verify": checks} if checks else {}
+            if ests is not None:
+                extra["record_estimates"] = [e.as_dict() for e in ests]
+            write_yaml_artefact(output, "advise", body(adv, env, cost, extra), force=force,
+                                meta=meta)
+        if table:
+            write_parquet(table, adv, meta, force=force)
+        if figure:
+            from sinscli.advise.report import figure as draw
 
-        draw(figure, adv, f"budget {env.budget_deg_h:.3g} deg/h")
+            draw(figure, adv, f"budget {env.budget_deg_h:.3g} deg/h")
     written = [str(p) for p in (output, table, figure) if p]
     if written:
         summary(quiet, "wrote " + ", ".join(written), err=True)

@@ -24,14 +24,19 @@ class OutputFile(click.Path):
     """A file to write: refused (usage error naming the option) when it is an existing
     folder or ends with a path separator (``-o runs/`` would otherwise write ``runs``)."""
 
-    def __init__(self):
+    def __init__(self, suffixes: tuple[str, ...] = ()):
         super().__init__(dir_okay=False, path_type=Path)
+        self.suffixes = suffixes
 
     def convert(self, value, param, ctx):
         text = os.fspath(value) if not isinstance(value, str) else value
         if text.endswith(("/", os.sep)):
             self.fail(f"{text!r} names a folder (it ends with '/'); give a file name, e.g. "
-                      f"{text}out{_suffix_hint(param)}", param, ctx)
+                      f"{text}out{self.suffixes[0] if self.suffixes else _suffix_hint(param)}",
+                      param, ctx)
+        if self.suffixes and Path(text).suffix.lower() not in self.suffixes:
+            self.fail(f"{text!r}: the file's extension says what is written, one of "
+                      f"{', '.join(self.suffixes)}", param, ctx)
         return super().convert(value, param, ctx)
 
 
