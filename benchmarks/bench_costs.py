@@ -75,17 +75,23 @@ def main() -> None:
 
 
 def bench_advise(costs_path) -> None:
+    """``advise`` on 54 methods × 10 rates with 1, 2 and 3 components (median of 3 after a
+    warm-up). The 1 s target is met with one component; several need the normal form on
+    the torus of their phases per method (sinscli.drift.laws_multi), printed as measured."""
     from sinscli.advise.advice import advise
     from sinscli.advise.costs import load_costs
     from sinscli.advise.environment import environment_from_dict
 
-    env = environment_from_dict({
-        "components": [{"theta_deg": 1.0, "phi_deg": 1.0, "frequency_hz": 20.0,
-                        "epsilon_deg": 90.0}],
-        "budget_deg_h": 1e-3,
-        "rates_hz": [100, 200, 400, 500, 800, 1000, 1600, 2000, 3200, 4000]})
+    comps = [{"theta_deg": 1.0, "phi_deg": 1.0, "frequency_hz": 20.0, "epsilon_deg": 90.0},
+             {"theta_deg": 2.0, "phi_deg": 0.5, "frequency_hz": 7.3, "epsilon_deg": 30.0},
+             {"theta_deg": 0.5, "phi_deg": 0.5, "frequency_hz": 51.7, "epsilon_deg": 10.0}]
     costs = load_costs(costs_path)
-    advise(env, costs)                                              # warm-up
-    dt = median_seconds(lambda: advise(env, costs), repeats=3)
-    print(f"advise, 54 methods x 10 rates, 1 component: {dt:.2f} s -> target 1 s: "
-          f"{'met' if dt < 1 else 'NOT met'}")
+    for k in (1, 2, 3):
+        env = environment_from_dict({
+            "components": comps[:k], "budget_deg_h": 1e-3,
+            "rates_hz": [100, 200, 400, 500, 800, 1000, 1600, 2000, 3200, 4000]})
+        advise(env, costs)                                          # warm-up
+        dt = median_seconds(lambda: advise(env, costs), repeats=3)
+        verdict = (f" -> target 1 s: {'met' if dt < 1 else 'NOT met'}" if k == 1 else
+                   " (no target: the torus normal form per method)")
+        print(f"advise, 54 methods x 10 rates, {k} component(s): {dt:.2f} s{verdict}")

@@ -93,7 +93,24 @@ def mul(a, b, op=np.multiply, order: int | None = None) -> np.ndarray:
 
 
 def matmul(a, b) -> np.ndarray:
-    return mul(a, b, np.matmul)
+    """Truncated Cauchy product of jets of matrices (:func:`mul` with ``np.matmul``);
+    3×3 float64 stacks by the compiled loop of :mod:`sinscli.drift.jets_kernel`."""
+    a, b = np.asarray(a), np.asarray(b)
+    if not (a.shape[-2:] == b.shape[-2:] == (3, 3) and a.dtype == b.dtype == np.float64):
+        return mul(a, b, np.matmul)
+    from sinscli.drift.jets_kernel import cauchy33
+
+    last = len(a) - 1
+    shape = np.broadcast_shapes(a.shape[1:-2], b.shape[1:-2])
+    na, nb = _nonzero(a), _nonzero(b)
+    if not len(na) or not len(nb) or na[0] + nb[0] > last:
+        return np.zeros((last + 1, *shape, 3, 3))
+
+    def flat(x):
+        return np.ascontiguousarray(np.broadcast_to(x, x.shape[:1] + shape + (3, 3))
+                                    ).reshape(len(x), -1, 3, 3)
+    out = cauchy33(flat(a), flat(b), na.astype(np.int64), nb.astype(np.int64), last)
+    return out.reshape((last + 1, *shape, 3, 3))
 
 
 def series(x, coeffs) -> np.ndarray:
