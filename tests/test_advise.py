@@ -199,6 +199,30 @@ def test_compensation_advised_where_only_it_meets_the_budget_and_checked_by_simu
     assert comp == pytest.approx(b["drift_deg_h"], rel=0.01)
 
 
+def test_psd_environment_is_its_bands_as_coning_and_its_advice_holds_in_simulation():
+    """Two triangular peaks of the rate PSD (deg²/s²/Hz): a triangle of height S and base
+    b holds σ² = S b / 2, a sinusoid of rate amplitude A = θ ω holds A²/2, so the peak
+    S = (θ ω)² / b at 12 Hz (b = 1 Hz) is θ = 1°, and at 40 Hz 0.3°."""
+    from sinscli.advise.environment import load_environment
+    from sinscli.advise.session import verify
+
+    w12, w40 = 2 * math.pi * 12, 2 * math.pi * 40
+    assert 5685 == pytest.approx((1 * w12) ** 2, rel=1e-3)          # the example's peaks
+    assert 5685 == pytest.approx((0.3 * w40) ** 2, rel=1e-3)
+    env = load_environment("configs/advise/psd_example.yaml")
+    (a, b) = env.components
+    s = 5685 * DEG ** 2                     # the exact amplitudes of the file's peaks
+    assert (a.frequency_hz, b.frequency_hz) == (pytest.approx(12, rel=1e-12),
+                                                pytest.approx(40, rel=1e-12))
+    assert a.theta == pytest.approx(math.sqrt(s) / w12, rel=1e-9) == a.phi
+    assert b.theta == pytest.approx(math.sqrt(s) / w40, rel=1e-9) == b.phi
+    assert a.epsilon == pytest.approx(math.pi / 2)
+    adv = advise(env, load_costs())
+    (c,) = verify(adv, env)
+    assert abs(c["simulated_deg_h"]) <= env.budget_deg_h
+    assert c["simulated_deg_h"] == pytest.approx(c["predicted_deg_h"], rel=0.05)
+
+
 def test_cli_advise_writes_its_outputs_and_names_a_bad_key(tmp_path):
     env = tmp_path / "env.yaml"
     env.write_text("components:\n  - {theta_deg: 1, phi_deg: 1, frequency_hz: 20}\n"

@@ -10,13 +10,26 @@ YAML keys (SI, or with the unit suffixes of :mod:`sinscli.config`)::
     methods: [all]                   # optional: method names or 'all'
     law_tolerance: 0.05              # optional: relative accuracy assumed of the laws
 
-Drift of a component (from :mod:`sinscli.drift.measure`, thesis eq. (12)): the yaw-error
-slope is D = δ θ_m φ_m ω rad/s with μ = ω h, so with f in Hz
+or, instead of ``components``, a power spectral density of the body rate about x and y::
 
-    D [°/h] = δ(μ = 2π f h, ε, θ_m, φ_m) · θ_m φ_m · 2π f · (180/π) · 3600
-            = 1.296·10⁶ · δ · θ_m φ_m · f
+    psd:
+      frequency_hz: [2, 8, 10, 12, 40]  # grid (Hz), increasing; linear between points
+      x: [0, 0, 0.03, 0, 0]             # one-sided PSD of the rate about x (pitch)
+      y: [0, 0, 0.03, 0, 0]             # ... about y (roll)
+      units: deg^2/s^2/Hz               # or rad^2/s^2/Hz
+      epsilon_deg: 90                   # pitch ahead of roll in every band (90: the worst)
+      bands: 3                          # bands (≤ 3), equal in log frequency over the grid
 
-(the sweep's ``drift_deg_h`` is ``degrees(drift) · 3600`` of the same ``drift``).
+A PSD holds no phase between the axes (a cross-spectral density would); ``epsilon`` says
+it, 90° being the most drift for most methods. Each band becomes one coning component
+(:func:`psd_components`): rate variance σ² = ∫ S df about each axis, a sinusoid of
+amplitude √(2σ²) at the band's power-weighted mean frequency ω_b, so θ_m = √(2σ_x²)/ω_b,
+φ_m = √(2σ_y²)/ω_b; at most 3 bands, and from there on the environment is those
+components (the cross terms between them included, commensurate centres refused). What
+this leaves out: at second order a band's drift is that of its centroid tone to the
+kernel's variation across the band; at fourth order the terms among the frequencies of a
+continuum inside one band are not those of one tone (not checked against a random-phase
+continuum). Narrow peaks, a shaker's or an engine's lines, are what it suits.
 """
 
 from __future__ import annotations
@@ -50,19 +63,85 @@ class Component:
         return self.frequency / (2 * math.pi)
 
 
+#: PSD units -> factor to (rad/s)²/Hz
+PSD_UNITS = {"rad^2/s^2/Hz": 1.0, "deg^2/s^2/Hz": (math.pi / 180) ** 2}
+
+
+@dataclass(frozen=True)
+class RatePSD:
+    """One-sided PSD of the body rate about x and y on a frequency grid."""
+
+    frequency_hz: tuple[float, ...] = spec(gt=0.0, doc="grid (Hz), increasing")
+    x: tuple[float, ...] = spec(ge=0.0, doc="PSD of the rate about x (pitch), in ``units``")
+    y: tuple[float, ...] = spec(ge=0.0, doc="PSD of the rate about y (roll), in ``units``")
+    units: str = spec(choices=tuple(PSD_UNITS), doc="units of x and y")
+    epsilon: float = spec(math.pi / 2, unit="rad", ge=-2 * math.pi, le=2 * math.pi,
+                          doc="phase of pitch ahead of roll in every band (rad)")
+    bands: int = spec(3, ge=1, le=3, doc="bands, equal in log frequency (at most 3: the "
+                      "normal form on the torus of their phases)")
+
+    def __post_init__(self):
+        n = len(self.frequency_hz)
+        if n < 2:
+            raise ConfigError("key 'psd.frequency_hz': at least two frequencies")
+        if len(self.x) != n or len(self.y) != n:
+            raise ConfigError(f"keys 'psd.x' and 'psd.y' must have as many values as "
+                              f"'psd.frequency_hz' ({n}; got {len(self.x)} and {len(self.y)})")
+        if any(b <= a for a, b in zip(self.frequency_hz, self.frequency_hz[1:])):
+            raise ConfigError("key 'psd.frequency_hz' must increase strictly")
+
+
+def _moments(x, y) -> tuple[float, float]:
+    """(∫ y dx, ∫ x y dx) of ``y`` linear between the nodes ``x``, exactly."""
+    import numpy as np
+
+    dx, x0, x1, y0, y1 = np.diff(x), x[:-1], x[1:], y[:-1], y[1:]
+    return (float(np.sum(dx * (y0 + y1)) / 2),
+            float(np.sum(dx * (2 * x0 * y0 + x0 * y1 + x1 * y0 + 2 * x1 * y1)) / 6))
+
+
+def psd_components(psd: RatePSD, where: str = "environment") -> tuple[Component, ...]:
+    """The bands of ``psd`` as components (module docstring); a band with no power about
+    one of the axes makes no coning and is left out."""
+    import numpy as np
+
+    f = np.asarray(psd.frequency_hz, float)
+    k = PSD_UNITS[psd.units]
+    sx, sy = np.asarray(psd.x, float) * k, np.asarray(psd.y, float) * k
+    edges = np.geomspace(f[0], f[-1], psd.bands + 1)
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        g = np.unique(np.concatenate([[lo, hi], f[(f > lo) & (f < hi)]]))
+        (vx, mx), (vy, my) = _moments(g, np.interp(g, f, sx)), _moments(g, np.interp(g, f, sy))
+        if vx <= 0 or vy <= 0:
+            continue
+        w = 2 * math.pi * (mx + my) / (vx + vy)
+        theta, phi = math.sqrt(2 * vx) / w, math.sqrt(2 * vy) / w
+        if max(theta, phi) > math.pi / 4:
+            raise ConfigError(f"{where}: key 'psd': the band {lo:.4g}–{hi:.4g} Hz has an "
+                              f"amplitude of {math.degrees(max(theta, phi)):.3g}° (> 45°): "
+                              "not a vibration the laws describe; check 'units'")
+        out.append(Component(theta, phi, w, psd.epsilon))
+    if not out:
+        raise ConfigError(f"{where}: key 'psd': no band has power about both x and y: no "
+                          "coning, no drift to advise on")
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class Environment:
-    components: tuple[Component, ...] = spec()
     budget: float = spec(unit="rad/s", gt=0.0, doc="drift budget |D| (rad/s)")
     rates_hz: tuple[float, ...] = spec(gt=0.0, doc="candidate gyro sample rates (Hz)")
+    components: tuple[Component, ...] = spec(())
+    psd: RatePSD | None = spec(None, doc="the body rate's PSD, instead of components")
     costs: str | None = spec(None, doc="cost table YAML (relative to the environment file)")
     methods: tuple[str, ...] = spec(("all",), doc="method names, or 'all'")
     law_tolerance: float = spec(0.05, ge=0.0, lt=1.0,
                                 doc="relative accuracy assumed of the drift laws")
 
     def __post_init__(self):
-        if not self.components:
-            raise ConfigError("key 'components' is empty")
+        if not self.components and self.psd is None:
+            raise ConfigError("key 'components' is empty (or give 'psd')")
         if not self.rates_hz:
             raise ConfigError("key 'rates_hz' is empty")
 
@@ -73,7 +152,13 @@ class Environment:
 
 def environment_from_dict(raw: dict, where: str = "environment", base: Path | None = None):
     """:class:`Environment` from a mapping; ``costs`` resolved against ``base``."""
+    if isinstance(raw, dict) and "psd" in raw and "components" in raw:
+        raise ConfigError(f"{where}: give 'components' or 'psd', not both")
     env = build(Environment, raw, where)
+    if env.psd is not None:
+        from dataclasses import replace
+
+        env = replace(env, components=psd_components(env.psd, where))
     if env.costs is not None and base is not None and not Path(env.costs).is_absolute():
         from dataclasses import replace
 

@@ -92,6 +92,7 @@ def body(adv, env, costs, extra: dict | None = None) -> dict:
            "components": [{"theta_rad": c.theta, "phi_rad": c.phi,
                            "frequency_hz": c.frequency_hz, "epsilon_rad": c.epsilon}
                           for c in env.components],
+           "components_from": "psd bands" if env.psd is not None else "components",
            "dominant_component": adv.dominant, "law_tolerance": env.law_tolerance,
            "rates_hz": list(env.rates_hz), "costs": {"source": costs.source,
                                                      "machine": costs.machine},

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import click
@@ -80,6 +81,10 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
             click.echo(f"record pass {i + 1}: {state}: {e.omega / 6.283185307179586:.5g} Hz, "
                        f"theta {e.theta_m:.4g} rad, phi {e.phi_m:.4g} rad, eps "
                        f"{e.epsilon:.4g} rad, r2 {e.r2:.4g} ({e.reason})")
+    if env.psd is not None:
+        click.echo("PSD bands as components: " + "; ".join(
+            f"{c.frequency_hz:.4g} Hz {math.degrees(c.theta):.3g}°/{math.degrees(c.phi):.3g}°"
+            for c in env.components))
     click.echo(f"budget {env.budget_deg_h:.3g} deg/h, {len(env.components)} component(s), "
                f"{adv.options['method'].nunique()} methods x {len(env.rates_hz)} rates; "
                f"costs: {cost.source}")
