@@ -92,7 +92,7 @@ def test_advice_is_the_cheapest_option_within_budget_and_the_front_is_a_front():
     assert adv.best["core_pct"] == pytest.approx(o[o["meets"]]["core_pct"].min())
     p = adv.pareto
     assert np.all(np.diff(p["core_pct"]) >= 0) and np.all(np.diff(p["bound_deg_h"]) < 0)
-    for _, r in o.iterrows():                   # nothing beats a front point on both
+    for _, r in o[o["in_range"]].iterrows():    # nothing in range beats a front point on both
         beats = (p["core_pct"] >= r["core_pct"]) & (p["bound_deg_h"] > r["bound_deg_h"])
         strictly = beats & ((p["core_pct"] > r["core_pct"]) | (p["bound_deg_h"] > r["bound_deg_h"]))
         assert not np.any(strictly & (p["core_pct"] > r["core_pct"]))

@@ -156,8 +156,10 @@ def _refine(options, comps, k_dom, tol, budget):
 
 
 def pareto_front(options: pd.DataFrame) -> pd.DataFrame:
-    """The options no other beats on both cost (% of a core) and bound (°/h)."""
-    o = options[np.isfinite(options["core_pct"])].sort_values(["core_pct", "bound_deg_h"])
+    """The options in the laws' range (``in_range``) that no other beats on both cost
+    (% of a core) and bound (°/h): one out of range has no predicted drift to stand on."""
+    o = options[np.isfinite(options["core_pct"]) & options["in_range"]]
+    o = o.sort_values(["core_pct", "bound_deg_h"])
     keep, best = [], np.inf
     for i, b in zip(o.index, o["bound_deg_h"]):
         if b < best:

@@ -117,11 +117,14 @@ def figure(path, adv, title: str = ""):
     import matplotlib.pyplot as plt
 
     o = adv.options[np.isfinite(adv.options["core_pct"]) & (adv.options["bound_deg_h"] > 0)]
-    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    fig, ax = plt.subplots(figsize=(9.5, 5.0))
     for comp, mk in ((False, "o"), (True, "^")):
-        s = o[o["compensated"] == comp]
-        ax.scatter(s["core_pct"], s["bound_deg_h"], s=10, marker=mk, color="0.7",
+        s = o[(o["compensated"] == comp) & o["in_range"]]
+        ax.scatter(s["core_pct"], s["bound_deg_h"], s=10, marker=mk, color="0.6",
                    label="with compensation" if comp else "options")
+    s = o[~o["in_range"]]
+    ax.scatter(s["core_pct"], s["bound_deg_h"], s=12, marker="x", color="0.8", lw=0.8,
+               label="out of the laws' range")
     p = adv.pareto[adv.pareto["bound_deg_h"] > 0]
     ax.step(p["core_pct"], p["bound_deg_h"], where="post", color="C0", lw=1.2)
     ax.scatter(p["core_pct"], p["bound_deg_h"], s=18, color="C0", label="Pareto front",
@@ -136,9 +139,10 @@ def figure(path, adv, title: str = ""):
     ax.set_yscale("log")
     ax.set_xlabel("cost, % of one core")
     ax.set_ylabel("drift bound, deg/h")
-    ax.set_title(title or "sinscli advise: cost against drift")
+    ax.set_title("sinscli advise: cost against drift bound" + (f", {title}" if title else ""))
     ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=8, loc="best")
+    # outside the axes: the front runs through every corner of them
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     fig.tight_layout()
     from pathlib import Path
 
