@@ -27,6 +27,8 @@ SLOW_MODULES = {
 }
 #: "module::test" (every parametrisation) or "module::test[id]" (that one)
 SLOW_TESTS = {
+    "test_advise::test_random_environments_advice_holds_in_simulation":
+        "20 environments advised and simulated (20 s)",
     "test_bad_input_catalogue::test_kernels_work_when_install_and_home_cannot_be_written":
         "a child interpreter that compiles the kernels with no cache (25 s)",
     "test_calibration_coverage::test_ferraris_session_scatter_coverage": "a Monte Carlo (5 s)",
@@ -57,6 +59,8 @@ SLOW_TESTS = {
     "test_drift_fourth::test_sympy_fourth_order_coefficient_of_three_approximations_at_zero_phase":
         "sympy series (2 s)",
     "test_drift_fourth::test_sympy_words_of_picard_and_bortz": "sympy series (15 s)",
+    "test_drift_sixth::test_eighth_order_law_within_one_percent_long_record":
+        "20-period simulations of every method at 36 points (0.5 s each, 30 s in all)",
     "test_law_speed_equivalence::test_vectorised_law_equals_the_law_point_by_point":
         "the law point by point (2.5 s)",
     "test_noise_cli::test_artefacts_and_their_names": "a child interpreter (`sinscli info`)",
