@@ -71,6 +71,10 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.io import atomic_set, write_yaml_artefact
 
+    def echo(text):                    # -q: nothing printed, the files hold it all
+        if not quiet:
+            click.echo(text)
+
     prepare_outputs([output, table, figure], [environment, record, costs], force)
     env, ests = resolve_environment(environment, record, budget_deg_h, rates_hz)
     cost = load_costs(costs or env.costs)
@@ -78,23 +82,23 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
     if ests is not None:
         for i, e in enumerate(ests):
             state = "component" if e.coning else "stop"
-            click.echo(f"record pass {i + 1}: {state}: {e.omega / 6.283185307179586:.5g} Hz, "
+            echo(f"record pass {i + 1}: {state}: {e.omega / 6.283185307179586:.5g} Hz, "
                        f"theta {e.theta_m:.4g} rad, phi {e.phi_m:.4g} rad, eps "
                        f"{e.epsilon:.4g} rad, r2 {e.r2:.4g} ({e.reason})")
     if env.psd is not None:
-        click.echo("PSD bands as components: " + "; ".join(
+        echo("PSD bands as components: " + "; ".join(
             f"{c.frequency_hz:.4g} Hz {math.degrees(c.theta):.3g}°/{math.degrees(c.phi):.3g}°"
             for c in env.components))
-    click.echo(f"budget {env.budget_deg_h:.3g} deg/h, {len(env.components)} component(s), "
+    echo(f"budget {env.budget_deg_h:.3g} deg/h, {len(env.components)} component(s), "
                f"{adv.options['method'].nunique()} methods x {len(env.rates_hz)} rates; "
                f"costs: {cost.source}")
-    click.echo("Pareto front (cost against drift bound):")
-    click.echo(table_text(adv.pareto))
+    echo("Pareto front (cost against drift bound):")
+    echo(table_text(adv.pareto))
     if rows:
         meets = adv.options[adv.options["meets"]].sort_values("core_pct")
-        click.echo(f"cheapest {rows} meeting the budget:")
-        click.echo(table_text(meets, rows))
-    click.echo(advice_line(adv))
+        echo(f"cheapest {rows} meeting the budget:")
+        echo(table_text(meets, rows))
+    echo(advice_line(adv))
     if limit_method:
         from sinscli.advise.advice import frequency_limit
         from sinscli.integrators import get_method
@@ -103,7 +107,7 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
         c = env.components[adv.dominant]
         for r in env.rates_hz:
             f = frequency_limit(m, c, r, env.budget_deg_h, env.law_tolerance)
-            click.echo(f"frequency limit: {limit_method} at {r:g} Hz stays within "
+            echo(f"frequency limit: {limit_method} at {r:g} Hz stays within "
                        f"{env.budget_deg_h:.3g} deg/h up to {f:.4g} Hz")
     checks = None
     if verify:
@@ -113,7 +117,7 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
         for c in checks:
             rel = c["simulated_deg_h"] / c["predicted_deg_h"] - 1 if c["predicted_deg_h"] else \
                 float("nan")
-            click.echo(f"verify {c['method']}{' + compensation' if c['compensated'] else ''} at "
+            echo(f"verify {c['method']}{' + compensation' if c['compensated'] else ''} at "
                        f"{c['rate_hz']:g} Hz: predicted {c['predicted_deg_h']:.4g} deg/h "
                        f"(bound {c['bound_deg_h']:.3g}), simulated {c['simulated_deg_h']:.4g} "
                        f"+- {c['stderr_deg_h']:.2g} ({rel:+.2%})")
