@@ -306,18 +306,30 @@ def drift_per_update(method, motion, mu):
     A = transition(method, method_data(method, motion, mu, phase))
     H = jets.matmul(jets.matmul(c_now, A), jets.transpose(c_next))
     L, Q = floquet(H, kappa)
-    P = jets.expm(Q)
-    p0_inv = jets.expm(-Q[:, :, :1])                                   # φ_0 = 0
-    left = jets.matmul(p0_inv, L[:, :, None])
+    P, p0_inv, left = normal_frame(L, Q)
     if motion.readout == "z":
         d = jets.matmul(left, P)
         return jets.phase_mean(0.5 * (d[..., 1, 0] - d[..., 0, 1]), axis=2)
+    return jets.phase_mean(yaw_growth(P, p0_inv, left, c_now), axis=2)
+
+
+def normal_frame(L, Q):
+    """(P = e^Q, P(φ₀)⁻¹, P(φ₀)⁻¹ L) of the normal form, the phases on axis 2 and
+    φ₀ = 0 (the record starts at t = 0 from the exact attitude)."""
+    P = jets.expm(Q)
+    p0_inv = jets.expm(-Q[:, :, :1])
+    return P, p0_inv, jets.matmul(p0_inv, L[:, :, None])
+
+
+def yaw_growth(P, p0_inv, left, c_now):
+    """Jet of the yaw's growth per update at each phase (before the phase mean): the
+    attitude X = P(φ₀)⁻¹ P C read in the initial frame, d atan(x₀₁/x₁₁) along dX."""
     X = jets.matmul(jets.matmul(p0_inv, P), c_now)
     dX = jets.matmul(jets.matmul(left, P), c_now)
     x01, x11, d01, d11 = X[..., 0, 1], X[..., 1, 1], dX[..., 0, 1], dX[..., 1, 1]
     num = jets.mul(x01, d11) - jets.mul(d01, x11)
     den = jets.mul(x01, x01) + jets.mul(x11, x11)
-    return jets.phase_mean(jets.mul(num, jets.reciprocal(den)), axis=2)
+    return jets.mul(num, jets.reciprocal(den))
 
 
 def thesis_terms(method, mu, epsilon, theta_m, phi_m, order: int = jets.ORDER):

@@ -60,7 +60,7 @@ from functools import lru_cache
 import numpy as np
 
 from sinscli.drift import jets
-from sinscli.drift.laws_fourth import _shared, transition
+from sinscli.drift.laws_fourth import _shared, normal_frame, transition, yaw_growth
 
 #: a harmonic n is a resonance when n·κ is nearer a multiple of 2π than this many
 #: "beats" over the record: the average needs the record (``record_periods`` periods of
@@ -241,15 +241,7 @@ def drift_per_update(method, motion, h):
     A = transition(method, _data(method, motion, lat, mu))
     H = jets.matmul(jets.matmul(c_now, A), jets.transpose(c_next))
     L, Q = floquet(H, lat, kappa)
-    P = jets.expm(Q)
-    p0_inv = jets.expm(-Q[:, :, :1])                                  # φ_0 = 0
-    left = jets.matmul(p0_inv, L[:, :, None])
-    X = jets.matmul(jets.matmul(p0_inv, P), c_now)
-    dX = jets.matmul(jets.matmul(left, P), c_now)
-    x01, x11, d01, d11 = X[..., 0, 1], X[..., 1, 1], dX[..., 0, 1], dX[..., 1, 1]
-    num = jets.mul(x01, d11) - jets.mul(d01, x11)
-    den = jets.mul(x01, x01) + jets.mul(x11, x11)
-    return np.mean(jets.mul(num, jets.reciprocal(den)), axis=2)
+    return np.mean(yaw_growth(*normal_frame(L, Q), c_now), axis=2)
 
 
 def detune(omega, span: int, h, order: int = jets.ORDER):
