@@ -267,6 +267,92 @@ def test_cli_advise_names_a_wrong_extension_and_writes_all_or_none(tmp_path, mon
     assert sorted(x.name for x in tmp_path.iterdir()) == ["env.yaml"]
 
 
+@pytest.mark.parametrize("text,args,code,words", [
+    ("budget_deg_h: 0.01\nbudget_deg_h: 1000\n", [], 1, "'budget_deg_h' given twice"),
+    ("budget_deg_h: 0.01\n", ["--budget-deg-h", "0"], 2, "'--budget-deg-h'"),
+    ("budget_deg_h: 0.01\n", ["--budget-deg-h", "nan"], 2, "'--budget-deg-h'"),
+    ("budget_deg_h: 0.01\n", ["--budget-deg-h", "inf"], 2, "'--budget-deg-h'"),
+    ("budget_deg_h: 0.01\n", ["--rates-hz", "inf"], 2, "'--rates-hz'"),
+    ("budget_deg_h: 0.01\n", ["--rates-hz", "10,20"], 1, "option '--rates-hz': every rate"),
+    ("budget_deg_h: 0.01\nmethods: []\n", [], 1, "key 'methods': no method"),
+    ("budget_deg_h: 0.01\nmethods: [rk99]\n", [], 1, "env.yaml: key 'methods': unknown"),
+    ("budget_deg_h: 0.01\n", ["--frequency-limit", "poisson-rk4-exact"], 1,
+     "option '--frequency-limit': 'poisson-rk4-exact' needs the analytic rate"),
+])
+def test_cli_advise_refuses_bad_input_by_name(tmp_path, text, args, code, words):
+    env = tmp_path / "env.yaml"
+    env.write_text("components:\n  - {theta_deg: 1, phi_deg: 1, frequency_hz: 20}\n"
+                   "rates_hz: [400, 1000]\n" + text)
+    r = CliRunner().invoke(cli, ["advise", "-e", str(env), "-o", str(tmp_path / "a.yaml")]
+                           + args)
+    assert r.exit_code == code, r.output
+    assert words in r.output and "internal error" not in r.output
+    assert not (tmp_path / "a.yaml").exists()
+
+
+def test_cli_advise_does_not_overwrite_the_environments_cost_table(tmp_path):
+    import shutil
+
+    shutil.copy("configs/advise/costs.yaml", tmp_path / "costs.yaml")
+    env = tmp_path / "env.yaml"
+    env.write_text("components:\n  - {theta_deg: 1, phi_deg: 1, frequency_hz: 20}\n"
+                   "rates_hz: [400, 1000]\nbudget_deg_h: 0.01\ncosts: costs.yaml\n")
+    before = (tmp_path / "costs.yaml").read_bytes()
+    r = CliRunner().invoke(cli, ["advise", "-e", str(env), "-o", str(tmp_path / "costs.yaml"),
+                                 "--force"])
+    assert r.exit_code == 1 and "the same file as the input" in r.output, r.output
+    assert (tmp_path / "costs.yaml").read_bytes() == before
+
+
+def test_amplitudes_past_the_checked_range_are_refused_by_key():
+    from sinscli.errors import ConfigError
+
+    raw = {"components": [{"theta_deg": 30, "phi_deg": 30, "frequency_hz": 12}],
+           "budget_deg_h": 0.01, "rates_hz": [1000]}
+    with pytest.raises(ConfigError, match=r"components\[0\]\.theta_deg' must be <= 11\.459"):
+        environment_from_dict(raw)
+
+
+def test_a_psd_line_is_one_band_wherever_it_lies():
+    # one triangle 11–13 Hz: one component at 12 Hz holding all its power, however the
+    # grid extends either side (a fixed log split would cut it at 11.45 Hz in two)
+    for lo, hi in ((5, 60), (1, 40), (11, 13)):
+        raw = {"psd": {"frequency_hz": sorted({lo, 11, 12, 13, hi}),
+                       "x": [5685 if f == 12 else 0 for f in sorted({lo, 11, 12, 13, hi})],
+                       "y": [5685 if f == 12 else 0 for f in sorted({lo, 11, 12, 13, hi})],
+                       "units": "deg^2/s^2/Hz"},
+               "budget_deg_h": 0.01, "rates_hz": [1000]}
+        (c,) = environment_from_dict(raw).components
+        assert c.frequency_hz == pytest.approx(12.0, rel=1e-12)
+        assert c.theta == pytest.approx(math.sqrt(2 * 5685 * DEG ** 2) / (2 * math.pi * 12),
+                                        rel=1e-12)
+
+
+def test_advice_needs_and_closest_stay_inside_the_laws_range():
+    # 10 + 40 Hz: commensurate at |n|₁ = 5 (4·f1 − f2 = 0): the fourth-order law stands,
+    # so something is advised; an impossible budget: the closest option and every rate
+    # named as needed are inside the laws' range
+    raw = {"components": [{"theta_deg": 1, "phi_deg": 1, "frequency_hz": 10},
+                          {"theta_deg": 0.3, "phi_deg": 0.3, "frequency_hz": 40}],
+           "budget_deg_h": 0.01, "rates_hz": [1000, 2000, 4000]}
+    adv = advise(environment_from_dict(raw), load_costs())
+    assert adv.best is not None and adv.best["in_range"]
+    raw["budget_deg_h"] = 1e-9
+    adv = advise(environment_from_dict(raw), load_costs())
+    assert adv.best is None and adv.closest["in_range"]
+    assert adv.pareto["in_range"].all()
+    from sinscli.advise.advice import _in_range
+    from sinscli.advise.predict import drifts, summarise
+
+    env = environment_from_dict(raw)
+    for _, r in adv.needed.head(3).iterrows():
+        m = get_method(r["method"])
+        s = summarise(drifts(m, env.components, [r["rate_hz"]]), adv.dominant, env.law_tolerance)
+        assert _in_range(m, env.components, [r["rate_hz"]], s["bound_deg_h"])[0]
+        key = "bound_comp_deg_h" if r["compensated"] else "bound_deg_h"
+        assert s[key][0] <= 1e-9
+
+
 def test_cli_from_record(tmp_path):
     cfg = tmp_path / "m.yaml"
     cfg.write_text("motion: {kind: coning, theta_m: 0.01, phi_m: 0.01, omega_hz: 20, "

@@ -399,3 +399,23 @@ def test_sympy_words_of_picard_and_bortz(s):
         words = _sympy_words(sp, list(V), p)
         for idx in np.ndindex(*lie[r].shape):
             assert lie[r][idx] == pytest.approx(float(words.get(idx, 0)), rel=1e-15, abs=tol), idx
+
+
+@pytest.mark.parametrize("sa,sb", [((5, 3, 3), (5, 4, 7, 3, 3)), ((3, 10, 1, 16, 3, 3),
+                                                                  (5, 1, 4, 16, 3, 3)),
+                                   ((5, 2, 3, 3), (2, 2, 3, 3))])
+def test_compiled_matrix_cauchy_product_is_the_pairwise_one(sa, sb):
+    """jets.matmul (the compiled loop) against Σ_{i+j=r} a_i @ b_j by numpy, pair by pair,
+    for operands of different axes and orders (leading zero coefficients included)."""
+    from sinscli.drift import jets
+
+    rng = np.random.default_rng(3)
+    a, b = rng.standard_normal(sa), rng.standard_normal(sb)
+    a[0] = 0.0
+    got = jets.matmul(a, b)
+    want = np.zeros_like(got)
+    for i in range(len(a)):
+        for j in range(len(b)):
+            if i + j < len(a):
+                want[i + j] += np.matmul(a[i], b[j])
+    assert np.allclose(got, want, rtol=0, atol=8 * np.finfo(float).eps * np.abs(want).max())

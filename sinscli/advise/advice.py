@@ -41,29 +41,48 @@ class Advice:
     needed: pd.DataFrame | None
     budget_deg_h: float
     dominant: int
+    #: rates (Hz) left out (μ > MAX_MU for the fastest component); methods the cost table
+    #: lacks (never advised)
+    dropped_hz: tuple = ()
+    uncosted: tuple = ()
+
+
+def _in_range(method, comps, rates, bound_deg_h) -> np.ndarray:
+    """(n_rates,) bool: the laws hold for ``method`` at ``rates`` (Hz) whose uncompensated
+    bound is ``bound_deg_h``: no resonance of the normal form; the error within
+    LINEAR_RAD over LINEAR_PERIODS periods of the slowest component (the laws are first
+    order in the accumulated error: past it the slope depends on the record); the
+    attitude's departure from the rotations as small (a Poisson method's unequal scaling
+    of the axes, read as yaw: :mod:`sinscli.advise.defect`)."""
+    t_lin = LINEAR_PERIODS / min(c.frequency_hz for c in comps)
+    ok = law_valid(method, comps, rates)
+    ok &= np.asarray(bound_deg_h) / DEG_H_PER_RAD_S * t_lin <= LINEAR_RAD
+    return ok & within_rotations(method, comps, rates, t_lin, LINEAR_RAD)
 
 
 def _solve_rate(method, comps, k_dom, tol, budget, compensated, f_max):
-    """Lowest rate (Hz, ≥ the fastest component's ω so that μ ≤ 1) whose bound meets
-    ``budget``, or NaN if none up to :data:`SOLVE_MAX_HZ`."""
+    """Lowest rate (Hz, ≥ the fastest component's ω so that μ ≤ 1) whose bound (the
+    fourth-order law) meets ``budget`` inside the laws' range (:func:`_in_range`), or NaN
+    if none up to :data:`SOLVE_MAX_HZ`."""
     key = "bound_comp_deg_h" if compensated else "bound_deg_h"
     lo = f_max / MAX_MU
 
-    def bound(r):
-        return summarise(drifts(method, comps, np.atleast_1d(r)), k_dom, tol)[key]
+    def ok(r):
+        r = np.atleast_1d(r)
+        s = summarise(drifts(method, comps, r), k_dom, tol)
+        return (s[key] <= budget) & _in_range(method, comps, r, s["bound_deg_h"])
 
     grid = np.geomspace(lo, SOLVE_MAX_HZ, SOLVE_POINTS)
-    b = bound(grid)
-    ok = np.nonzero(b <= budget)[0]
-    if not len(ok):
+    good = np.nonzero(ok(grid))[0]
+    if not len(good):
         return float("nan")
-    i = ok[0]
+    i = good[0]
     if i == 0:
         return float(grid[0])
     a, c = np.log(grid[i - 1]), np.log(grid[i])
-    for _ in range(30):                     # bisection on log rate
+    for _ in range(30):                     # bisection on log rate; c stays a rate that is ok
         mid = 0.5 * (a + c)
-        if bound(np.exp(mid))[0] <= budget:
+        if ok(np.exp(mid))[0]:
             c = mid
         else:
             a = mid
@@ -84,15 +103,7 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
     rows = []
     for m in method_list(env.methods):
         s = summarise(drifts(m, comps, rates), k_dom, env.law_tolerance)
-        valid = law_valid(m, comps, rates)
-        # the laws are first order in the accumulated error: a method whose error reaches
-        # LINEAR_RAD within LINEAR_PERIODS periods of the slowest component has left that
-        # regime (its slope depends on the record: no drift rate to predict)
-        t_lin = LINEAR_PERIODS / min(c.frequency_hz for c in comps)
-        linear = s["bound_deg_h"] / DEG_H_PER_RAD_S * t_lin <= LINEAR_RAD
-        # ... and so is the attitude's departure from the rotations (a Poisson method's
-        # unequal scaling of the axes, read as yaw: sinscli.advise.defect)
-        linear &= within_rotations(m, comps, rates, t_lin, LINEAR_RAD)
+        in_range = _in_range(m, comps, rates, s["bound_deg_h"])
         ns = costs.of(m)
         for j, r in enumerate(rates):
             for comp in ((False, True) if compensation else (False,)):
@@ -103,14 +114,19 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
                              "rate_hz": float(r), "compensated": comp,
                              "drift_deg_h": float(drift), "bound_deg_h": float(bound),
                              "margin": budget / bound if bound > 0 else float("inf"),
-                             "in_range": bool(valid[j] and linear[j]),
-                             "meets": bool(bound <= budget and valid[j] and linear[j]),
+                             "in_range": bool(in_range[j]),
+                             # more than one core cannot run at that rate
+                             "meets": bool(bound <= budget and in_range[j]
+                                           and Costs.core_pct(cost, r) <= 100.0),
+                             "law_order": 4,
                              "ns_per_sample": cost,
                              "core_pct": Costs.core_pct(cost, r)})
     options = pd.DataFrame(rows)
     best = _refine(options, comps, k_dom, env.law_tolerance, budget)
     pareto = pareto_front(options)
-    closest = options.sort_values(["bound_deg_h", "core_pct"]).iloc[0]
+    ranked = options[options["in_range"] & np.isfinite(options["core_pct"])]
+    closest = (ranked if len(ranked) else options).sort_values(
+        ["bound_deg_h", "core_pct"]).iloc[0]
     needed = None
     if best is None:
         out = []
@@ -121,7 +137,9 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
                 out.append({"method": m.name, "compensated": comp, "rate_hz": r,
                             "core_pct": Costs.core_pct(cost, r)})
         needed = pd.DataFrame(out).dropna(subset=["rate_hz"]).sort_values("core_pct")
-    return Advice(options, pareto, best, closest, needed, budget, k_dom)
+    dropped = tuple(float(r) for r in env.rates_hz if f_max / r > MAX_MU)
+    uncosted = tuple(m.name for m in method_list(env.methods) if not np.isfinite(costs.of(m)))
+    return Advice(options, pareto, best, closest, needed, budget, k_dom, dropped, uncosted)
 
 
 def _refine(options, comps, k_dom, tol, budget):
@@ -129,9 +147,10 @@ def _refine(options, comps, k_dom, tol, budget):
     with the sixth-order term of the laws (:func:`~sinscli.advise.predict.drifts_sixth`;
     at 0.1–0.2 rad it moves some drifts by several %, and decides those whose second and
     fourth-order terms nearly cancel); the first that still meets it (``options`` updated
-    in place), or None. A candidate at a resonance of the sixth-order harmonics
-    (|n|₁ ≤ 6) is not advised (its ``meets`` cleared); one whose sixth-order term is
-    incomplete keeps its fourth-order law."""
+    in place), or None. A candidate at a resonance of the harmonics the sixth-order mean
+    holds (|n|₁ ≤ 5) is not advised (``meets`` and ``in_range`` cleared); one whose
+    sixth-order term is incomplete or phase-dependent (frequencies commensurate at
+    |n|₁ = 5, 6) keeps its fourth-order law (``law_order`` 4)."""
     from sinscli.integrators import get_method
 
     while True:                 # every candidate is checked: none is advised unchecked
@@ -141,16 +160,16 @@ def _refine(options, comps, k_dom, tol, budget):
         i = meets.sort_values(["core_pct", "margin"], ascending=[True, False]).index[0]
         row = options.loc[i]
         d6, valid = drifts_sixth(get_method(row["method"]), comps, row["rate_hz"])
-        if not valid:
-            options.loc[i, "meets"] = False
+        if not valid:                       # out of the sixth-order law's range too
+            options.loc[i, ["meets", "in_range"]] = False
             continue
         if d6 is None:
             return options.loc[i]
         s = summarise(d6, k_dom, tol)
         key = "_comp_deg_h" if row["compensated"] else "_deg_h"
         drift, bound = float(s["drift" + key][0]), float(s["bound" + key][0])
-        options.loc[i, ["drift_deg_h", "bound_deg_h", "margin", "meets"]] = [
-            drift, bound, budget / bound if bound > 0 else float("inf"), bound <= budget]
+        options.loc[i, ["drift_deg_h", "bound_deg_h", "margin", "meets", "law_order"]] = [
+            drift, bound, budget / bound if bound > 0 else float("inf"), bound <= budget, 6]
         if bound <= budget:
             return options.loc[i]
 

@@ -37,16 +37,25 @@ class Costs:
         return ns * 1e-9 * rate_hz * 100.0
 
 
-def load_costs(path=None) -> Costs:
-    """The cost table at ``path`` (default: :data:`DEFAULT`)."""
+def load_costs(path=None, named_by=None) -> Costs:
+    """The cost table at ``path`` (default: :data:`DEFAULT`); ``named_by``: the
+    environment file whose key ``costs`` gave it (named when the table cannot be read)."""
+    import math
+
     path = Path(path) if path is not None else DEFAULT
+    if named_by is not None and not path.is_file():
+        raise ArtefactError(f"{named_by}: key 'costs': {path}: no such file")
     doc = read_yaml_artefact(path, "advise_costs")
     ns = doc["ns_per_sample"]
     if not isinstance(ns, dict) or not ns:
         raise ArtefactError(f"{path}: key 'ns_per_sample' must be a non-empty mapping")
     for name, v in ns.items():
-        if not isinstance(v, (int, float)) or not v > 0:
-            raise ArtefactError(f"{path}: key 'ns_per_sample.{name}' must be a positive "
-                                f"number (got {v!r})")
-    return Costs({str(k): float(v) for k, v in ns.items()},
-                 float(doc["compensation_ns_per_sample"]), doc["machine"], str(path))
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < math.inf:
+            raise ArtefactError(f"{path}: key 'ns_per_sample.{name}' must be a positive, "
+                                f"finite number (got {v!r})")
+    comp = doc["compensation_ns_per_sample"]
+    if isinstance(comp, bool) or not isinstance(comp, (int, float)) or not 0 <= comp < math.inf:
+        raise ArtefactError(f"{path}: key 'compensation_ns_per_sample' must be a "
+                            f"non-negative, finite number (got {comp!r})")
+    return Costs({str(k): float(v) for k, v in ns.items()}, float(comp), doc["machine"],
+                 str(path))

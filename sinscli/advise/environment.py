@@ -18,11 +18,12 @@ or, instead of ``components``, a power spectral density of the body rate about x
       y: [0, 0, 0.03, 0, 0]             # ... about y (roll)
       units: deg^2/s^2/Hz               # or rad^2/s^2/Hz
       epsilon_deg: 90                   # pitch ahead of roll in every band (90: the worst)
-      bands: 3                          # bands (≤ 3), equal in log frequency over the grid
+      bands: 3                          # at most 3 bands: stretches of nonzero power
 
 A PSD holds no phase between the axes (a cross-spectral density would); ``epsilon`` says
-it, 90° being the most drift for most methods. Each band becomes one coning component
-(:func:`psd_components`): rate variance σ² = ∫ S df about each axis, a sinusoid of
+it, 90° being the most drift for most methods. Each stretch of nonzero power (a line, or
+a continuum) is a band, the nearest merged down to ``bands``; each band becomes one coning
+component (:func:`psd_components`): rate variance σ² = ∫ S df about each axis, a sinusoid of
 amplitude √(2σ²) at the band's power-weighted mean frequency ω_b, so θ_m = √(2σ_x²)/ω_b,
 φ_m = √(2σ_y²)/ω_b; at most 3 bands, and from there on the environment is those
 components (the cross terms between them included, commensurate centres refused). What
@@ -44,6 +45,9 @@ from sinscli.errors import ConfigError
 #: the largest μ = ω h at which an option is considered (the laws are checked up to it);
 #: a rate giving more for some component is left out
 MAX_MU = 1.0
+#: the largest amplitude (rad) the laws are checked at against simulation (the random
+#: environments of tests/test_advise.py; at 30° the advice missed its budget by 17 %)
+MAX_AMPLITUDE = 0.2
 #: °/h of drift per (rad/s)
 DEG_H_PER_RAD_S = 180.0 / math.pi * 3600.0
 
@@ -52,8 +56,8 @@ DEG_H_PER_RAD_S = 180.0 / math.pi * 3600.0
 class Component:
     """One coning component: θ = θ_m sin(ωt + ε) about x, γ = φ_m sin ωt about y."""
 
-    theta: float = spec(unit="rad", gt=0.0, le=math.pi / 4, doc="pitch amplitude θ_m (rad)")
-    phi: float = spec(unit="rad", gt=0.0, le=math.pi / 4, doc="roll amplitude φ_m (rad)")
+    theta: float = spec(unit="rad", gt=0.0, le=MAX_AMPLITUDE, doc="pitch amplitude θ_m (rad)")
+    phi: float = spec(unit="rad", gt=0.0, le=MAX_AMPLITUDE, doc="roll amplitude φ_m (rad)")
     frequency: float = spec(unit="rad/s", cyclic=True, gt=0.0, doc="ω (rad/s)")
     epsilon: float = spec(math.pi / 2, unit="rad", ge=-2 * math.pi, le=2 * math.pi,
                           doc="phase shift ε of pitch ahead of roll (rad)")
@@ -77,8 +81,8 @@ class RatePSD:
     units: str = spec(choices=tuple(PSD_UNITS), doc="units of x and y")
     epsilon: float = spec(math.pi / 2, unit="rad", ge=-2 * math.pi, le=2 * math.pi,
                           doc="phase of pitch ahead of roll in every band (rad)")
-    bands: int = spec(3, ge=1, le=3, doc="bands, equal in log frequency (at most 3: the "
-                      "normal form on the torus of their phases)")
+    bands: int = spec(3, ge=1, le=3, doc="at most this many bands, the stretches of "
+                      "nonzero power (at most 3: the normal form on the torus of their phases)")
 
     def __post_init__(self):
         n = len(self.frequency_hz)
@@ -100,27 +104,51 @@ def _moments(x, y) -> tuple[float, float]:
             float(np.sum(dx * (2 * x0 * y0 + x0 * y1 + x1 * y0 + 2 * x1 * y1)) / 6))
 
 
+def _lines(f, power, n_max: int) -> list[tuple[float, float]]:
+    """Frequency intervals (Hz) of the stretches where ``power`` (linear between the grid
+    points ``f``) is not zero, the two nearest in log frequency merged until at most
+    ``n_max`` remain."""
+    import numpy as np
+
+    live = (power[:-1] > 0) | (power[1:] > 0)            # segment i: f[i]..f[i + 1]
+    runs, start = [], None
+    for i, on in enumerate(live):
+        if on and start is None:
+            start = i
+        if not on and start is not None:
+            runs.append([f[start], f[i]])
+            start = None
+    if start is not None:
+        runs.append([f[start], f[-1]])
+    while len(runs) > n_max:
+        gaps = [np.log(b[0] / a[1]) for a, b in zip(runs, runs[1:])]
+        k = int(np.argmin(gaps))
+        runs[k:k + 2] = [[runs[k][0], runs[k + 1][1]]]
+    return [tuple(r) for r in runs]
+
+
 def psd_components(psd: RatePSD, where: str = "environment") -> tuple[Component, ...]:
-    """The bands of ``psd`` as components (module docstring); a band with no power about
-    one of the axes makes no coning and is left out."""
+    """The bands of ``psd`` as components (module docstring): each stretch of nonzero
+    power (a line, or a continuum) one band, at most ``psd.bands`` of them (the nearest
+    merged); a band with no power about one of the axes makes no coning and is left out."""
     import numpy as np
 
     f = np.asarray(psd.frequency_hz, float)
     k = PSD_UNITS[psd.units]
     sx, sy = np.asarray(psd.x, float) * k, np.asarray(psd.y, float) * k
-    edges = np.geomspace(f[0], f[-1], psd.bands + 1)
     out = []
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        g = np.unique(np.concatenate([[lo, hi], f[(f > lo) & (f < hi)]]))
+    for lo, hi in _lines(f, sx + sy, psd.bands):
+        g = f[(f >= lo) & (f <= hi)]
         (vx, mx), (vy, my) = _moments(g, np.interp(g, f, sx)), _moments(g, np.interp(g, f, sy))
         if vx <= 0 or vy <= 0:
             continue
         w = 2 * math.pi * (mx + my) / (vx + vy)
         theta, phi = math.sqrt(2 * vx) / w, math.sqrt(2 * vy) / w
-        if max(theta, phi) > math.pi / 4:
+        if max(theta, phi) > MAX_AMPLITUDE:
             raise ConfigError(f"{where}: key 'psd': the band {lo:.4g}–{hi:.4g} Hz has an "
-                              f"amplitude of {math.degrees(max(theta, phi)):.3g}° (> 45°): "
-                              "not a vibration the laws describe; check 'units'")
+                              f"amplitude of {math.degrees(max(theta, phi)):.3g}° (the laws "
+                              f"are checked to {math.degrees(MAX_AMPLITUDE):.3g}°); check "
+                              "'units'")
         out.append(Component(theta, phi, w, psd.epsilon))
     if not out:
         raise ConfigError(f"{where}: key 'psd': no band has power about both x and y: no "
@@ -163,13 +191,22 @@ def environment_from_dict(raw: dict, where: str = "environment", base: Path | No
         from dataclasses import replace
 
         env = replace(env, costs=str(base / env.costs))
-    top = max(c.frequency for c in env.components)
-    if all(top / r > MAX_MU for r in env.rates_hz):
-        raise ConfigError(f"{where}: key 'rates_hz': every rate gives μ = ω h > {MAX_MU:g} rad "
-                          f"for the fastest component ({top / (2 * math.pi):g} Hz); the laws "
-                          f"are checked up to {MAX_MU:g} rad: offer at least "
-                          f"{top / MAX_MU:.4g} Hz")
+    from sinscli.advise.predict import check_commensurate, method_list
+
+    method_list(env.methods, f"{where}: key 'methods'")
+    check_commensurate(env.components, where)
+    check_rates(env.components, env.rates_hz, f"{where}: key 'rates_hz'")
     return env
+
+
+def check_rates(components, rates_hz, where: str) -> None:
+    """ConfigError naming ``where`` when every rate gives μ = ω h > :data:`MAX_MU` for the
+    fastest component (no option to advise)."""
+    top = max(c.frequency for c in components)
+    if all(top / r > MAX_MU for r in rates_hz):
+        raise ConfigError(f"{where}: every rate gives μ = ω h > {MAX_MU:g} rad for the "
+                          f"fastest component ({top / (2 * math.pi):g} Hz); the laws are "
+                          f"checked up to {MAX_MU:g} rad: offer at least {top / MAX_MU:.4g} Hz")
 
 
 def load_environment(path) -> Environment:

@@ -52,22 +52,26 @@ def dominant(components) -> int:
     return int(np.argmax(power))
 
 
-def method_list(names):
+def method_list(names, where: str = "key 'methods'"):
+    """The registered methods ``names`` (or every one taking gyro data for ``all``);
+    ConfigError naming ``where`` for an unknown or analytic-rate one, or none."""
     from sinscli.errors import ConfigError
     from sinscli.integrators import REGISTRY, get_method
 
     if tuple(names) == ("all",):
         # an analytic-rate method needs the rate at arbitrary nodes: no gyro gives it
         return [m for m in REGISTRY.values() if m.input != "analytic"]
+    if not names:
+        raise ConfigError(f"{where}: no method given (a list of names, or [all])")
     out = []
     for n in names:
         try:
             m = get_method(n)
         except Exception:
-            raise ConfigError(f"key 'methods': unknown method {n!r} (`sinscli methods` "
+            raise ConfigError(f"{where}: unknown method {n!r} (`sinscli methods` "
                               "lists them)") from None
         if m.input == "analytic":
-            raise ConfigError(f"key 'methods': {n!r} needs the analytic rate, not a gyro")
+            raise ConfigError(f"{where}: {n!r} needs the analytic rate, not a gyro")
         out.append(m)
     return out
 
@@ -94,8 +98,9 @@ NO_SIXTH = ("poisson-trap",)
 def drifts_sixth(method, components, rate_hz: float):
     """(rows, valid): the rows of :func:`drifts` at one rate with the sixth-order term of
     every law (:func:`sinscli.drift.laws_multi.multi_drift` with ``order=6``), (n_rows, 1)
-    — None for :data:`NO_SIXTH` — and False at a resonance of the harmonics |n|₁ ≤ 5
-    that the sixth-order mean holds (rows None: the sixth-order term, which matters at
+    — None for :data:`NO_SIXTH` and for frequencies commensurate at |n|₁ = 5, 6 (the
+    fourth-order law stands) — and False at a resonance of the harmonics |n|₁ ≤ 5 that
+    the sixth-order mean holds (rows None: the sixth-order term, which matters at
     0.1–0.2 rad, has no average)."""
     from sinscli.drift.laws_multi import multi_drift
 
@@ -103,6 +108,10 @@ def drifts_sixth(method, components, rate_hz: float):
         return None, True
     h = [1.0 / float(rate_hz)]
     whole = multi_drift(method, components, h, order=6, resonance_order=5)
+    if whole.commensurate is not None:
+        # n·ω = 0 at |n|₁ = 5 or 6 (10 and 40 Hz): a periodic motion whose sixth-order
+        # term depends on the initial phases; the fourth-order law (|n|₁ ≤ 4) stands
+        return None, True
     if not whole.valid[0]:
         return None, False
     if len(components) == 1:

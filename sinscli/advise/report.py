@@ -14,7 +14,7 @@ OPTIONS = register_schema(Schema(
              Column("rate_hz", ("Hz",)), Column("compensated", ("-",), kind="int"),
              Column("drift_deg_h", ("deg/h",)), Column("bound_deg_h", ("deg/h",)),
              Column("margin", ("-",)), Column("in_range", ("-",), kind="int"),
-             Column("meets", ("-",), kind="int"),
+             Column("meets", ("-",), kind="int"), Column("law_order", ("-",), kind="int"),
              Column("ns_per_sample", ("ns",)), Column("core_pct", ("%",)),
              Column("pareto", ("-",), kind="int")),
     nan_ok=("ns_per_sample", "core_pct")))

@@ -35,6 +35,11 @@ def resolve_environment(env_path=None, record=None, budget_deg_h=None, rates_hz=
             raw.update({"methods": list(env.methods), "law_tolerance": env.law_tolerance})
             if env.costs is not None:
                 raw["costs"] = env.costs
+        if rates_hz:
+            from sinscli.advise.environment import check_rates
+
+            check_rates(comps, rates_hz, "option '--rates-hz' (components estimated from "
+                        f"{record})")
         env = environment_from_dict(raw, f"{record} (estimated components)")
     else:
         from sinscli.advise.environment import DEG_H_PER_RAD_S
@@ -42,6 +47,9 @@ def resolve_environment(env_path=None, record=None, budget_deg_h=None, rates_hz=
         if budget_deg_h is not None:
             env = replace(env, budget=budget_deg_h / DEG_H_PER_RAD_S)
         if rates_hz:
+            from sinscli.advise.environment import check_rates
+
+            check_rates(env.components, rates_hz, "option '--rates-hz'")
             env = replace(env, rates_hz=tuple(float(r) for r in rates_hz))
     return env, ests
 

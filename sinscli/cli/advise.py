@@ -17,9 +17,15 @@ def _rates(ctx, param, value):
         rates = tuple(float(v) for v in value.split(",") if v.strip())
     except ValueError:
         raise click.BadParameter(f"{value!r}: expected Hz values separated by commas") from None
-    if not rates or min(rates) <= 0:
-        raise click.BadParameter(f"{value!r}: expected positive Hz values")
+    if not rates or not all(math.isfinite(r) and r > 0 for r in rates):
+        raise click.BadParameter(f"{value!r}: expected positive, finite Hz values")
     return rates
+
+
+def _budget(ctx, param, value):
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise click.BadParameter(f"{value:g}: a budget is a positive, finite deg/h")
+    return value
 
 
 @click.command(name="advise")
@@ -29,7 +35,8 @@ def _rates(ctx, param, value):
 @click.option("--from-record", "record", type=click.Path(dir_okay=False, path_type=Path),
               help="IMU Parquet: estimate the coning components from its gyros (they "
                    "replace the environment's).")
-@click.option("--budget-deg-h", type=float, default=None, help="Drift budget (deg/h).")
+@click.option("--budget-deg-h", type=float, callback=_budget, default=None,
+              help="Drift budget (deg/h).")
 @click.option("--rates-hz", callback=_rates, default=None, metavar="R1,R2,...",
               help="Candidate gyro sample rates (Hz).")
 @click.option("--costs", type=click.Path(dir_okay=False, path_type=Path), default=None,
@@ -65,6 +72,7 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
     """
     from sinscli.advise.advice import advise as run
     from sinscli.advise.costs import load_costs
+    from sinscli.advise.environment import MAX_MU
     from sinscli.advise.report import advice_line, body, table_text, write_parquet
     from sinscli.advise.session import resolve_environment
     from sinscli.cli.options import summary
@@ -77,7 +85,13 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
 
     prepare_outputs([output, table, figure], [environment, record, costs], force)
     env, ests = resolve_environment(environment, record, budget_deg_h, rates_hz)
-    cost = load_costs(costs or env.costs)
+    if costs is None and env.costs is not None:     # the environment's table is an input
+        prepare_outputs([output, table, figure], [env.costs], force)
+    if limit_method:
+        from sinscli.advise.predict import method_list
+
+        method_list([limit_method], "option '--frequency-limit'")
+    cost = load_costs(costs or env.costs, None if costs else environment)
     adv = run(env, cost, compensation=not no_compensation)
     if ests is not None:
         for i, e in enumerate(ests):
@@ -89,9 +103,14 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
         echo("PSD bands as components: " + "; ".join(
             f"{c.frequency_hz:.4g} Hz {math.degrees(c.theta):.3g}°/{math.degrees(c.phi):.3g}°"
             for c in env.components))
+    n_rates = adv.options["rate_hz"].nunique()
     echo(f"budget {env.budget_deg_h:.3g} deg/h, {len(env.components)} component(s), "
-               f"{adv.options['method'].nunique()} methods x {len(env.rates_hz)} rates; "
-               f"costs: {cost.source}")
+         f"{adv.options['method'].nunique()} methods x {n_rates} rates; costs: {cost.source}")
+    if adv.dropped_hz:
+        echo("left out: " + ", ".join(f"{r:g}" for r in adv.dropped_hz)
+             + f" Hz (μ = ω h > {MAX_MU:g} rad for the fastest component)")
+    if adv.uncosted:
+        echo(f"never advised, not in the cost table: {', '.join(adv.uncosted)}")
     echo("Pareto front (cost against drift bound):")
     echo(table_text(adv.pareto))
     if rows:
@@ -107,20 +126,30 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
         c = env.components[adv.dominant]
         for r in env.rates_hz:
             f = frequency_limit(m, c, r, env.budget_deg_h, env.law_tolerance)
-            echo(f"frequency limit: {limit_method} at {r:g} Hz stays within "
-                       f"{env.budget_deg_h:.3g} deg/h up to {f:.4g} Hz")
+            head = f"frequency limit: {limit_method} at {r:g} Hz"
+            if not math.isfinite(f):
+                echo(f"{head} exceeds {env.budget_deg_h:.3g} deg/h already at 0.01 Hz")
+            elif f >= r / (2 * math.pi) * (1 - 1e-9):
+                echo(f"{head} stays within {env.budget_deg_h:.3g} deg/h up to μ = 1 "
+                     f"({f:.4g} Hz), the laws' checked range")
+            else:
+                echo(f"{head} stays within {env.budget_deg_h:.3g} deg/h up to {f:.4g} Hz")
     checks = None
     if verify:
         from sinscli.advise.session import verify as check
 
         checks = check(adv, env)
         for c in checks:
-            rel = c["simulated_deg_h"] / c["predicted_deg_h"] - 1 if c["predicted_deg_h"] else \
-                float("nan")
+            sim, bound = c["simulated_deg_h"], c["bound_deg_h"]
+            # a compensated prediction of one component is 0: the bound is what is judged
+            rel = (f"{sim / c['predicted_deg_h'] - 1:+.2%}" if c["predicted_deg_h"]
+                   else "prediction 0")
+            verdict = "within the budget" if abs(sim) <= env.budget_deg_h else \
+                "OVER THE BUDGET"
             echo(f"verify {c['method']}{' + compensation' if c['compensated'] else ''} at "
-                       f"{c['rate_hz']:g} Hz: predicted {c['predicted_deg_h']:.4g} deg/h "
-                       f"(bound {c['bound_deg_h']:.3g}), simulated {c['simulated_deg_h']:.4g} "
-                       f"+- {c['stderr_deg_h']:.2g} ({rel:+.2%})")
+                 f"{c['rate_hz']:g} Hz: predicted {c['predicted_deg_h']:.4g} deg/h "
+                 f"(bound {bound:.3g}), simulated {sim:.4g} +- {c['stderr_deg_h']:.2g} "
+                 f"({rel}; {verdict})")
     meta = {"command": "advise", "environment": str(environment) if environment else None,
             "record": str(record) if record else None}
     with atomic_set(force):                       # every file asked for, or none

@@ -101,6 +101,9 @@ def matmul(a, b) -> np.ndarray:
     from sinscli.drift.jets_kernel import cauchy33
 
     last = len(a) - 1
+    d = max(a.ndim, b.ndim)                     # as mul: the same number of axes first
+    a = a.reshape(a.shape[:1] + (1,) * (d - a.ndim) + a.shape[1:])
+    b = b.reshape(b.shape[:1] + (1,) * (d - b.ndim) + b.shape[1:])
     shape = np.broadcast_shapes(a.shape[1:-2], b.shape[1:-2])
     na, nb = _nonzero(a), _nonzero(b)
     if not len(na) or not len(nb) or na[0] + nb[0] > last:

@@ -125,12 +125,39 @@ def check_artefact(doc: dict, kind: YamlKind, where: Path | str) -> None:
                             "edited; rerun the command that wrote it)")
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """The safe loader, refusing a key given twice in one mapping: YAML says keys are
+    unique, PyYAML keeps the last one silently (a budget written twice would be the
+    second, unnoticed)."""
+
+
+def _unique_mapping(loader, node):
+    seen = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":       # "<<": a merge, not a key
+            continue
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            first = seen.setdefault(key, key_node.start_mark.line)
+        except TypeError:                       # an unhashable key: PyYAML's own error
+            break
+        if first != key_node.start_mark.line:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"key {key!r} given twice (first at line {first + 1})",
+                key_node.start_mark)
+    return loader.construct_mapping(node, deep=True)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
+                                 _unique_mapping)
+
+
 def read_yaml(path: Path | str, error=ConfigError) -> dict:
     """Parse a YAML mapping; any failure raises ``error`` naming the file (and line)."""
     path = require_file(path, "a YAML file", error)
     try:
         text = path.read_text(encoding="utf-8")
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a safe loader
     except UnicodeDecodeError:
         raise error(f"{path}: not a text (UTF-8) file") from None
     except OSError as exc:
