@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from sinscli.advise.environment import Component
-from sinscli.advise.predict import check_commensurate, component_drift_deg_h
+from sinscli.advise.checks import check_commensurate
+from sinscli.advise.predict import component_drift_deg_h
 from sinscli.advise.verify import simulate
 from sinscli.drift import laws_multi as LM
 from sinscli.drift.laws_fourth import thesis_terms

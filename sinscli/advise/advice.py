@@ -12,8 +12,8 @@ from sinscli.advise.costs import Costs
 from sinscli.advise.defect import within_rotations
 from sinscli.advise.environment import MAX_MU
 from sinscli.advise.environment import DEG_H_PER_RAD_S
-from sinscli.advise.predict import (check_commensurate, dominant, drifts, drifts_sixth,
-                                    law_valid, method_list, summarise)
+from sinscli.advise.checks import check_commensurate, method_list
+from sinscli.advise.predict import dominant, drifts, drifts_sixth, law_valid, summarise
 
 #: candidates (cheapest first) whose laws are re-evaluated with the sixth-order term
 #: before one is advised

@@ -191,7 +191,7 @@ def environment_from_dict(raw: dict, where: str = "environment", base: Path | No
         from dataclasses import replace
 
         env = replace(env, costs=str(base / env.costs))
-    from sinscli.advise.predict import check_commensurate, method_list
+    from sinscli.advise.checks import check_commensurate, method_list
 
     method_list(env.methods, f"{where}: key 'methods'")
     check_commensurate(env.components, where)

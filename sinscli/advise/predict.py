@@ -9,7 +9,7 @@ drift is therefore the law of the whole motion, :func:`sinscli.drift.laws_multi.
 (the normal form on the torus of the components' phases), written as the components' own
 laws D_k plus a cross row X = D − Σ_k D_k (:func:`drifts`). Commensurate frequencies
 (n·ω = 0 for some |n|₁ ≤ 4: beats, a periodic motion whose drift depends on the initial
-phases) have no phase-averaged law: :func:`check_commensurate` refuses them; an option
+phases) have no phase-averaged law: :func:`sinscli.advise.checks.check_commensurate` refuses them; an option
 near a resonance n·κ ≈ 2πm (:func:`law_valid`) is not advised.
 
 The budget is judged on the bound (1 + tol) Σ_k |D_k|: the sum's sign depends on the
@@ -50,30 +50,6 @@ def dominant(components) -> int:
     """Index of the component the coning estimator locks to."""
     power = [(c.theta ** 2 + c.phi ** 2) * c.frequency ** 2 for c in components]
     return int(np.argmax(power))
-
-
-def method_list(names, where: str = "key 'methods'"):
-    """The registered methods ``names`` (or every one taking gyro data for ``all``);
-    ConfigError naming ``where`` for an unknown or analytic-rate one, or none."""
-    from sinscli.errors import ConfigError
-    from sinscli.integrators import REGISTRY, get_method
-
-    if tuple(names) == ("all",):
-        # an analytic-rate method needs the rate at arbitrary nodes: no gyro gives it
-        return [m for m in REGISTRY.values() if m.input != "analytic"]
-    if not names:
-        raise ConfigError(f"{where}: no method given (a list of names, or [all])")
-    out = []
-    for n in names:
-        try:
-            m = get_method(n)
-        except Exception:
-            raise ConfigError(f"{where}: unknown method {n!r} (`sinscli methods` "
-                              "lists them)") from None
-        if m.input == "analytic":
-            raise ConfigError(f"{where}: {n!r} needs the analytic rate, not a gyro")
-        out.append(m)
-    return out
 
 
 def drifts(method, components, rates_hz) -> np.ndarray:
@@ -127,22 +103,6 @@ def law_valid(method, components, rates_hz) -> np.ndarray:
 
     return resonance_free(method.span, [c.frequency for c in components],
                           1.0 / np.asarray(rates_hz, float))
-
-
-def check_commensurate(components, where: str = "environment"):
-    """ConfigError when the components' frequencies are commensurate to fourth order."""
-    from sinscli.drift.laws_multi import commensurate
-    from sinscli.errors import ConfigError
-
-    if len(components) < 2:
-        return
-    n = commensurate([c.frequency for c in components])
-    if n is not None:
-        terms = " + ".join(f"{k}·f{i + 1}" for i, k in enumerate(n) if k)
-        freqs = ", ".join(f"f{i + 1} = {c.frequency_hz:g} Hz" for i, c in enumerate(components))
-        raise ConfigError(f"{where}: key 'components': commensurate frequencies ({terms} = 0; "
-                          f"{freqs}): the motion is periodic, its drift depends on the "
-                          "initial phases; no phase-averaged law")
 
 
 def summarise(d: np.ndarray, k_dom: int, tol: float) -> dict:

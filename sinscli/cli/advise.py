@@ -88,7 +88,7 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
     if costs is None and env.costs is not None:     # the environment's table is an input
         prepare_outputs([output, table, figure], [env.costs], force)
     if limit_method:
-        from sinscli.advise.predict import method_list
+        from sinscli.advise.checks import method_list
 
         method_list([limit_method], "option '--frequency-limit'")
     cost = load_costs(costs or env.costs, None if costs else environment)
