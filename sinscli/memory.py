@@ -6,10 +6,18 @@ failing half-way with ``MemoryError``.
 
 The per-unit figures are peak resident memory measured on runs of 10⁵–10⁶ samples (numpy,
 pandas and pyarrow copies included; the interpreter and libraries, ~0.2 GB, excluded), with
-a margin. What is available is ``MemAvailable`` of ``/proc/meminfo`` (Linux), else free
-physical pages (``os.sysconf``); the environment variable ``SINSCLI_MEMORY_LIMIT`` (bytes,
-or with a suffix K, M, G, T) lowers it, e.g. to leave room for other jobs. A run may plan
-to use :data:`USABLE_FRACTION` of it.
+a margin. What is available is the least of:
+
+- ``MemAvailable`` of ``/proc/meminfo`` (Linux), else free physical pages (``os.sysconf``);
+- the cgroup's memory limit less its usage (v2 ``memory.max`` − ``memory.current`` of the
+  process's cgroup, v1 ``memory.limit_in_bytes`` − ``memory.usage_in_bytes``): a container
+  or a systemd slice is killed at its limit, whatever the machine has free;
+- the address-space limit (``RLIMIT_AS``, ``ulimit -v``) less the process's mapped size
+  (``VmSize``): past it every allocation fails with ``MemoryError``;
+- the environment variable ``SINSCLI_MEMORY_LIMIT`` (bytes, or with a suffix K, M, G, T),
+  e.g. to leave room for other jobs (a value that does not parse is refused by name).
+
+A run may plan to use :data:`USABLE_FRACTION` of it.
 """
 
 from __future__ import annotations
@@ -17,7 +25,7 @@ from __future__ import annotations
 import os
 import re
 
-from sinscli.errors import ResourceError
+from sinscli.errors import ResourceError, UsageError
 
 #: the share of the available memory a run may plan to use
 USABLE_FRACTION = 0.8
@@ -51,10 +59,89 @@ def _parse_bytes(text: str) -> int | None:
     return int(float(m[1]) * _UNITS[m[2].upper()])
 
 
-def available_memory() -> tuple[int | None, str]:
-    """Bytes of memory available to a new allocation, and where the figure comes from.
+def _read_int(path: str) -> int | None:
+    """An integer file of the kernel ("max" and unreadable files: None)."""
+    try:
+        with open(path, encoding="ascii") as f:
+            text = f.read().strip()
+        return int(text)
+    except (OSError, ValueError):
+        return None
 
-    Returns ``(None, "unknown")`` when neither /proc/meminfo nor sysconf tells.
+
+def _cgroup_room(proc_cgroup: str = "/proc/self/cgroup", root: str = "/sys/fs/cgroup"
+                 ) -> tuple[int | None, str]:
+    """(bytes the process's memory cgroup may still grow by, its files) or (None, "")."""
+    v2 = v1 = None
+    try:
+        with open(proc_cgroup, encoding="ascii") as f:
+            for line in f:
+                hier, controllers, path = line.rstrip("\n").split(":", 2)
+                if hier == "0" and controllers == "":
+                    v2 = path
+                elif "memory" in controllers.split(","):
+                    v1 = path
+    except (OSError, ValueError):
+        pass
+    tries = []
+    if v2 is not None:
+        tries += [(f"{root}{v2.rstrip('/')}", "memory.max", "memory.current")]
+    tries += [(root, "memory.max", "memory.current")]
+    if v1 is not None:
+        tries += [(f"{root}/memory{v1.rstrip('/')}", "memory.limit_in_bytes",
+                   "memory.usage_in_bytes")]
+    tries += [(f"{root}/memory", "memory.limit_in_bytes", "memory.usage_in_bytes")]
+    for folder, limit_file, usage_file in tries:
+        limit = _read_int(f"{folder}/{limit_file}")
+        if limit is None or limit >= 2**60:     # "max", or v1's "no limit" (2^63 − page)
+            continue
+        used = _read_int(f"{folder}/{usage_file}") or 0
+        return max(limit - used, 0), (f"cgroup limit {format_bytes(limit)} less "
+                                      f"{format_bytes(used)} in use, {folder}/{limit_file}")
+    return None, ""
+
+
+def _address_space_room() -> tuple[int | None, str]:
+    """(bytes of address space left under RLIMIT_AS, how) or (None, "") without a limit."""
+    try:
+        import resource
+
+        soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    except (ImportError, OSError, ValueError, AttributeError):
+        return None, ""
+    if soft == resource.RLIM_INFINITY or soft <= 0:
+        return None, ""
+    mapped = 0
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmSize:"):
+                    mapped = int(line.split()[1]) * 1024
+                    break
+    except (OSError, ValueError, IndexError):
+        pass
+    return max(soft - mapped, 0), (f"address-space limit (ulimit -v) {format_bytes(soft)} "
+                                   f"less {format_bytes(mapped)} mapped")
+
+
+def memory_limit_setting() -> int | None:
+    """Bytes of :data:`LIMIT_ENV`, None when unset; UsageError naming it when it does not
+    parse."""
+    limit = os.environ.get(LIMIT_ENV)
+    if limit is None or not limit.strip():
+        return None
+    cap = _parse_bytes(limit)
+    if cap is None or cap <= 0:
+        raise UsageError(f"environment variable {LIMIT_ENV}={limit!r}: expected a positive "
+                         "number of bytes, optionally with K, M, G or T (e.g. 4G)")
+    return cap
+
+
+def available_memory() -> tuple[int | None, str]:
+    """Bytes of memory available to a new allocation, and where the figure comes from
+    (the least of the module docstring's figures).
+
+    Returns ``(None, "unknown")`` when none of them tells.
     """
     avail, source = None, "unknown"
     try:
@@ -71,11 +158,12 @@ def available_memory() -> tuple[int | None, str]:
             source = "free physical memory (sysconf)"
         except (ValueError, OSError, AttributeError):
             pass
-    limit = os.environ.get(LIMIT_ENV)
-    if limit:
-        cap = _parse_bytes(limit)
-        if cap is not None and (avail is None or cap < avail):
-            avail, source = cap, f"{LIMIT_ENV}={limit}"
+    cap = memory_limit_setting()
+    caps = [_cgroup_room(), _address_space_room(),
+            (cap, f"{LIMIT_ENV}={os.environ.get(LIMIT_ENV)}") if cap is not None else (None, "")]
+    for room, how in caps:
+        if room is not None and (avail is None or room < avail):
+            avail, source = room, how
     return avail, source
 
 

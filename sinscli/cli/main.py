@@ -165,6 +165,10 @@ def cli(ctx: click.Context, debug: bool) -> None:
     """
     ctx.ensure_object(dict)
     ctx.obj["debug"] = debug
+    if ctx.invoked_subcommand is not None and not ctx.resilient_parsing:
+        from sinscli.memory import memory_limit_setting
+
+        memory_limit_setting()          # a malformed SINSCLI_MEMORY_LIMIT, named, whatever runs
 
 
 def _on_sigterm(signum, frame):
