@@ -44,12 +44,20 @@ def test_cgroup_v2_without_a_limit_and_v1_with_one(tmp_path):
     assert _cgroup_room(str(tmp_path / "proc"), str(tmp_path / "cg"))[0] is None
 
 
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="Linux /proc")
 def test_the_address_space_limit_refuses_a_run_up_front():
     # 5e6 samples need ~3.6 GB; under ulimit -v 2 GB the run used to die with an internal
-    # MemoryError half-way; now refused with both figures before any allocation
-    code = ("import resource, sys; resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30));"
-            "from sinscli.cli.main import main; sys.argv = ['sinscli', 'simulate', 'motion', "
-            "'--set', 'duration=50000', '-o', sys.argv[1]]; main()")
+    # MemoryError half-way; now refused with both figures before any allocation (Linux:
+    # /proc/self/status)
+    # the limit: 1 GB past what the child has mapped once its libraries are loaded (that
+    # differs between machines: thread pools reserve address space)
+    code = ("import resource, sys, numpy, pyarrow.parquet, numba; "
+            "from sinscli.cli.main import main; import sinscli.motion; "
+            "vm = [int(l.split()[1]) * 1024 for l in open('/proc/self/status') "
+            "if l.startswith('VmSize:')][0]; "
+            "resource.setrlimit(resource.RLIMIT_AS, (vm + (1 << 30), vm + (1 << 30))); "
+            "sys.argv = ['sinscli', 'simulate', 'motion', '--set', 'duration=50000', '-o', "
+            "sys.argv[1]]; main()")
     out = Path(os.environ.get("TMPDIR", "/tmp")) / f"sinscli-as-{os.getpid()}.parquet"
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     env.pop(LIMIT, None)
