@@ -145,3 +145,11 @@ def test_fused_picard_runner_equals_transition_chain():
     fused = m.run(windows(g, m), motion.dcm(0.0), left)
     plain = kernels.chain_dcm(motion.dcm(0.0), m.transition(windows(g, m), 0.01), left)
     assert np.abs(fused - plain).max() < 1e-14
+
+
+@pytest.mark.parametrize("typo,near", [("saks3h4x", "'SAKS3h4'"), ("SAKS3H5", "'SAKS3h4'"),
+                                       ("bortz-opt", "'bortz-opt-s4'"),
+                                       ("poisson-picard-s3n5", "'poisson-picard-s3n4'")])
+def test_an_unknown_method_names_the_nearest(typo, near):
+    with pytest.raises(SinsError, match=f"unknown method '{typo}' \\(did you mean {near}"):
+        get_method(typo)

@@ -20,8 +20,10 @@ def method_list(names, where: str = "key 'methods'"):
         try:
             m = get_method(n)
         except Exception:
-            raise ConfigError(f"{where}: unknown method {n!r} (`sinscli methods` "
-                              "lists them)") from None
+            from sinscli.integrators.registry import did_you_mean
+
+            raise ConfigError(f"{where}: unknown method {n!r}{did_you_mean(n)} (`sinscli "
+                              "methods` lists them)") from None
         if m.input == "analytic":
             raise ConfigError(f"{where}: {n!r} needs the analytic rate, not a gyro")
         out.append(m)

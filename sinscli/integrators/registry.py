@@ -55,7 +55,22 @@ def get_method(name: str) -> Method:
         return REGISTRY[name]
     if name.lower() in _ALIASES:
         return REGISTRY[_ALIASES[name.lower()]]
-    raise SinsError(f"unknown method {name!r}; `sinscli methods` lists them")
+    raise SinsError(f"unknown method {name!r}{did_you_mean(name)}; `sinscli methods` "
+                    "lists them")
+
+
+def did_you_mean(name: str) -> str:
+    """`` (did you mean 'a' or 'b'?)`` for the registered names and aliases nearest
+    ``name`` (difflib's ratio ≥ 0.6), or ``""``."""
+    import difflib
+
+    names = list(load_methods()) + sorted({a for m in REGISTRY.values() for a in m.aliases})
+    near = difflib.get_close_matches(str(name), names, n=3, cutoff=0.6)
+    if not near:
+        lower = {n.lower(): n for n in names}
+        near = [lower[n] for n in difflib.get_close_matches(str(name).lower(), list(lower),
+                                                            n=3, cutoff=0.6)]
+    return f" (did you mean {' or '.join(map(repr, near))}?)" if near else ""
 
 
 def method_names() -> list[str]:
