@@ -58,6 +58,7 @@ COMMANDS = {
     "noise": (["noise", "{made}/static.parquet", "-o", "{out}/n.yaml"], "noise"),
     "align --study": (["align", "--study", "-c", C / "alignment/study.yaml", "--set", "runs=2",
                        "--set", "windows_s=[5]", "-o", "{out}/as.yaml"], "align --study"),
+    "export": (["export", "{made}/imu.parquet", "-o", "{out}/imu.csv"], None),
     "advise": (["advise", "-e", C / "advise/example.yaml", "--rates-hz", "1000,2000", "-o",
                 "{out}/ad.yaml"], None),
 }

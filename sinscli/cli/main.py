@@ -24,6 +24,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "align": ("sinscli.cli.align", "align", "Initial attitude by leveling and gyrocompassing."),
     "noise": ("sinscli.cli.noise", "noise", "Allan deviation and noise terms of a static record."),
     "advise": ("sinscli.cli.advise", "advise", "Method and gyro rate that meet a drift budget."),
+    "export": ("sinscli.cli.export", "export", "A Parquet artefact as CSV or JSON lines."),
 }
 
 
