@@ -59,6 +59,7 @@ COMMANDS = {
     "align --study": (["align", "--study", "-c", C / "alignment/study.yaml", "--set", "runs=2",
                        "--set", "windows_s=[5]", "-o", "{out}/as.yaml"], "align --study"),
     "export": (["export", "{made}/imu.parquet", "-o", "{out}/imu.csv"], None),
+    "plot": (["plot", "{made}/imu.parquet", "-o", "{out}/imu.png"], None),
     "advise": (["advise", "-e", C / "advise/example.yaml", "--rates-hz", "1000,2000", "-o",
                 "{out}/ad.yaml"], None),
 }

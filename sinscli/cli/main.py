@@ -25,6 +25,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "noise": ("sinscli.cli.noise", "noise", "Allan deviation and noise terms of a static record."),
     "advise": ("sinscli.cli.advise", "advise", "Method and gyro rate that meet a drift budget."),
     "export": ("sinscli.cli.export", "export", "A Parquet artefact as CSV or JSON lines."),
+    "plot": ("sinscli.cli.plot", "plot", "The figure of an artefact (PNG, SVG, PDF)."),
 }
 
 

@@ -1,0 +1,94 @@
+"""`sinscli plot`: each artefact kind's figure shows its values in the units its axes say
+(read back from the figure's lines) and is written in the format the extension names."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from sinscli.cli.main import cli
+from sinscli.io import read_table
+from sinscli.plot import figure_of
+
+C = "configs"
+
+
+def _run(*argv):
+    r = CliRunner().invoke(cli, [str(a) for a in argv] + ["-q"])
+    assert r.exit_code == 0, r.output
+
+
+@pytest.fixture(scope="module")
+def made(tmp_path_factory):
+    d = tmp_path_factory.mktemp("plot")
+    _run("simulate", "motion", "--set", "duration=2", "-o", d / "m.parquet")
+    _run("integrate", d / "m.parquet", "-o", d / "att.parquet")
+    _run("simulate", "calibration", "-c", f"{C}/calibration/six_position.yaml", "--set",
+         "sample_rate_hz=20", "--seed", 1, "-o", d / "sess.parquet")
+    _run("simulate", "calibration", "-c", f"{C}/noise/static_mems.yaml", "--set",
+         "positions=[{name: hold, up: '+z', north: '+y', duration_s: 120}]", "--seed", 1,
+         "-o", d / "static.parquet")
+    _run("noise", d / "static.parquet", "-o", d / "n.yaml")
+    _run("sweep-coning", "-c", f"{C}/thesis/fig5.yaml", "--method", "SAKS3h4", "--set",
+         "mu.points=4", "-o", d / "sw.parquet")
+    return d
+
+
+def _line(ax, label):
+    (line,) = [ln for ln in ax.get_lines() if ln.get_label() == label]
+    return line.get_xdata(), line.get_ydata()
+
+
+def test_attitude_angles_in_degrees_and_errors_below(made):
+    fig = figure_of(made / "att.parquet")
+    d = read_table(made / "att.parquet").data
+    top, errs = fig.axes[0], fig.axes[1]
+    for c in ("yaw", "pitch", "roll"):
+        x, y = _line(top, c)
+        assert np.array_equal(x, d["t"]) and np.allclose(y, np.degrees(d[c]), rtol=1e-15)
+    unit = errs.get_ylabel().rsplit(", ", 1)[1]
+    k = np.degrees(1.0) * (3600 if unit == "arcsec" else 1)
+    assert np.allclose(_line(errs, "err_angle")[1], d["err_angle"] * k, rtol=1e-15)
+
+
+def test_record_rates_in_deg_s_and_every_hold_found_static(made):
+    fig = figure_of(made / "sess.parquet")
+    table = read_table(made / "sess.parquet")
+    d, dt = table.data, table.meta["sample_interval_s"]
+    y = _line(fig.axes[0], "gyro_x")[1]
+    want = np.degrees(d["gyro_x"] / dt) if table.units["gyro_x"] == "rad" else \
+        np.degrees(d["gyro_x"])
+    assert np.allclose(y, want, rtol=1e-14)
+    edges = [(p.get_x(), p.get_x() + p.get_width()) for p in fig.axes[0].patches]
+    sec = d["section"].astype(str)
+    for name in sorted(set(sec) - {"", "turn", "move"}):
+        t = d["t"][sec == name]
+        mid = float(t.iloc[len(t) // 2])
+        assert any(a <= mid <= b for a, b in edges), f"hold {name} at {mid} s not shaded"
+
+
+def test_allan_curve_and_sweep(made):
+    fig = figure_of(made / "n.curve.parquet")
+    d = read_table(made / "n.curve.parquet").data
+    assert np.array_equal(_line(fig.axes[0], "gyro_x")[1], d["adev_gyro_x"])
+    fig = figure_of(made / "sw.parquet")
+    s = read_table(made / "sw.parquet").data.sort_values("mu")
+    x, y = _line(fig.axes[0], "poisson-picard-s3n4")
+    assert np.array_equal(x, s["mu"]) and np.array_equal(y, np.abs(s["drift_deg_h"]))
+
+
+@pytest.mark.parametrize("name,magic", [("a.png", b"\x89PNG"), ("a.svg", b"<?xml"),
+                                        ("a.pdf", b"%PDF")])
+def test_written_as_the_extension_says(made, tmp_path, name, magic):
+    r = CliRunner().invoke(cli, ["plot", str(made / "att.parquet"), "-o", str(tmp_path / name)])
+    assert r.exit_code == 0, r.output
+    assert (tmp_path / name).read_bytes()[:len(magic)] == magic
+
+
+def test_refusals_name_the_problem_and_write_nothing(made, tmp_path):
+    r = CliRunner().invoke(cli, ["plot", str(made / "att.parquet"), "-o", str(tmp_path / "a.jpg")])
+    assert r.exit_code == 2 and ".png, .svg, .pdf" in r.output
+    r = CliRunner().invoke(cli, ["plot", str(made / "n.yaml"), "-o", str(tmp_path / "a.png")])
+    assert r.exit_code == 1 and "not a readable Parquet file" in r.output
+    assert not any(tmp_path.iterdir())
