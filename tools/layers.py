@@ -23,7 +23,7 @@ Why each package sits where it does (what it imports decides, not its name):
   calibration step); ``sinscli`` itself names the API's module only by string, loaded on
   first use (a declared registry below).
 - ``report``: the report, its items and the analysis behind them (``report.chapter5``,
-  ``report.attitude_figures``).
+  ``report.attitude_figures``); ``plot``, the figure of one artefact.
 - ``cli``: the command line (``__main__`` runs it).
 """
 
@@ -41,7 +41,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
     "recordings": ("sinscli.recordings",),
     "pipelines": ("sinscli.pipeline",),
     "api": ("sinscli.artefacts", "sinscli.api", "sinscli.api_simulate"),
-    "report": ("sinscli.report",),
+    "report": ("sinscli.report", "sinscli.plot"),
     "cli": ("sinscli.cli", "sinscli.__main__"),
 }
 
