@@ -36,7 +36,11 @@ time: exactly one of
 ``csv``
     the dialect: ``delimiter`` (``,``, ``;``, ``tab``, ``|``, ``whitespace``),
     ``header_rows``, ``name_row``, ``comment``, ``skip_rows``, ``decimal``; sniffed when
-    left out (:mod:`.csv_dialect`).
+    left out (:mod:`.csv_dialect`); ``encoding`` (default ``utf-8``; ``latin-1`` or
+    ``cp1252`` for a logger that writes 'µs' or '°' that way: a file that is not in its
+    encoding is refused naming the line, the byte and this key). A gzip, bzip2 or xz
+    file (told by its first bytes, whatever its name) is read decompressed; zstd needs
+    the ``zstandard`` module.
 ``frame``
     the record's frame convention (``enu-rfu`` default, ``ned-frd``).
 ``reference``

@@ -102,12 +102,69 @@ def _is_data(fields: list[str], decimal: str) -> bool:
     return numeric >= max(1, len(fields) / 2)
 
 
+#: leading bytes of the compressed files read as they are -> (name, pandas compression)
+_MAGIC = ((b"\x1f\x8b", "gzip"), (b"BZh", "bz2"), (b"\xfd7zXZ\x00", "xz"),
+          (b"\x28\xb5\x2f\xfd", "zstd"))
+
+
+def compression_of(path: Path) -> str | None:
+    """'gzip', 'bz2', 'xz' or 'zstd' from the file's first bytes (not its name), or None."""
+    with open(path, "rb") as fh:
+        head = fh.read(8)
+    return next((name for magic, name in _MAGIC if head.startswith(magic)), None)
+
+
+def _opener(path: Path, compression: str | None):
+    """A function opening ``path`` as bytes, decompressed."""
+    import bz2
+    import gzip
+    import lzma
+
+    if compression == "zstd":
+        try:
+            import zstandard  # noqa: F401 - pandas reads zstd through it
+        except ImportError:
+            raise ArtefactError(f"{path}: a zstd-compressed file, and the zstandard module is "
+                                f"not installed: decompress it first (zstd -d {path}) or "
+                                "`pip install zstandard`") from None
+        import zstandard
+
+        return lambda: zstandard.open(path, "rb")
+    return {None: lambda: open(path, "rb"), "gzip": lambda: gzip.open(path, "rb"),
+            "bz2": lambda: bz2.open(path, "rb"), "xz": lambda: lzma.open(path, "rb")}[compression]
+
+
+def _encoding(dialect) -> str:
+    enc = dialect.encoding
+    return "utf-8-sig" if enc.lower().replace("_", "-") in ("utf-8", "utf8") else enc
+
+
+def _undecodable(path: Path, compression, encoding: str) -> str:
+    """Where the text stops being ``encoding``, and what it looks like: one sentence."""
+    with _opener(path, compression)() as fh:
+        for n, raw in enumerate(fh, 1):
+            try:
+                raw.decode(encoding)
+            except UnicodeDecodeError as exc:
+                byte = raw[exc.start]
+                latin = raw.decode("latin-1").rstrip("\r\n")
+                hint = (f"; read as latin-1 the line is {latin[:60]!r}: if the logger writes "
+                        "Latin-1 / Windows-1252, give csv.encoding: latin-1 (or cp1252) in "
+                        "the mapping") if encoding.startswith("utf") else ""
+                return (f"not {encoding} text: byte 0x{byte:02x} at line {n}, column "
+                        f"{exc.start + 1}{hint}")
+    return f"not {encoding} text"
+
+
 def _scan(path: Path, dialect: CsvDialect):
     """One pass over the lines: the lines to skip, the first non-skipped ones, the count."""
     given = (dialect.comment,) if dialect.comment is not None else None
     blank_or_top, by_prefix, head = [], {p: [] for p in (given or COMMENT_PREFIXES)}, []
     n = 0
-    with open(path, encoding="utf-8-sig") as fh:
+    import io
+
+    raw = _opener(path, compression_of(path))()
+    with io.TextIOWrapper(raw, encoding=_encoding(dialect)) as fh:
         for n, line in enumerate(fh, 1):
             i = n - 1
             s = line.strip()
@@ -148,11 +205,20 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
     """
     import pandas as pd
 
+    compression = compression_of(path)
+    with _opener(path, compression)() as fh:
+        if b"\x00" in fh.read(4096):
+            raise ArtefactError(f"{path}: not a readable CSV (a binary file, not CSV text: "
+                                "NUL bytes near its start)")
     try:
         n_lines, skipped, comments, head = _scan(path, dialect)
-    except UnicodeDecodeError as exc:
-        raise ArtefactError(f"{path}: not a readable CSV (not UTF-8 text: {exc.reason} at "
-                            f"byte {exc.start})") from None
+    except UnicodeDecodeError:
+        what = _undecodable(path, compression, _encoding(dialect).replace("-sig", ""))
+        raise ArtefactError(f"{path}: not a readable CSV ({what})") from None
+    except (OSError, EOFError) as exc:            # a damaged or cut compressed stream
+        raise ArtefactError(f"{path}: not a readable {compression or 'text'} file "
+                            f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
+                            ) from None
     if not head:
         raise ArtefactError(f"{path}: no data lines (empty, or only comments and blank lines)")
     sniffed = []
@@ -193,8 +259,9 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
     sep = r"\s+" if delimiter == "whitespace" else delimiter
     try:
         df = pd.read_csv(path, sep=sep, header=None, skiprows=sorted(skip), decimal=decimal,
-                         engine="c", encoding="utf-8-sig", skip_blank_lines=True,
-                         low_memory=False, skipinitialspace=True)
+                         engine="c", encoding=_encoding(dialect), skip_blank_lines=True,
+                         low_memory=False, skipinitialspace=True,
+                         compression=compression)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as exc:
         raise ArtefactError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]}; "
                             f"{resolved.text()})") from None

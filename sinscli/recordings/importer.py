@@ -256,6 +256,11 @@ def recording_files(path: Path | None, mapping_path: Path) -> list[Path]:
 NPZ_BYTES_PER_ARRAY_BYTE = 8.0
 
 
+#: bytes of text per byte of a bzip2 / xz / zstd file, for the memory estimate (numeric
+#: CSV compresses 3-10x; the upper end keeps a refusal on the safe side)
+COMPRESSED_TEXT_RATIO = 10
+
+
 def memory_needed(path: Path) -> tuple[float, str]:
     """Peak memory of importing ``path`` (bytes) and what it was estimated from: the CSV's
     size (:func:`sinscli.memory.import_bytes`; measured 2.1 MB for the 1 MB Ferraris CSV),
@@ -268,5 +273,18 @@ def memory_needed(path: Path) -> tuple[float, str]:
         with zipfile.ZipFile(path) as z:
             size = sum(i.file_size for i in z.infolist())
         return size * NPZ_BYTES_PER_ARRAY_BYTE, f"{size / 1e6:.4g} MB of arrays (uncompressed)"
+    from sinscli.recordings.csv_dialect import compression_of
+
     size = path.stat().st_size
+    comp = compression_of(path)
+    if comp == "gzip":                 # ISIZE: the text's length mod 2^32 (RFC 1952)
+        with open(path, "rb") as f:
+            f.seek(-4, 2)
+            text = int.from_bytes(f.read(4), "little")
+        text = max(text, size)
+        return import_bytes(text), f"{text / 1e6:.4g} MB of CSV text (gzip)"
+    if comp is not None:               # no length stored: text compresses 3-10x
+        text = COMPRESSED_TEXT_RATIO * size
+        return import_bytes(text), (f"~{text / 1e6:.4g} MB of CSV text ({comp}, "
+                                    f"{COMPRESSED_TEXT_RATIO}x its {size / 1e6:.4g} MB)")
     return import_bytes(size), f"{size / 1e6:.4g} MB of CSV text"

@@ -58,8 +58,17 @@ class CsvDialect:
     comment: str | None = spec(None, doc="a line starting with this (after blanks) is skipped")
     skip_rows: int = spec(0, ge=0, doc="lines skipped at the top before anything else")
     decimal: str | None = spec(None, choices=(".", ","))
+    encoding: str = spec("utf-8", doc="text encoding of the file, e.g. latin-1 or cp1252 "
+                                      "for a logger that writes 'µs' or '°' in them")
 
     def __post_init__(self):
+        import codecs
+
+        try:
+            codecs.lookup(self.encoding)
+        except LookupError:
+            raise ValueError(f"csv.encoding {self.encoding!r} is not an encoding Python "
+                             "knows (e.g. utf-8, latin-1, cp1252)") from None
         if self.comment is not None and not self.comment.strip():
             raise ValueError("csv.comment must not be empty or blank")
         if self.name_row is not None and self.header_rows is not None \
