@@ -137,3 +137,30 @@ def test_info_shows_floats_in_full_and_the_resolved_config(tmp_path):
     lines = res.stdout.splitlines()
     assert "config.motion.omega: 0.30000000000000004" in lines
     assert "config.duration: 0.1" in lines and "config.gyro_kind: increment" in lines
+
+
+def test_methods_json_is_the_registry_one_object_per_line():
+    import json
+
+    from sinscli.integrators import REGISTRY
+
+    res = CliRunner().invoke(cli, ["methods", "--json"])
+    assert res.exit_code == 0, res.output
+    rows = [json.loads(line) for line in res.stdout.splitlines()]
+    assert [r["name"] for r in rows] == list(REGISTRY)
+    saks = next(r for r in rows if r["name"] == "poisson-picard-s3n4")
+    assert saks["aliases"] == ["SAKS3h4"] and saks["samples"] == 3 and saks["order"] == 4
+    res = CliRunner().invoke(cli, ["methods", "--json", "--equation", "bortz"])
+    assert {json.loads(line)["equation"] for line in res.stdout.splitlines()} == {"bortz"}
+
+
+def test_info_json_holds_what_the_text_says(made):
+    import json
+
+    res = CliRunner().invoke(cli, ["info", "--json", str(made / "imu.parquet")])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.stdout)
+    table = read_table(made / "imu.parquet")
+    assert doc["schema"] == "imu" and doc["rows"] == len(table.data)
+    assert doc["columns"] == {c: table.units[c] for c in table.data.columns}
+    assert doc["metadata"]["sample_interval_s"] == table.meta["sample_interval_s"]

@@ -15,7 +15,10 @@ _WIDTH = 200
 @click.option("--show-config", "show_config", is_flag=True,
               help="Show the whole resolved config the artefact was made with, one "
                    "key per line.")
-def info(artefact, show_config):
+@click.option("--json", "as_json", is_flag=True,
+              help="The same as one JSON object: schema (or kind), version, rows, columns "
+                   "with their units, and the whole metadata (or document).")
+def info(artefact, show_config, as_json):
     """Show an artefact's schema, metadata and columns (Parquet) or kind, version and keys
     (YAML); say when a YAML artefact's kind or version is unknown to this sinscli. Numbers
     are shown in full (the shortest form that reads back the same value).
@@ -24,14 +27,23 @@ def info(artefact, show_config):
     Example:
       sinscli info runs/fig4_imu.parquet
       sinscli info --show-config runs/fig4_imu.parquet
+      sinscli info --json runs/fig4_imu.parquet
     """
     if artefact.suffix.lower() in (".yaml", ".yml"):
-        _yaml(artefact, show_config)
+        _yaml(artefact, show_config, as_json)
         return
     from sinscli.io import read_table
 
     table = read_table(artefact)
     meta = dict(table.meta)
+    if as_json:
+        units = meta.pop("units", {})
+        click.echo(_dumps({"path": str(artefact), "schema": meta.pop("schema", None),
+                           "version": meta.pop("schema_version", None),
+                           "rows": len(table.data),
+                           "columns": {c: units.get(c) for c in table.data.columns},
+                           "metadata": meta}))
+        return
     if show_config:
         _print_config(artefact, meta)
         return
@@ -44,7 +56,31 @@ def info(artefact, show_config):
         click.echo(f"{key}: {_summary(key, value)}")
 
 
-def _yaml(artefact, show_config):
+def _dumps(obj) -> str:
+    """JSON with numbers in full (floats by repr), numpy values as Python's, NaN and
+    infinities as null."""
+    import json
+
+    import numpy as np
+
+    def plain(v):
+        if isinstance(v, np.generic):
+            return v.item()
+        if isinstance(v, np.ndarray):
+            return v.tolist()
+        return str(v)
+    def finite(v):                     # JSON has no NaN or infinity: null
+        if isinstance(v, float) and not np.isfinite(v):
+            return None
+        if isinstance(v, dict):
+            return {k: finite(x) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [finite(x) for x in v]
+        return v
+    return json.dumps(finite(json.loads(json.dumps(obj, default=plain))), allow_nan=False)
+
+
+def _yaml(artefact, show_config, as_json=False):
     from sinscli.errors import ArtefactError
     from sinscli.io import read_yaml
     from sinscli.io.yaml_io import END_KEY, YAML_KINDS, check_artefact, describe_kind
@@ -55,6 +91,12 @@ def _yaml(artefact, show_config):
         check_artefact(doc, YAML_KINDS[doc["kind"]], artefact)   # damaged: one line, exit 1
     if doc.get("ends_with") == END_KEY:
         doc = {k: v for k, v in doc.items() if k not in ("ends_with", END_KEY)}
+    if as_json:
+        click.echo(_dumps({"path": str(artefact), "kind": doc.get("kind"),
+                           "version": doc.get("version"), "note": unknown,
+                           "document": {k: v for k, v in doc.items()
+                                        if k not in ("kind", "version")}}))
+        return
     if show_config:
         _print_config(artefact, doc)
         return

@@ -26,7 +26,9 @@ class _RegistryEquations(click.Choice):
 @click.command(name="methods")
 @click.option("--equation", type=_RegistryEquations(),
               help="Only methods for this kinematic equation (those of the registry).")
-def methods(equation):
+@click.option("--json", "as_json", is_flag=True,
+              help="One JSON object per method, one per line (for scripts).")
+def methods(equation, as_json):
     """List integration methods: name, equation, gyro samples per update, order, input.
 
     \b
@@ -42,9 +44,21 @@ def methods(equation):
     \b
     Example:
       sinscli methods --equation poisson
+      sinscli methods --json
     """
     from sinscli.integrators import REGISTRY
 
+    if as_json:
+        import json
+
+        for m in REGISTRY.values():
+            if not equation or m.equation == equation:
+                click.echo(json.dumps({"name": m.name, "equation": m.equation,
+                                       "samples": m.span, "order": m.order,
+                                       "input": m.input, "order_counts": m.order_means,
+                                       "output": m.output, "aliases": list(m.aliases),
+                                       "family": m.family, "description": m.description}))
+        return
     click.echo(f"{'name':<26} {'equation':<10} {'samples':>7} {'order':>5}  {'input':<9} "
                f"{'order counts':<15} description")
     for m in REGISTRY.values():
