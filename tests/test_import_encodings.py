@@ -79,3 +79,39 @@ def test_binary_and_unknown_encoding_are_named(tmp_path):
     assert r.exit_code == 1 and "a binary file, not CSV text" in r.output, r.output
     r = _import(tmp_path, CSV, _mapping(tmp_path, str(CSV), "csv: {encoding: klingon}\n"))
     assert r.exit_code == 1 and "csv.encoding 'klingon'" in r.output, r.output
+
+
+HEAD = "t,gx,gy,gz\n"
+
+
+def _small(tmp_path, body):
+    (tmp_path / "r.csv").write_text(HEAD + body, encoding="utf-8")
+    (tmp_path / "m.yaml").write_text("source: r.csv\ncolumns: {time: t, gyro: [gx, gy, gz]}\n"
+                                     "gyro_unit: rad/s\ntime_unit: s\n", encoding="utf-8")
+    return CliRunner().invoke(cli, ["import", str(tmp_path / "r.csv"), "--map",
+                                    str(tmp_path / "m.yaml"), "-o", str(tmp_path / "o.parquet")])
+
+
+def _rows(n):
+    return "".join(f"{k * 0.01:.2f},0.1,0.2,0.3\n" for k in range(n))
+
+
+def test_a_last_line_cut_while_written_is_dropped_with_a_note(tmp_path):
+    r = _small(tmp_path, _rows(50) + "0.50,0.1")           # no newline, two fields of four
+    assert r.exit_code == 0, r.output
+    t = read_table(tmp_path / "o.parquet")
+    assert len(t.data) == 50
+    assert t.meta["csv_dialect"]["dropped_partial_last_line"] == {"fields": 2, "of": 4,
+                                                                  "line": 52}
+    assert "note: dropped line 52, cut short while written" in r.stderr
+
+
+def test_a_whole_last_line_without_newline_is_kept_and_a_gap_is_named(tmp_path):
+    r = _small(tmp_path, _rows(50) + "0.50,0.1,0.2,0.3")
+    assert r.exit_code == 0, r.output
+    assert len(read_table(tmp_path / "o.parquet").data) == 51
+    (tmp_path / "o.parquet").unlink()
+    r = _small(tmp_path, _rows(10) + "0.10,0.1,,0.3\n" + _rows(5).replace("0.0", "0.2"))
+    assert r.exit_code == 1
+    assert "column 'gy' has 1 missing or non-numeric value(s), first at data row 10 " \
+           "(empty, line 12)" in r.output and "np.float64" not in r.output

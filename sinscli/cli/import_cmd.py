@@ -96,6 +96,12 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
         click.echo(f"  {_files_line(meta)}")
     if summary(meta["plausibility"]):
         click.echo(f"  {summary(meta['plausibility'])}")
+    cut = meta.get("csv_dialect", {}).get("dropped_partial_last_line")
+    if cut:
+        where = f"line {cut['line']}" if cut.get("line") else "the last line"
+        click.echo(f"  note: dropped {where}, cut short while written (no newline after "
+                   f"it, {cut['fields']} of {cut['of']} fields); recorded in the metadata",
+                   err=True)
     for key in (k for k in ("gyro", "accel") if k in meta.get("saturation", {})):
         s = meta["saturation"][key]
         if s["samples"]:

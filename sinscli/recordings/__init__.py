@@ -40,7 +40,9 @@ time: exactly one of
     ``cp1252`` for a logger that writes 'µs' or '°' that way: a file that is not in its
     encoding is refused naming the line, the byte and this key). A gzip, bzip2 or xz
     file (told by its first bytes, whatever its name) is read decompressed; zstd needs
-    the ``zstandard`` module.
+    the ``zstandard`` module. A last line cut short while written (no newline after it,
+    fields missing) is dropped, said on stderr and kept in the metadata
+    (``csv_dialect.dropped_partial_last_line``).
 ``frame``
     the record's frame convention (``enu-rfu`` default, ``ned-frd``).
 ``reference``

@@ -63,6 +63,9 @@ class Resolved:
     decimal: str
     header_lines: tuple[int, ...]             # 1-based line numbers of the header rows
     sniffed: tuple[str, ...]                  # the keys that were sniffed
+    #: the last line, cut short while written (no newline after it, fields missing), and
+    #: dropped: {"line": 1-based, "fields": found, "of": expected}, or None
+    dropped_last: dict | None = None
 
     def text(self) -> str:
         d = {"\t": "tab", "whitespace": "blanks"}.get(self.delimiter, repr(self.delimiter))
@@ -73,9 +76,12 @@ class Resolved:
         return f"read as: delimiter {d}, {head}{com}, decimal {self.decimal!r}"
 
     def record(self) -> dict:
-        return {"delimiter": self.delimiter, "header_rows": self.header_rows,
-                "comment": list(self.comment), "skip_rows": self.skip_rows,
-                "decimal": self.decimal, "sniffed": list(self.sniffed)}
+        out = {"delimiter": self.delimiter, "header_rows": self.header_rows,
+               "comment": list(self.comment), "skip_rows": self.skip_rows,
+               "decimal": self.decimal, "sniffed": list(self.sniffed)}
+        if self.dropped_last is not None:
+            out["dropped_partial_last_line"] = dict(self.dropped_last)
+        return out
 
 
 def _split(line: str, delimiter: str) -> list[str]:
@@ -271,7 +277,40 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
     names = (names + [f"col{j + 1}" for j in range(len(names), width)])[:width]
     df.columns = names
     lines = np.setdiff1d(np.arange(n_lines), np.fromiter(skip, dtype=np.int64, count=len(skip)))
-    return df, (lines + 1 if len(lines) == len(df) else None), resolved
+    lines = lines + 1 if len(lines) == len(df) else None
+    cut = _partial_last_row(path, compression, df)
+    if cut is not None:
+        # a logger killed mid-write: the last line has no newline and fewer fields
+        from dataclasses import replace
+
+        df = df.iloc[:-1]
+        cut["line"] = int(lines[-1]) if lines is not None else None
+        lines = lines[:-1] if lines is not None else None
+        resolved = replace(resolved, dropped_last=cut)
+    return df, lines, resolved
+
+
+def _partial_last_row(path: Path, compression, df) -> dict | None:
+    """{"fields", "of"} when the file ends without a newline and its last data row misses
+    fields (empty cells where the rows before have values), else None."""
+    if len(df) < 2:
+        return None
+    with _opener(path, compression)() as fh:
+        if compression is None:
+            fh.seek(-1, 2)
+            last = fh.read(1)
+        else:
+            last = b""
+            for chunk in iter(lambda: fh.read(1 << 20), b""):
+                last = chunk[-1:]
+    if last in (b"\n", b"\r"):
+        return None
+    tail = df.iloc[-1].isna().to_numpy()
+    before = df.iloc[-2].isna().to_numpy()
+    if not (tail & ~before).any():
+        return None
+    n = df.shape[1]
+    return {"fields": int(n - tail.sum()), "of": int(n)}
 
 
 def _names(header: list[list[str]], name_row: int | None, path: Path) -> list[str]:

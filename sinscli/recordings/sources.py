@@ -111,12 +111,13 @@ class CsvSource(Source):
                 what = "missing or non-numeric" if not nan_ok else "non-numeric or infinite"
                 raise ArtefactError(f"{self.where}: column {name!r} has {int(bad.sum())} "
                                     f"{what} value(s), first at data row {r} "
-                                    f"({raw.iloc[r]!r}{self._line(r)})")
+                                    f"({_cell(raw.iloc[r])}{self._line(r)})")
             out[:, j] = col
         return out, list(names)
 
     def _line(self, r):
         return f", line {int(self.lines[r])}" if self.lines is not None else ""
+
 
     def labels(self, name, key, mapping):
         lab = self._column(name, key, mapping)
@@ -142,6 +143,15 @@ class CsvSource(Source):
 
         col = self.df[name]
         return col.to_numpy(dtype=np.int64) if pd.api.types.is_integer_dtype(col) else None
+
+
+def _cell(value) -> str:
+    """A cell as the file has it: ``empty``, or its text quoted."""
+    import pandas as pd
+
+    if value is None or (not isinstance(value, str) and pd.isna(value)):
+        return "empty"
+    return repr(str(value))
 
 
 def _is_nan_text(raw) -> np.ndarray:
