@@ -157,9 +157,13 @@ def _undecodable(path: Path, compression, encoding: str) -> str:
                 hint = (f"; read as latin-1 the line is {latin[:60]!r}: if the logger writes "
                         "Latin-1 / Windows-1252, give csv.encoding: latin-1 (or cp1252) in "
                         "the mapping") if encoding.startswith("utf") else ""
-                return (f"not {encoding} text: byte 0x{byte:02x} at line {n}, column "
-                        f"{exc.start + 1}{hint}")
-    return f"not {encoding} text"
+                return (f"not {_shown(encoding)} text: byte 0x{byte:02x} at line {n}, "
+                        f"column {exc.start + 1}{hint}")
+    return f"not {_shown(encoding)} text"
+
+
+def _shown(encoding: str) -> str:
+    return "UTF-8" if encoding.lower().replace("_", "-") in ("utf-8", "utf8") else encoding
 
 
 def _scan(path: Path, dialect: CsvDialect):
