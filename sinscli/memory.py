@@ -9,9 +9,11 @@ pandas and pyarrow copies included; the interpreter and libraries, ~0.2 GB, excl
 a margin. What is available is the least of:
 
 - ``MemAvailable`` of ``/proc/meminfo`` (Linux), else free physical pages (``os.sysconf``);
-- the cgroup's memory limit less its usage (v2 ``memory.max`` − ``memory.current`` of the
-  process's cgroup, v1 ``memory.limit_in_bytes`` − ``memory.usage_in_bytes``): a container
-  or a systemd slice is killed at its limit, whatever the machine has free;
+- the cgroup's memory limit less its anonymous memory (v2 ``memory.max`` less
+  ``memory.stat`` ``anon`` of the process's cgroup, v1 ``memory.limit_in_bytes`` less
+  ``total_rss``; the usage file when there is no ``memory.stat``; the page cache is given
+  back before the limit bites): a container or a systemd slice is killed at its limit,
+  whatever the machine has free;
 - the address-space limit (``RLIMIT_AS``, ``ulimit -v``) less the process's mapped size
   (``VmSize``): past it every allocation fails with ``MemoryError``;
 - the environment variable ``SINSCLI_MEMORY_LIMIT`` (bytes, or with a suffix K, M, G, T),
@@ -95,10 +97,27 @@ def _cgroup_room(proc_cgroup: str = "/proc/self/cgroup", root: str = "/sys/fs/cg
         limit = _read_int(f"{folder}/{limit_file}")
         if limit is None or limit >= 2**60:     # "max", or v1's "no limit" (2^63 − page)
             continue
-        used = _read_int(f"{folder}/{usage_file}") or 0
+        # the page cache counts in the usage but is given back before the limit bites:
+        # only anonymous memory (v2 'anon', v1 'total_rss') is taken
+        used = _stat(f"{folder}/memory.stat", ("anon", "total_rss", "rss"))
+        if used is None:
+            used = _read_int(f"{folder}/{usage_file}") or 0
         return max(limit - used, 0), (f"cgroup limit {format_bytes(limit)} less "
                                       f"{format_bytes(used)} in use, {folder}/{limit_file}")
     return None, ""
+
+
+def _stat(path: str, keys) -> int | None:
+    """The first of ``keys`` found in a cgroup ``memory.stat`` file (bytes), or None."""
+    try:
+        with open(path, encoding="ascii") as f:
+            found = dict(line.split()[:2] for line in f if len(line.split()) >= 2)
+    except (OSError, ValueError):
+        return None
+    for k in keys:
+        if k in found and found[k].isdigit():
+            return int(found[k])
+    return None
 
 
 def _address_space_room() -> tuple[int | None, str]:

@@ -33,6 +33,14 @@ def test_cgroup_v2_limit_less_usage(tmp_path):
     assert room == 1073741824 - 314572800 and "memory.max" in how
 
 
+def test_cgroup_page_cache_is_not_counted_as_used(tmp_path):
+    # memory.current holds 600 MB of which 500 MB is page cache: 100 MB anonymous
+    _tree(tmp_path, {"proc": "0::/job\n", "cg/job/memory.max": "1000000000\n",
+                     "cg/job/memory.current": "600000000\n",
+                     "cg/job/memory.stat": "anon 100000000\nfile 500000000\n"})
+    assert _cgroup_room(str(tmp_path / "proc"), str(tmp_path / "cg"))[0] == 900_000_000
+
+
 def test_cgroup_v2_without_a_limit_and_v1_with_one(tmp_path):
     _tree(tmp_path, {"proc": "4:memory:/docker/abc\n0::/\n",
                      "cg/memory.max": "max\n",
