@@ -215,7 +215,6 @@ DRAWERS = {"attitude": attitude, "imu": imu, "allan_curve": allan, "coning_sweep
 def figure_of(path, title: str | None = None):
     """The figure of the artefact at ``path`` (its schema's drawer)."""
     from sinscli.io import read_table
-    from sinscli.io.parquet import sinscli_metadata  # noqa: F401 - read_table names errors
 
     table = read_table(path)
     name = table.meta.get("schema")
