@@ -101,7 +101,8 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
     k_dom = dominant(comps)
     budget = env.budget_deg_h
     rows = []
-    for m in method_list(env.methods):
+    methods = method_list(env.methods)
+    for m in methods:
         s = summarise(drifts(m, comps, rates), k_dom, env.law_tolerance)
         in_range = _in_range(m, comps, rates, s["bound_deg_h"])
         ns = costs.of(m)
@@ -130,7 +131,7 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
     needed = None
     if best is None:
         out = []
-        for m in method_list(env.methods):
+        for m in methods:
             for comp in ((False, True) if compensation else (False,)):
                 r = _solve_rate(m, comps, k_dom, env.law_tolerance, budget, comp, f_max)
                 cost = costs.of(m) + (costs.compensation_ns if comp else 0.0)
@@ -138,7 +139,7 @@ def advise(env, costs: Costs, compensation: bool = True) -> Advice:
                             "core_pct": Costs.core_pct(cost, r)})
         needed = pd.DataFrame(out).dropna(subset=["rate_hz"]).sort_values("core_pct")
     dropped = tuple(float(r) for r in env.rates_hz if f_max / r > MAX_MU)
-    uncosted = tuple(m.name for m in method_list(env.methods) if not np.isfinite(costs.of(m)))
+    uncosted = tuple(m.name for m in methods if not np.isfinite(costs.of(m)))
     return Advice(options, pareto, best, closest, needed, budget, k_dom, dropped, uncosted)
 
 

@@ -23,8 +23,8 @@ from sinscli.errors import ArtefactError, UsageError
 BATCH_ROWS = 65536
 FORMATS = ("csv", "jsonl")
 ANGLES = ("rad", "deg")
-#: unit of a column -> (factor, unit) when angles are asked for in degrees
-_DEGREES = {"rad": (180 / math.pi, "deg"), "rad/s": (180 / math.pi, "deg/s")}
+#: unit of a column -> its unit when angles are asked for in degrees (numpy.degrees)
+_DEGREES = {"rad": "deg", "rad/s": "deg/s"}
 
 
 def format_of(path: str, fmt: str | None) -> str:
@@ -49,7 +49,7 @@ def unit_name(unit: str) -> str:
 
 
 def plan(path, columns=None, angles: str = "rad"):
-    """(Parquet file, [(column, output name, factor)]) of ``path``; ``columns`` the names
+    """(Parquet file, [(column, output name, in degrees)]) of ``path``; ``columns`` the names
     to keep (default all, in the file's order); unknown names refused with the nearest."""
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -77,11 +77,9 @@ def plan(path, columns=None, angles: str = "rad"):
     out = []
     for c in chosen:
         unit = units.get(c, "-")
-        factor = 1.0
-        if angles == "deg" and unit in _DEGREES:
-            factor, unit = _DEGREES[unit]
-        suffix = unit_name(unit)
-        out.append((c, f"{c}_{suffix}" if suffix else c, factor))
+        degrees = angles == "deg" and unit in _DEGREES
+        suffix = unit_name(_DEGREES[unit] if degrees else unit)
+        out.append((c, f"{c}_{suffix}" if suffix else c, degrees))
     return pf, out
 
 
@@ -112,10 +110,10 @@ def write(stream, pf, cols, fmt: str) -> int:
         stream.write(",".join(n for _, n, _ in cols) + "\n")
     for batch in pf.iter_batches(batch_size=BATCH_ROWS, columns=names):
         arrays = []
-        for (c, _, factor), arr in zip(cols, batch.columns):
+        for (c, _, degrees), arr in zip(cols, batch.columns):
             a = arr.to_numpy(zero_copy_only=False)
-            if factor != 1.0:
-                a = np.degrees(a) if factor == 180 / math.pi else a * factor
+            if degrees:
+                a = np.degrees(a)
             arrays.append(a.tolist() if fmt == "jsonl" else a)
         n = batch.num_rows
         if fmt == "csv":

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sinscli.errors import ArtefactError, UsageError
+from sinscli.errors import ArtefactError, SinsError, UsageError
 
 #: formats matplotlib writes that a user asks for by extension
 FORMATS = (".png", ".svg", ".pdf")
@@ -134,7 +134,7 @@ def imu(table, title):
         from sinscli.static_intervals import static_intervals
 
         runs = static_intervals(d[list(GYRO)].to_numpy(float), a, 1.0 / dt)
-    except Exception:              # a record the detector cannot judge: no shading
+    except SinsError:              # a record the detector cannot judge: no shading
         runs = []
     for ax in axes:
         _spans(ax, t, runs, "C2", "static (detector)")

@@ -166,14 +166,15 @@ def _shown(encoding: str) -> str:
     return "UTF-8" if encoding.lower().replace("_", "-") in ("utf-8", "utf8") else encoding
 
 
-def _scan(path: Path, dialect: CsvDialect):
-    """One pass over the lines: the lines to skip, the first non-skipped ones, the count."""
-    given = (dialect.comment,) if dialect.comment is not None else None
-    blank_or_top, by_prefix, head = [], {p: [] for p in (given or COMMENT_PREFIXES)}, []
-    n = 0
+def _scan(path: Path, dialect: CsvDialect, compression: str | None = None):
+    """One pass over the lines: the lines to skip, the first non-skipped ones, the count,
+    and whether the last line ends with a newline."""
     import io
 
-    raw = _opener(path, compression_of(path))()
+    given = (dialect.comment,) if dialect.comment is not None else None
+    blank_or_top, by_prefix, head = [], {p: [] for p in (given or COMMENT_PREFIXES)}, []
+    n, line = 0, "\n"
+    raw = _opener(path, compression)()
     with io.TextIOWrapper(raw, encoding=_encoding(dialect)) as fh:
         for n, line in enumerate(fh, 1):
             i = n - 1
@@ -190,7 +191,7 @@ def _scan(path: Path, dialect: CsvDialect):
     skipped = set(blank_or_top)
     for p in comments:
         skipped.update(by_prefix[p])
-    return n, skipped, comments, head
+    return n, skipped, comments, head, line.endswith(("\n", "\r"))
 
 
 def read_csv_columns(path: Path, dialect: CsvDialect):
@@ -221,7 +222,7 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
             raise ArtefactError(f"{path}: not a readable CSV (a binary file, not CSV text: "
                                 "NUL bytes near its start)")
     try:
-        n_lines, skipped, comments, head = _scan(path, dialect)
+        n_lines, skipped, comments, head, ends_newline = _scan(path, dialect, compression)
     except UnicodeDecodeError:
         what = _undecodable(path, compression, _encoding(dialect).replace("-sig", ""))
         raise ArtefactError(f"{path}: not a readable CSV ({what})") from None
@@ -282,7 +283,7 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
     df.columns = names
     lines = np.setdiff1d(np.arange(n_lines), np.fromiter(skip, dtype=np.int64, count=len(skip)))
     lines = lines + 1 if len(lines) == len(df) else None
-    cut = _partial_last_row(path, compression, df)
+    cut = None if ends_newline else _partial_last_row(df)
     if cut is not None:
         # a logger killed mid-write: the last line has no newline and fewer fields
         from dataclasses import replace
@@ -294,20 +295,10 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
     return df, lines, resolved
 
 
-def _partial_last_row(path: Path, compression, df) -> dict | None:
-    """{"fields", "of"} when the file ends without a newline and its last data row misses
-    fields (empty cells where the rows before have values), else None."""
+def _partial_last_row(df) -> dict | None:
+    """{"fields", "of"} when the last data row of a file that ends without a newline misses
+    fields (empty cells where the row before has values), else None."""
     if len(df) < 2:
-        return None
-    with _opener(path, compression)() as fh:
-        if compression is None:
-            fh.seek(-1, 2)
-            last = fh.read(1)
-        else:
-            last = b""
-            for chunk in iter(lambda: fh.read(1 << 20), b""):
-                last = chunk[-1:]
-    if last in (b"\n", b"\r"):
         return None
     tail = df.iloc[-1].isna().to_numpy()
     before = df.iloc[-2].isna().to_numpy()
