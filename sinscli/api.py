@@ -20,6 +20,7 @@ Units are SI (s, rad, rad/s, m/s²) except where a name says ``_deg``.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from sinscli.alignment.artefact import Alignment
@@ -115,7 +116,8 @@ def align(record, *, latitude_deg: float | None = None, window=None,
 
     Parameters
     ----------
-    record : Record or path of an IMU Parquet (calibrated: not raw counts).
+    record : Record or path of an IMU Parquet; raw counts only with a calibration (the
+        config's ``calibration``, applied before leveling unless the record is calibrated).
     latitude_deg : site latitude, degrees [default: the config's, else the record's].
     window : (t0, t1) s of the record's stamps [default: the static window detected].
     heading : ``"auto"`` (gyrocompass when well conditioned, else heading unknown),
@@ -140,7 +142,35 @@ def align(record, *, latitude_deg: float | None = None, window=None,
              if v is not None}
     cfg = load_settings(AlignmentConfig, config, overrides, given)
     rec = Record.of(record)
-    return align_table(rec.table, cfg, str(rec.path) if rec.path is not None else "record")
+    where = str(rec.path) if rec.path is not None else "record"
+    rec, applied = _calibrated_for_alignment(rec, cfg.calibration, where)
+    result = align_table(rec.table, cfg, where)
+    return dataclasses.replace(result, calibration=applied)
+
+
+def _calibrated_for_alignment(rec: Record, calibration, where: str):
+    """(record, ``{file, digest}`` or None): the record corrected by ``calibration`` (a
+    path) unless it already is. Leveling on uncorrected accelerometers would tilt the
+    attitude by bias/g (0.5 m/s² of a MEMS triad: 3°), and the gyro bias measured there
+    would be the raw one, which a calibrated integration removes a second time."""
+    from sinscli.pipeline.calibration import calibration_digest, load_calibration
+
+    meta = rec.meta
+    if meta.get("calibrated") is True:
+        done = meta.get("calibration") or {}
+        if calibration is not None and done.get("digest") is not None:
+            digest = calibration_digest(load_calibration(calibration))
+            if digest != done["digest"]:
+                raise SinsError(f"{where} is calibrated by {done.get('file')}, whose "
+                                f"coefficients differ from {calibration}'s: give the "
+                                "calibration the record was corrected by, or the raw record",
+                                option="calibration", value=str(calibration))
+        return rec, {"file": done.get("file"), "digest": done.get("digest")}
+    if calibration is None:
+        return rec, None
+    rec = Calibration.load(calibration).apply(rec, where)
+    info = rec.meta["calibration"]
+    return rec, {"file": info["file"], "digest": info["digest"]}
 
 
 def noise(record, *, window=None, sections=None, detect: bool = False, config=None,

@@ -34,6 +34,8 @@ KIND = "alignment"
 VERSION = 1
 HEADINGS = ("gyrocompass", "given", "unknown")
 _ANGLES = ("yaw", "pitch", "roll")
+#: ``Alignment.calibration`` of an artefact that does not say (older than the key)
+_UNRECORDED = {"file": None, "digest": None, "recorded": False}
 
 
 @dataclass(frozen=True)
@@ -78,6 +80,10 @@ class Alignment:
     #: the error sources the expected accuracy counts: {noise | accel | gyro | accel_bias |
     #: gyro_bias: what}
     accuracy_counts: dict = field(default_factory=dict)
+    #: the calibration the aligned outputs were corrected by, ``{file, digest}``
+    #: (:func:`sinscli.pipeline.calibration.calibration_digest`), or None for outputs as
+    #: recorded; `integrate` refuses to apply another (or none) to the same attitude
+    calibration: dict | None = None
     #: the file it was loaded from or saved to (not part of the artefact)
     path: Path | None = field(default=None, compare=False, repr=False)
 
@@ -139,6 +145,7 @@ class Alignment:
             "detector": self.detector,
             "gyrocompass": self.gyrocompass,
             "source": self.source,
+            "calibration": self.calibration,
         }
 
 
@@ -210,7 +217,9 @@ def from_dict(doc: dict) -> Alignment:
         gyro_bias_note=str(doc.get("gyro_bias_note", "")),
         detector=doc.get("detector") or {}, gyrocompass=doc.get("gyrocompass") or {},
         source=doc.get("source"),
-        accuracy_counts=doc.get("expected_accuracy_counts") or {})
+        accuracy_counts=doc.get("expected_accuracy_counts") or {},
+        # absent from alignments written before it was recorded: "unknown", not "none"
+        calibration=doc.get("calibration", _UNRECORDED))
 
 
 def read_alignment(path: Path | str) -> Alignment:

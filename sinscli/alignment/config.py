@@ -110,8 +110,10 @@ class AlignmentConfig:
     given_heading: float | None = spec(None, unit="rad", doc="compass heading, clockwise from north")
     gyro: GyroSpec | None = spec(None)
     accel: AccelSpec | None = spec(None)
-    calibration: str | None = spec(None, doc="calibration YAML whose coefficient standard "
-                                             "errors are the residual biases counted")
+    calibration: str | None = spec(None, doc="calibration YAML applied to the outputs before "
+                                             "leveling (unless the record is calibrated "
+                                             "already); its coefficients' standard errors "
+                                             "are the residual biases counted")
     accel_bias: float = spec(STATED_ACCEL_BIAS, unit="m/s^2", ge=0.0,
                              doc="stated accelerometer bias (1σ per axis) counted when no "
                                  "calibration is given")

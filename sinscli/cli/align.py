@@ -29,10 +29,13 @@ from sinscli.cli.options import (config_option, force_option, output_option, qui
                                  "unknown; gyrocompass: refuse instead; unknown: level only "
                                  "[default: key 'heading', auto].")
 @click.option("--calibration", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Calibration YAML the record was corrected with: the standard errors of "
-                   "its coefficients (bias_se, matrix_se) are the residual biases the "
-                   "expected accuracy counts [default: key 'calibration', else the record's "
-                   "metadata 'calibration', else the stated biases].")
+              help="Calibration YAML: applied to a raw or uncalibrated record before "
+                   "leveling (the alignment then belongs to `integrate --calibration` with "
+                   "the same file; a record calibrated already must have been corrected "
+                   "with it); the standard errors of its coefficients (bias_se, matrix_se) "
+                   "are the residual biases the expected accuracy counts [default: key "
+                   "'calibration', else the record's metadata 'calibration', else the stated "
+                   "biases].")
 @click.option("--accel-bias-mg", type=float, default=None,
               help="Stated accelerometer bias (1σ per axis) counted when no calibration is "
                    "given [default: 20 mg, an uncalibrated consumer MEMS IMU's: Bosch "

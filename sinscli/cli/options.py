@@ -12,6 +12,7 @@ gives them one meaning:
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import re
 import sys
@@ -209,13 +210,18 @@ def set_option(example: str):
 
 
 def time_span(ctx, param, value):
-    """click callback for a ``T0:T1`` option (seconds): ``[t0, t1]`` with t1 > t0, or None."""
+    """click callback for a ``T0:T1`` option (seconds): ``[t0, t1]`` with t1 > t0, or None;
+    ``T0:`` (no end) runs to the end of the record (t1 = inf)."""
     if value is None:
         return None
     try:
-        t0, t1 = (float(v) for v in value.split(":"))
+        t0, t1 = (float(v) if v.strip() or k == 0 else math.inf
+                  for k, v in enumerate(value.split(":")))
     except ValueError:
-        raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
+        raise click.BadParameter(f"{value!r} is not T0:T1 or T0: (seconds, e.g. 0:60 or "
+                                 "30:)") from None
+    if not (math.isfinite(t0) and not math.isnan(t1)):
+        raise click.BadParameter(f"{value!r}: T0 must be a finite number of seconds")
     if not t1 > t0:
         raise click.BadParameter(f"{value!r}: T1 must be after T0")
     return [t0, t1]

@@ -81,6 +81,19 @@ def resolve_calibration(value) -> tuple[dict, Path | str]:
     return load_calibration(value), Path(value)
 
 
+def calibration_digest(doc: dict) -> str:
+    """A digest (16 hex digits) of the coefficients of a calibration document: what a
+    calibration does to the outputs, not its file name or its report."""
+    import hashlib
+    import json
+
+    coeffs = {t: {k: np.asarray(doc[t][k], dtype=float).tolist()
+                  for k in ("bias", "matrix", "g_sensitivity") if doc[t].get(k) is not None}
+              for t in _TRIADS if isinstance(doc.get(t), dict)}
+    text = json.dumps(coeffs, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
 def load_calibration(path: Path | str) -> dict:
     """The calibration artefact (kind ``calibration``), its triads checked: a 3-vector
     bias and an invertible 3 × 3 matrix each (ArtefactError naming the file and key)."""
@@ -124,7 +137,7 @@ def check_compatible(doc: dict, path: Path | str, meta: dict, where: str) -> dic
         raise SinsError(f"{where} is already calibrated (by {done}): apply {path} to the raw "
                         "record it was made from", file=str(path))
     units = meta.get("units", {})
-    out = {"file": str(path)}
+    out = {"file": str(path), "digest": calibration_digest(doc)}
     for triad, (kind_key, cols) in _TRIADS.items():
         if not isinstance(doc.get(triad), dict):
             continue

@@ -73,3 +73,35 @@ def alignment_attitude(path, conv: str, t_start: float, h: float):
                         f"{w.t_end_s:g} s, but the integration starts at {t_start:g} s "
                         "(integrate from a start on that window, or align there)", file=path)
     return a
+
+
+def check_alignment_calibration(alignment, calibration: dict | None, where) -> None:
+    """Refuse an alignment made on outputs corrected otherwise than the integration's.
+
+    ``calibration`` is the integration's (``{file, digest}`` of ``--calibration``, else the
+    calibrated record's own, else None). An alignment levels on the accelerometers and
+    measures the gyro bias as the outputs were then: on raw outputs its tilt carries the
+    accelerometer bias (bias/g rad) and its bias is the raw one, which a calibrated
+    integration would remove twice. Alignments older than the record of it pass
+    unchecked."""
+    made = alignment.calibration
+    if isinstance(made, dict) and made.get("recorded") is False:
+        return
+    name = alignment.path or "the alignment"
+    mine = (calibration or {}).get("digest")
+    theirs = (made or {}).get("digest")
+    if mine == theirs:
+        return
+    if made is None:
+        why = (f"was made on uncorrected outputs, but the integration applies "
+               f"{calibration.get('file')}: align with --calibration {calibration.get('file')}"
+               " (the attitude was leveled on the raw accelerometers, and its gyro bias is "
+               "the raw one)")
+    elif calibration is None:
+        why = (f"was made on outputs corrected by {made.get('file')}, but {where} is "
+               f"integrated uncorrected: give --calibration {made.get('file')}")
+    else:
+        why = (f"was made on outputs corrected by {made.get('file')} (coefficients "
+               f"{theirs}), but the integration applies {calibration.get('file')} "
+               f"({mine}): align and integrate with the same calibration")
+    raise SinsError(f"the alignment {why}", file=name)

@@ -8,6 +8,8 @@ Errors name the spec field (``SinsError.option``) and the source's file.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from sinscli.errors import SinsError
@@ -29,7 +31,8 @@ def window_span(stream, window, option: str, batch_rows: int = BATCH_ROWS) -> sl
     from sinscli.io.schemas import T
 
     t0, t1 = window
-    tol = 1e-9 * max(1.0, abs(t0), abs(t1))
+    # an open end (T0:, stored as inf) runs to the record's last stamp
+    tol = 1e-9 * max(1.0, abs(t0), abs(t1) if np.isfinite(t1) else 0.0)
     first = last = None
     ends = []
     for row, cols in stream.batches([T], 0, None, batch_rows):
@@ -44,7 +47,7 @@ def window_span(stream, window, option: str, batch_rows: int = BATCH_ROWS) -> sl
             last = row + int(inside[-1])
         end = t[-1]
     step = ends[1] - ends[0] if ends and ends[1] is not None else 0.0
-    if not ends or t0 < ends[0] - tol - step or t1 > end + tol:
+    if not ends or t0 < ends[0] - tol - step or (t1 > end + tol and math.isfinite(t1)):
         lo, hi = (ends[0], end) if ends else (np.nan, np.nan)
         raise SinsError(f"lies outside the record (time stamps {lo:g} to {hi:g} s)",
                         option=option, value=window, file=stream.path)
@@ -78,8 +81,24 @@ def span_rows(stream, spec, batch_rows: int = BATCH_ROWS):
         return int(idx[0]), int(idx[-1]) + 1, {"section": spec.section}
     if spec.window is not None:
         s = window_span(stream, spec.window, "window", batch_rows)
-        return s.start, s.stop, {"window_s": list(spec.window)}
+        return s.start, s.stop, {"window_s": [float(v) if math.isfinite(v) else None
+                                              for v in spec.window]}
+    if spec.alignment is not None:
+        # the alignment's attitude holds on its static window only: with no span given the
+        # integration starts there rather than being refused at the record's first stamp
+        t0 = _alignment_start_s(spec.alignment)
+        s = window_span(stream, (t0, np.inf), "alignment", batch_rows)
+        return s.start, s.stop, {"from_alignment_s": t0}
     return 0, stream.rows, {"whole": True}
+
+
+def _alignment_start_s(alignment) -> float:
+    """The first stamp (s) of the static window of ``alignment`` (a path or an
+    :class:`~sinscli.alignment.Alignment`)."""
+    from sinscli.alignment import Alignment, read_alignment
+
+    a = alignment if isinstance(alignment, Alignment) else read_alignment(alignment)
+    return float(a.window.t_start_s)
 
 
 def _outputs(stream, calibration, cols, step, accel: bool):

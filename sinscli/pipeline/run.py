@@ -133,6 +133,12 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
         return initial_from_meta(meta)
 
     c0, source_label, alignment = initial_attitude(spec, conv, mount, t_start, h, truth_start, a)
+    if alignment is not None:
+        from sinscli.pipeline.initial import check_alignment_calibration
+
+        check_alignment_calibration(alignment, out_meta.get("calibration")
+                                    or (meta.get("calibration") if meta.get("calibrated")
+                                        else None), path)
     lat, frame_rate = frame_of(spec, alignment, conv)
     out_meta["latitude_deg"] = lat
     plan = Plan(source, m, h, kind, a, b, conv, doc, truth, ref, spec.rate_to_increment,
@@ -237,7 +243,9 @@ def _finish(r: Resolved, est, output, sink) -> None:
 
         r.meta["mounting"] = {"given": True, **describe(r.mount, conv)}
     b0 = r.c0 @ r.mount
-    euler_deg = [float(v) + 0.0 for v in np.degrees(euler_from_dcm(b0, conv))]
+    # an unknown heading is yaw 0 up to rounding: print 0, not -1.3e-22
+    euler_deg = [float(v) if abs(v) > 1e-12 else 0.0
+                 for v in np.degrees(euler_from_dcm(b0, conv))]
     t_end = output.t_end if output.t_end is not None else r.t_start
     r.meta.update({
         "method": plan.method.name, "frame": conv, "update_interval_s": plan.T,
@@ -247,6 +255,9 @@ def _finish(r: Resolved, est, output, sink) -> None:
                              "q": [float(v) for v in quat_from_dcm(b0)]},
         "columns": list(sink.names), "every": int(spec.every),
         "streamed": {"batch_rows": int(plan.batch_rows)}})
+    if "from_alignment_s" in r.label:
+        r.lines.insert(0, f"starting at {r.t_start:g} s, on the alignment's static window "
+                          "(give --window or --section for another span)")
     r.lines.insert(0, f"initial attitude: {r.source_label}: yaw {euler_deg[0]:.6g}, pitch "
                       f"{euler_deg[1]:.6g}, roll {euler_deg[2]:.6g} deg ({conv})")
 

@@ -170,5 +170,8 @@ def _conflict(a: str, b: str):
 def _check_span(name: str, span) -> None:
     if span is None:
         return
-    if np.shape(span) != (2,) or not np.all(np.isfinite(span)) or not span[0] < span[1]:
-        raise UsageError("give T0:T1 with T0 < T1 (s)", option=name, value=span)
+    # T1 = +inf is an open end (``T0:``): up to the record's last stamp
+    if (np.shape(span) != (2,) or not np.isfinite(span[0]) or np.isnan(span[1])
+            or not span[0] < span[1]):
+        raise UsageError("give T0:T1 (or T0: to the end) with T0 < T1 (s)", option=name,
+                         value=span)
