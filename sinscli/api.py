@@ -35,7 +35,7 @@ __all__ = ["Alignment", "Attitude", "Calibration", "CalibrationSession", "Record
 
 
 def import_recording(path, mapping, *, no_check=(), sort: bool = False,
-                     split_gaps: bool = False):
+                     split_gaps: bool = False, fill_gaps: int | None = None):
     """Read a recording (CSV in any dialect, or a NumPy ``.npz``) through a YAML mapping.
 
     Parameters
@@ -47,6 +47,9 @@ def import_recording(path, mapping, *, no_check=(), sort: bool = False,
     no_check : iterable of str, plausibility checks to override (``"all"``: every one).
     sort : sort rows by time instead of refusing rows out of order.
     split_gaps : split the record at gaps in its time stamps instead of refusing them.
+    fill_gaps : fill gaps of at most this many missing samples by linear interpolation,
+        the rows flagged 1 in column ``filled`` and listed in metadata
+        ``time_base.filled`` [default: the mapping's ``time_base.fill_gaps``, 0].
 
     Returns
     -------
@@ -63,8 +66,12 @@ def import_recording(path, mapping, *, no_check=(), sort: bool = False,
     from sinscli.calibration.session import import_schedule
     from sinscli.recordings.importer import import_recording as _import
 
+    if fill_gaps is not None and (isinstance(fill_gaps, bool) or not isinstance(fill_gaps, int)
+                                  or fill_gaps < 0):
+        raise SinsError(f"must be a whole number of samples >= 0, got {fill_gaps!r}",
+                        option="fill_gaps")
     tables = _import(path, mapping, no_check, sort=sort, split=split_gaps,
-                     resolve_schedule=import_schedule)
+                     resolve_schedule=import_schedule, fill_gaps=fill_gaps)
     records = [Record(t.data, {**t.meta, "units": t.units}) for t in tables]
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     return records if split else records[0]

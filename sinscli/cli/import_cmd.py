@@ -29,10 +29,15 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 @click.option("--split-gaps", is_flag=True,
               help="Write one IMU Parquet per segment between gaps in the time stamps "
                    "instead of refusing them (mapping key time_base.gaps: split).")
+@click.option("--fill-gaps", type=click.IntRange(0, 1000), default=None, metavar="K",
+              help="Fill each gap of at most K missing samples by linear interpolation "
+                   "(rows flagged 1 in column 'filled', counted in the metadata); longer "
+                   "gaps are still refused or split (mapping key time_base.fill_gaps).")
 @no_check_option()
 @force_option
 @quiet_option
-def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, quiet):
+def import_cmd(recording, mapping, output, sort, split_gaps, fill_gaps, no_check, force,
+               quiet):
     """Turn a recording into an IMU Parquet through a YAML mapping: a CSV in any dialect
     (delimiter, header rows, comments; sniffed when not given) or a NumPy .npz; gyro and
     accelerometer units, rates or increments; a sample rate, the archive's rate key or a
@@ -72,7 +77,7 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
                        "; ".join(f"{p}: {w}" for p, (_, w) in zip(files, needs)),
                        "split the recording")
     tables = import_recording(recording, mapping, no_check=no_check, sort=sort,
-                              split_gaps=split_gaps)
+                              split_gaps=split_gaps, fill_gaps=fill_gaps)
     tables = tables if isinstance(tables, list) else [tables]
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     paths = ([sibling(output, SEGMENT_SUFFIX.format(k=k + 1)) for k in range(len(tables))]
@@ -96,6 +101,11 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
         click.echo(f"  {_files_line(meta)}")
     if summary(meta["plausibility"]):
         click.echo(f"  {summary(meta['plausibility'])}")
+    filled = meta["time_base"].get("filled")
+    if filled:
+        click.echo(f"  note: filled {len(filled['gaps'])} gap(s) of up to "
+                   f"{filled['max_samples']} sample(s) by interpolation: {filled['rows']} "
+                   "row(s), flagged in column 'filled'", err=True)
     cut = meta.get("csv_dialect", {}).get("dropped_partial_last_line")
     if cut:
         where = f"line {cut['line']}" if cut.get("line") else "the last line"

@@ -121,7 +121,9 @@ IMU = Schema(
              *(Column(c, ("-",), required=False) for c in TRUTH_Q),
              *(Column(c, ("rad/s",), required=False) for c in TRUTH_GYRO),
              *(Column(c, ("m/s^2",), required=False) for c in TRUTH_ACCEL),
-             *(Column(c, ("-",), required=False) for c in REF_Q)),
+             *(Column(c, ("-",), required=False) for c in REF_Q),
+             # 1 on a row interpolated into a gap on request (recordings.gap_fill), else 0
+             Column("filled", ("-",), required=False, kind="int")),
     time_column=T,
     nan_ok=REF_Q,
     check=_check_imu,

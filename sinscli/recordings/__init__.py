@@ -26,7 +26,8 @@ time: exactly one of
     in Hz); ``columns.time`` with ``time_unit`` (``s``, ``ms``, ``us``, ``ns``, or
     ``datetime``: ISO 8601 text, UTC without a zone; datetime64 in an archive). Stamps get
     the fitted time base of :mod:`.time_base` (``time_base.jitter_tolerance``, default a
-    quarter interval; ``time_base.gaps: refuse | split``). ``t`` starts at 0; the first
+    quarter interval; ``time_base.gaps: refuse | split``; ``time_base.fill_gaps: K``
+    fills gaps of at most K missing samples by interpolation, :mod:`.gap_fill`). ``t`` starts at 0; the first
     stamp is kept as ``t0_s``.
 ``sort``
     ``true``: sort rows by time (stable) instead of refusing rows out of order (also

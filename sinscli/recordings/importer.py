@@ -30,7 +30,7 @@ class Imported:
 
 def import_recording(path: Path | str | None, mapping_path: Path | str, no_check=(),
                      sort: bool = False, split: bool = False,
-                     resolve_schedule=None) -> list[Imported]:
+                     resolve_schedule=None, fill_gaps: int | None = None) -> list[Imported]:
     """Read a recording (CSV in any dialect, or ``.npz``) through its mapping.
 
     Parameters
@@ -47,6 +47,9 @@ def import_recording(path: Path | str | None, mapping_path: Path | str, no_check
         (:func:`sinscli.calibration.session.import_schedule`); passed in, so that the
         importer does not depend on the calibration. A mapping that names a schedule
         needs it.
+    fill_gaps : fill gaps of at most this many missing samples by interpolation
+        (:mod:`.gap_fill`; rows flagged in column ``filled``) [default: mapping
+        ``time_base.fill_gaps``, 0]
 
     Returns
     -------
@@ -71,14 +74,16 @@ def import_recording(path: Path | str | None, mapping_path: Path | str, no_check
     if not isinstance(mapping, Mapping):
         from sinscli.recordings.multifile import read_files
 
-        f, extra = read_files(path, mapping, mapping_path, sort, split)
+        f, extra = read_files(path, mapping, mapping_path, sort, split, fill_gaps)
         return assemble(f, mapping.record(), mp, split, no_check, resolve_schedule,
                         config=mapping.config(), extra=extra)
     if path is None:
         raise ConfigError(f"{mp}: names no files (files: ...); give the recording")
     f = read_file(Path(path), mapping, mp, sort)
     split = split or mapping.time_base.gaps == "split"
-    f.enforce(split, mp)
+    fill = mapping.time_base.fill_gaps if fill_gaps is None else fill_gaps
+    f = f.fill_gaps(fill)
+    f.enforce(split, mp, fill)
     return assemble(f, mapping, mp, split, no_check, resolve_schedule)
 
 
@@ -106,6 +111,11 @@ def assemble(f: FileData, mapping: Mapping, mp: str, split: bool, no_check=(),
     if f.labels is not None:
         data[SECTION] = f.labels
         units[SECTION] = "-"
+    if f.filled is not None:
+        from sinscli.recordings.gap_fill import FILLED
+
+        data[FILLED] = f.filled["flags"]
+        units[FILLED] = "-"
     meta = {"gyro_kind": g_kind, "accel_kind": a_kind, "sample_interval_s": tb.h,
             "frame": mapping.frame, "calibrated": False, "source": str(path), "mapping": mp,
             "mapping_config": config if config is not None else to_dict(mapping),
@@ -117,6 +127,8 @@ def assemble(f: FileData, mapping: Mapping, mp: str, split: bool, no_check=(),
     if f.fmt == "csv":
         meta["csv_dialect"] = f.source.dialect.record()
     meta["time_base"] = {**time_base.record(tb, t, row, t0), "order": f.order_info}
+    if f.filled is not None:
+        meta["time_base"]["filled"] = {k: v for k, v in f.filled.items() if k != "flags"}
     meta.update(extra or {})
     ref = mapping.reference
     if ref is not None:

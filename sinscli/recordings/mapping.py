@@ -138,6 +138,10 @@ class TimeBaseSpec:
     sensor: str | None = spec(None, choices=("gyro", "accel"),
                               doc="multi-file mapping: whose stamps are the record's time "
                                   "base (default gyro)")
+    fill_gaps: int = spec(0, ge=0, le=1000,
+                          doc="fill gaps of up to this many missing samples by linear "
+                              "interpolation, the rows flagged in column 'filled' "
+                              "(:mod:`.gap_fill`); 0: fill none")
 
 
 @dataclass(frozen=True)

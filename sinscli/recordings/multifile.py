@@ -54,7 +54,7 @@ def _si(f: FileData, sensor: str, values: np.ndarray) -> np.ndarray:
 
 
 def read_files(path, mm: MultiMapping, mapping_path: Path, sort: bool = False,
-               split: bool = False) -> tuple[FileData, dict]:
+               split: bool = False, fill_gaps: int | None = None) -> tuple[FileData, dict]:
     """Both files read, checked and merged onto the base sensor's stamps.
 
     Parameters
@@ -92,8 +92,11 @@ def read_files(path, mm: MultiMapping, mapping_path: Path, sort: bool = False,
     s_b, s_o = mm.sensor, mm.other
     b, o = reads[s_b], reads[s_o]
     split = split or b.mapping.time_base.gaps == "split"
-    b.enforce(split, mp)
-    o.enforce(False, mp)
+    fill = {s: (reads[s].mapping.time_base.fill_gaps if fill_gaps is None else fill_gaps)
+            for s in (s_b, s_o)}
+    b, o = b.fill_gaps(fill[s_b]), o.fill_gaps(fill[s_o])
+    b.enforce(split, mp, fill[s_b])
+    o.enforce(False, mp, fill[s_o])
     unit = o.mapping.gyro_unit if s_o == "gyro" else o.mapping.accel_unit
     kind = (CSV_GYRO_UNITS if s_o == "gyro" else CSV_ACCEL_UNITS)[unit][0]
     if kind == "increment":
@@ -136,7 +139,11 @@ def read_files(path, mm: MultiMapping, mapping_path: Path, sort: bool = False,
     labels = o.g_labels if s_o == "gyro" else o.a_labels
     merged = dataclasses.replace(merged, **{s_o: moved, s_o[0] + "_labels": labels})
     if (a, z) != (0, len(b.t)):
-        merged.enforce(split, mp)
+        merged.enforce(split, mp, fill[s_b])
+    for sensor, f in ((s_b, b), (s_o, o)):
+        if f.filled is not None:
+            record["files"][sensor]["filled"] = {k: v for k, v in f.filled.items()
+                                                 if k != "flags"}
     rate_b, rate_o = 1.0 / b.tb.h, 1.0 / o.tb.h
     record["interpolation"] = {
         "method": mm.merge.interpolation, "onto": s_b, "interpolated": s_o,

@@ -70,14 +70,25 @@ class FileData:
     epoch: tuple | None = None
     ints: np.ndarray | None = None      # the stamps as integers, in time order
     written: object = None              # each row's stamp as written, in time order
+    filled: dict | None = None          # the gaps filled (:mod:`.gap_fill`), with row flags
 
     def row(self, i: int) -> str:
         return self.source.row(int(self.rows[int(i)]))
 
-    def enforce(self, split: bool, mp: str) -> None:
-        """The single-file checks of the time base: gaps (unless ``split``), jitter."""
+    def fill_gaps(self, k_max: int) -> "FileData":
+        """Gaps of at most ``k_max`` missing samples filled (:mod:`.gap_fill`)."""
+        from sinscli.recordings.gap_fill import fill_gaps
+
+        if k_max <= 0 or not self.tb.fitted:
+            return self
+        out, report = fill_gaps(self, k_max)
+        return out if report is None else dataclasses.replace(out, filled=report)
+
+    def enforce(self, split: bool, mp: str, fill: int = 0) -> None:
+        """The single-file checks of the time base: gaps (unless ``split``; ``fill``, the
+        largest gap filled, named when one is left), jitter."""
         try:
-            time_base.enforce(self.tb, self.t, self.row, self.t0, split, mp)
+            time_base.enforce(self.tb, self.t, self.row, self.t0, split, mp, fill)
         except SinsError as exc:
             raise exc.located(self.path)
 
@@ -98,7 +109,9 @@ class FileData:
             self, gyro=cut(self.gyro), accel=cut(self.accel), ref_values=cut(self.ref_values),
             labels=cut(self.labels), t=t, t0=self.t0 + float(self.t[a]), t0_meta=t0_meta,
             rows=self.rows[a:b], tb=tb, epoch=epoch, ints=cut(self.ints),
-            written=cut(self.written))
+            written=cut(self.written),
+            filled=None if self.filled is None else {**self.filled,
+                                                      "flags": self.filled["flags"][a:b]})
         return out
 
     def stamp_text(self, i: int):

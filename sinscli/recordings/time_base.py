@@ -50,6 +50,9 @@ from sinscli.errors import ArtefactError
 
 #: default largest |stamp - fitted grid| accepted, as a fraction of the sample interval
 JITTER_TOLERANCE = 0.25
+#: the longest gap (missing samples) for which a refusal suggests ``--fill-gaps``: beyond
+#: it a straight line through the gap is not a measurement anyone should integrate
+FILL_SUGGESTED = 10
 #: iterations of the gap search at most (it settles in two or three)
 _MAX_ITERATIONS = 20
 
@@ -205,7 +208,7 @@ def _ms(v: float) -> str:
 
 
 def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, split: bool,
-            mapping: str) -> None:
+            mapping: str, fill: int = 0) -> None:
     """Refuse gaps (unless ``split``) and jitter beyond the tolerance, in one line.
 
     Raises
@@ -223,8 +226,13 @@ def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, s
             f"{len(found)} gap(s) in {tb.source}, the first after {g['after_row']} "
             f"at t = {g['t_s']:.6g} s{clock}: {_ms(g['length_s'])} without a sample "
             f"(about {g['missing_samples']} missing at {1.0 / tb.h:.6g} Hz; a gap is a step "
-            f"over {_ms(tb.gap_threshold)}); split the recording into segments with "
-            f"<<split_gaps>> (mapping {mapping} time_base.gaps: split)")
+            f"over {_ms(tb.gap_threshold)}); "
+            + (f"gaps of up to {fill} whole samples were filled (<<fill_gaps>>), this one is "
+               "longer or not a whole number of intervals; " if fill else
+               "fill gaps of up to K samples by interpolation with <<fill_gaps>> K, or "
+               if max(x["missing_samples"] for x in found) <= FILL_SUGGESTED else "")
+            + f"split the recording into segments with <<split_gaps>> (mapping {mapping} "
+              "time_base.gaps: split)")
     limit = tb.tolerance * tb.h
     beyond = np.abs(tb.residual) > limit
     if beyond.any():
