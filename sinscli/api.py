@@ -33,19 +33,23 @@ __all__ = ["Alignment", "Attitude", "Calibration", "CalibrationSession", "Record
            "simulate_calibration", "simulate_motion", "simulate_stand", "sweep_coning"]
 
 
-def import_recording(path, mapping, *, no_check=(), sort: bool = False,
-                     split_gaps: bool = False):
-    """Read a recording (CSV in any dialect, or a NumPy ``.npz``) through a YAML mapping.
+def import_recording(path, mapping=None, *, no_check=(), sort: bool = False,
+                     split_gaps: bool = False, topic: str | None = None):
+    """Read a recording (CSV in any dialect, a NumPy ``.npz``, or a ROS bag) through a YAML
+    mapping.
 
     Parameters
     ----------
     path : str or Path, the recording; None for a mapping that names one file per
         sensor (``files``, :mod:`sinscli.recordings`).
     mapping : str or Path, its mapping (columns or arrays, units, sample rate or time
-        column, sections, schedule; ``configs/real/*_mapping.yaml``).
+        column, sections, schedule; ``configs/real/*_mapping.yaml``); optional for a ROS
+        bag (a ``.bag``, ``.db3`` or ``.mcap`` file or a ROS 2 bag folder: its
+        ``sensor_msgs/Imu`` topic, :mod:`sinscli.recordings.rosbag`).
     no_check : iterable of str, plausibility checks to override (``"all"``: every one).
     sort : sort rows by time instead of refusing rows out of order.
     split_gaps : split the record at gaps in its time stamps instead of refusing them.
+    topic : str, a ROS bag's IMU topic (default: its only ``sensor_msgs/Imu`` topic).
 
     Returns
     -------
@@ -63,7 +67,7 @@ def import_recording(path, mapping, *, no_check=(), sort: bool = False,
     from sinscli.recordings.importer import import_recording as _import
 
     tables = _import(path, mapping, no_check, sort=sort, split=split_gaps,
-                     resolve_schedule=import_schedule)
+                     resolve_schedule=import_schedule, topic=topic)
     records = [Record(t.data, {**t.meta, "units": t.units}) for t in tables]
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     return records if split else records[0]

@@ -1,4 +1,4 @@
-"""`sinscli import`: a recording (CSV or .npz) into the IMU Parquet schema."""
+"""`sinscli import`: a recording (CSV, .npz or a ROS bag) into the IMU Parquet schema."""
 
 from __future__ import annotations
 
@@ -14,12 +14,19 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 
 
 @click.command(name="import")
-@click.argument("recording", required=False, type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--map", "mapping", required=True,
+# a folder: a ROS 2 bag (metadata.yaml beside its storage files)
+@click.argument("recording", required=False, type=click.Path(path_type=Path))
+# required unless the recording is a ROS bag (checked in the body)
+@click.option("--map", "mapping", required=False,
               type=click.Path(dir_okay=False, path_type=Path),
               help="YAML mapping: columns or arrays, units, sample rate or time column, CSV "
                    "dialect, reference attitude, sensor ranges, sections, schedule; or, "
-                   "with files:, one file per sensor (then no RECORDING).")
+                   "with files:, one file per sensor (then no RECORDING). Required, except "
+                   "for a ROS bag (then optional: topic, sections, schedule, ranges, "
+                   "time_base).")
+@click.option("--topic", metavar="NAME",
+              help="The sensor_msgs/Imu topic of a ROS bag (default: its only one; mapping "
+                   "key topic).")
 @output_option(help="IMU Parquet to write (with --split-gaps: NAME.seg1.parquet, "
                     "NAME.seg2.parquet ... instead, one per segment; with --force, segment "
                     "files of an earlier import beyond the new count are removed).")
@@ -32,7 +39,7 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 @no_check_option()
 @force_option
 @quiet_option
-def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, quiet):
+def import_cmd(recording, mapping, topic, output, sort, split_gaps, no_check, force, quiet):
     """Turn a recording into an IMU Parquet through a YAML mapping: a CSV in any dialect
     (delimiter, header rows, comments; sniffed when not given) or a NumPy .npz; gyro and
     accelerometer units, rates or increments; a sample rate, the archive's rate key or a
@@ -40,7 +47,10 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
     squares, jitter within the tolerance accepted and reported, gaps refused or split);
     a reference attitude (quaternion or Euler angles) converted to the record's frames;
     sensor ranges (samples at the rail refused or flagged); section labels and the
-    calibration schedule. Before anything is written the declared units must fit the
+    calibration schedule. A ROS 1 bag (.bag) or a ROS 2 bag (its folder, or a .db3 or .mcap
+    file) needs no mapping: its sensor_msgs/Imu topic (--topic) is read in REP 145's units
+    (rad/s, m/s^2) with its header stamps as the time column (needs the optional extra:
+    pip install 'sinscli[ros]'). Before anything is written the declared units must fit the
     data (sample rate, gravity at rest, the schedule's turns and their directions);
     --no-check NAME overrides one check. A mapping with files: names one file per sensor
     (each with its own time column) and takes no RECORDING (sinscli import --map MAP.yaml
@@ -60,10 +70,13 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
     from sinscli.api import import_recording
     from sinscli.plausibility.base import summary
     from sinscli.recordings.importer import memory_needed, recording_files
+    from sinscli.recordings.rosbag import is_bag
 
+    if mapping is None and not is_bag(recording):
+        raise click.UsageError("Missing option '--map' (only a ROS bag needs no mapping).")
     inputs = recording_files(recording, mapping)
-    prepare_outputs([output], [*inputs, mapping], force)
-    files = [p for p in inputs if p.is_file()]
+    prepare_outputs([output], [*inputs, *([mapping] if mapping else [])], force)
+    files = [p for p in inputs if p.is_file() or is_bag(p)]
     if files:
         from sinscli.memory import require_memory
 
@@ -72,13 +85,13 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
                        "; ".join(f"{p}: {w}" for p, (_, w) in zip(files, needs)),
                        "split the recording")
     tables = import_recording(recording, mapping, no_check=no_check, sort=sort,
-                              split_gaps=split_gaps)
+                              split_gaps=split_gaps, topic=topic)
     tables = tables if isinstance(tables, list) else [tables]
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     paths = ([sibling(output, SEGMENT_SUFFIX.format(k=k + 1)) for k in range(len(tables))]
              if split else [output])
     stale = _stale_segments(output, len(paths)) if split else []
-    prepare_outputs(paths + stale, [*inputs, mapping], force)
+    prepare_outputs(paths + stale, [*inputs, *([mapping] if mapping else [])], force)
     with atomic_set(force) as files:
         for path in stale:                 # segments of an earlier import: gone with it
             files.remove(path)
@@ -94,6 +107,8 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
     meta = tables[0].meta
     if "files" in meta:
         click.echo(f"  {_files_line(meta)}")
+    if "rosbag" in meta:
+        click.echo(f"  {_bag_line(meta['rosbag'])}")
     if summary(meta["plausibility"]):
         click.echo(f"  {summary(meta['plausibility'])}")
     cut = meta.get("csv_dialect", {}).get("dropped_partial_last_line")
@@ -121,6 +136,17 @@ def _stale_segments(output: Path, count: int) -> list[Path]:
     found = [(int(m.group(1)), p) for p in (folder.iterdir() if folder.is_dir() else ())
              if (m := pattern.fullmatch(p.name))]
     return [p for k, p in sorted(found) if k > count]
+
+
+def _bag_line(bag: dict) -> str:
+    """A bag's topic, its messages and what timed them; the orientation left out."""
+    o = bag["orientation"]
+    text = (f"{bag['bag']} bag, topic {bag['topic']} ({bag['messages']} messages), time "
+            f"from {bag['time']}")
+    if o["messages_with"]:
+        text += (f"; orientation in {o['messages_with']} message(s) not imported (the "
+                 "driver's estimate)")
+    return text
 
 
 def _files_line(meta: dict) -> str:

@@ -28,15 +28,16 @@ class Imported:
     meta: dict
 
 
-def import_recording(path: Path | str | None, mapping_path: Path | str, no_check=(),
+def import_recording(path: Path | str | None, mapping_path: Path | str | None, no_check=(),
                      sort: bool = False, split: bool = False,
-                     resolve_schedule=None) -> list[Imported]:
-    """Read a recording (CSV in any dialect, or ``.npz``) through its mapping.
+                     resolve_schedule=None, topic: str | None = None) -> list[Imported]:
+    """Read a recording (CSV in any dialect, ``.npz``, or a ROS bag) through its mapping.
 
     Parameters
     ----------
     path, mapping_path : the recording and its YAML mapping; ``path`` None (or the
-        mapping's own files) for a multi-file mapping (``files``, :mod:`.multifile`)
+        mapping's own files) for a multi-file mapping (``files``, :mod:`.multifile`); a
+        ROS bag (:mod:`.rosbag`) needs no mapping (``mapping_path`` None)
     no_check : plausibility checks to override (``"all"`` for every one)
     sort : sort rows by time (also mapping ``sort: true``) instead of refusing rows out of
         order
@@ -65,6 +66,20 @@ def import_recording(path: Path | str | None, mapping_path: Path | str, no_check
         or repeated, gaps or jitter beyond the tolerance, samples at the rail, a reference
         quaternion that is not a unit one, a plausibility check that fails.
     """
+    from sinscli.recordings import rosbag
+
+    if path is not None and (rosbag.is_bag(Path(path)) or rosbag.says_rosbag(mapping_path)):
+        mapping, mp = rosbag.load_bag_mapping(mapping_path, topic)
+        f = read_file(Path(path), mapping, mp, sort)
+        split = split or mapping.time_base.gaps == "split"
+        f.enforce(split, mp)
+        return assemble(f, mapping, mp, split, no_check, resolve_schedule,
+                        extra={"rosbag": f.source.info})
+    if mapping_path is None:
+        raise ConfigError(f"{path}: give its mapping; only a ROS bag has defaults")
+    if topic is not None:
+        raise ConfigError(f"{path}: <<topic>> is for a ROS bag (a .bag, .db3 or .mcap file, "
+                          "or a ROS 2 bag folder)")
     mapping_path = Path(mapping_path)
     mapping = load_any(mapping_path)
     mp = str(mapping_path)
@@ -242,6 +257,8 @@ def recording_files(path: Path | None, mapping_path: Path) -> list[Path]:
     then says what is wrong)."""
     if path is not None:
         return [Path(path)]
+    if mapping_path is None:
+        return []
     try:
         mapping = load_any(mapping_path)
     except SinsError:
@@ -264,10 +281,15 @@ COMPRESSED_TEXT_RATIO = 10
 def memory_needed(path: Path) -> tuple[float, str]:
     """Peak memory of importing ``path`` (bytes) and what it was estimated from: the CSV's
     size (:func:`sinscli.memory.import_bytes`; measured 2.1 MB for the 1 MB Ferraris CSV),
-    or an archive's uncompressed arrays (:data:`NPZ_BYTES_PER_ARRAY_BYTE`)."""
+    or an archive's uncompressed arrays (:data:`NPZ_BYTES_PER_ARRAY_BYTE`), or a ROS bag's
+    IMU messages (:func:`.rosbag.memory_needed`)."""
     import zipfile
 
     from sinscli.memory import import_bytes
+    from sinscli.recordings import rosbag
+
+    if rosbag.is_bag(path):
+        return rosbag.memory_needed(path)
 
     if zipfile.is_zipfile(path):
         with zipfile.ZipFile(path) as z:

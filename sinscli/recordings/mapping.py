@@ -21,7 +21,7 @@ DATETIME = "datetime"
 DELIMITERS = ("\t", ";", "|", ",", "whitespace")
 #: spellings of a delimiter a mapping may use besides :data:`DELIMITERS`
 DELIMITER_ALIASES = {"tab": "\t", " ": "whitespace"}
-FORMATS = ("auto", "csv", "npz")
+FORMATS = ("auto", "csv", "npz", "rosbag")
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,10 @@ class Mapping:
     columns: ColumnMap = spec()
     gyro_unit: str = spec(choices=tuple(CSV_GYRO_UNITS))
     accel_unit: str = spec("m/s^2", choices=tuple(CSV_ACCEL_UNITS))
-    format: str = spec("auto", choices=FORMATS, doc="auto: .npz by the file name, else CSV")
+    format: str = spec("auto", choices=FORMATS, doc="auto: .npz by the file name, a ROS bag "
+                                                    "by its name or folder, else CSV")
+    topic: str | None = spec(None, doc="a ROS bag's sensor_msgs/Imu topic (default: its only "
+                                       "one)")
     csv: CsvDialect = spec(factory=CsvDialect)
     sample_rate_hz: float | None = spec(None, gt=0.0)
     sample_rate_key: str | None = spec(None, doc="the archive array holding the rate, Hz")
@@ -189,6 +192,8 @@ class Mapping:
         if self.format == "csv" and self.sample_rate_key is not None:
             raise ValueError("sample_rate_key names an .npz array; a CSV gives "
                              "sample_rate_hz or columns.time")
+        if self.topic is not None and self.format != "rosbag":
+            raise ValueError("topic names a ROS bag's topic: it needs format: rosbag")
         if self.raw is not None and "raw" not in (self.gyro_unit, self.accel_unit):
             raise ValueError("raw describes raw counts: set gyro_unit or accel_unit to raw")
         if self.gyro_range is not None and self.gyro_unit == "raw":
@@ -220,7 +225,12 @@ def single_mapping(raw: dict, where: str) -> Mapping:
 
 
 def file_format(mapping: Mapping, recording: Path) -> str:
-    """``csv`` or ``npz``: the mapping's ``format``, or by the file name when ``auto``."""
+    """``csv``, ``npz`` or ``rosbag``: the mapping's ``format``, or by the file name (a
+    bag: :func:`.rosbag.is_bag`) when ``auto``."""
+    from sinscli.recordings.rosbag import is_bag
+
     if mapping.format != "auto":
         return mapping.format
+    if is_bag(recording):
+        return "rosbag"
     return "npz" if recording.name.lower().endswith(".npz") else "csv"

@@ -117,11 +117,12 @@ def read_file(path: Path, mapping: Mapping, mp: str, sort: bool = False,
 
     base, cols = Path(mp).parent, mapping.columns
     fmt = file_format(mapping, path)
-    require_file(path, "an .npz archive" if fmt == "npz" else "a CSV file")
+    if fmt != "rosbag":                 # a ROS 2 bag is a folder: its reader checks it
+        require_file(path, "an .npz archive" if fmt == "npz" else "a CSV file")
     if fmt == "csv" and mapping.sample_rate_key is not None:
         raise ConfigError(f"{mp}: sample_rate_key names an array of an .npz archive; "
                           f"{path} is read as CSV (give sample_rate_hz or columns.time)")
-    source = open_source(path, fmt, mapping.csv)
+    source = open_source(path, fmt, mapping.csv, mapping.topic)
     # a column the mapping names but the file lacks: refused before any value is read
     for key, names in ((prefix + "columns.gyro", cols.gyro or ()),
                        (prefix + "columns.accel", cols.accel or ()),
@@ -194,7 +195,7 @@ def read_file(path: Path, mapping: Mapping, mp: str, sort: bool = False,
                    "value": first.item() if text is None else written[0]}
         if ints is not None:
             epoch = (int(first), factor)
-        what = f"time column {cols.time!r} ({mapping.time_unit})"
+        what = source.time_source(cols.time, mapping.time_unit)
         tb = time_base.fit_time_base(t, tol, what)
     else:
         if mapping.sample_rate_hz is not None:

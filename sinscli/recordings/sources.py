@@ -56,6 +56,10 @@ class Source:
         """The column as int64 when every value is an integer (exact time arithmetic)."""
         return None
 
+    def time_source(self, name: str, unit: str) -> str:
+        """What gave the stamps of ``name``, as the metadata and messages say it."""
+        return f"time column {name!r} ({unit})"
+
     def datetimes(self, name: str, key: str, mapping: str) -> tuple[np.ndarray, list[str]]:
         """ISO 8601 date-times as int64 ns since 1970-01-01 UTC, and their text."""
         raise NotImplementedError
@@ -261,6 +265,11 @@ class NpzSource(Source):
         return a.astype(np.int64) if np.issubdtype(a.dtype, np.integer) else None
 
 
-def open_source(path: Path, fmt: str, dialect) -> Source:
-    """The recording at ``path`` as ``fmt`` (``csv`` or ``npz``)."""
+def open_source(path: Path, fmt: str, dialect, topic: str | None = None) -> Source:
+    """The recording at ``path`` as ``fmt`` (``csv``, ``npz`` or ``rosbag``: ``topic`` of
+    the bag, :mod:`.rosbag`)."""
+    if fmt == "rosbag":
+        from sinscli.recordings.rosbag import RosbagSource
+
+        return RosbagSource(path, topic)
     return NpzSource(path) if fmt == "npz" else CsvSource(path, dialect)
