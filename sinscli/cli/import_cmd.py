@@ -70,7 +70,7 @@ def import_cmd(recording, mapping, topic, output, sort, split_gaps, no_check, fo
     from sinscli.api import import_recording
     from sinscli.plausibility.base import summary
     from sinscli.recordings.importer import memory_needed, recording_files
-    from sinscli.recordings.rosbag import is_bag
+    from sinscli.recordings.mapping import is_bag
 
     if mapping is None and not is_bag(recording):
         raise click.UsageError("Missing option '--map' (only a ROS bag needs no mapping).")

@@ -13,7 +13,7 @@ from sinscli.io.schemas import (ACCEL, ACCEL_KIND_UNITS, GYRO, GYRO_KIND_UNITS, 
                                 SECTION, T)
 from sinscli.sensors import counts as raw_counts
 from sinscli.recordings import saturation, time_base
-from sinscli.recordings.mapping import DATETIME, Mapping
+from sinscli.recordings.mapping import DATETIME, Mapping, is_bag
 from sinscli.recordings.multifile_mapping import load_any
 from sinscli.recordings.reader import FileData, read_file
 from sinscli.units import CSV_ACCEL_UNITS, CSV_GYRO_UNITS, TIME_UNITS
@@ -68,7 +68,7 @@ def import_recording(path: Path | str | None, mapping_path: Path | str | None, n
     """
     from sinscli.recordings import rosbag
 
-    if path is not None and (rosbag.is_bag(Path(path)) or rosbag.says_rosbag(mapping_path)):
+    if path is not None and (is_bag(Path(path)) or rosbag.says_rosbag(mapping_path)):
         mapping, mp = rosbag.load_bag_mapping(mapping_path, topic)
         f = read_file(Path(path), mapping, mp, sort)
         split = split or mapping.time_base.gaps == "split"
@@ -288,7 +288,7 @@ def memory_needed(path: Path) -> tuple[float, str]:
     from sinscli.memory import import_bytes
     from sinscli.recordings import rosbag
 
-    if rosbag.is_bag(path):
+    if is_bag(path):
         return rosbag.memory_needed(path)
 
     if zipfile.is_zipfile(path):

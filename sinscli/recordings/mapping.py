@@ -224,11 +224,20 @@ def single_mapping(raw: dict, where: str) -> Mapping:
     return mapping
 
 
+def is_bag(path: Path | None) -> bool:
+    """Whether ``path`` is named or laid out as a ROS bag (:mod:`.rosbag`): a ``.bag``,
+    ``.db3`` or ``.mcap`` file, or a folder with ``metadata.yaml`` (ROS 2)."""
+    if path is None:
+        return False
+    path = Path(path)
+    if path.is_dir():
+        return (path / "metadata.yaml").is_file()
+    return path.suffix.lower() in (".bag", ".db3", ".mcap")
+
+
 def file_format(mapping: Mapping, recording: Path) -> str:
     """``csv``, ``npz`` or ``rosbag``: the mapping's ``format``, or by the file name (a
-    bag: :func:`.rosbag.is_bag`) when ``auto``."""
-    from sinscli.recordings.rosbag import is_bag
-
+    bag: :func:`is_bag`) when ``auto``."""
     if mapping.format != "auto":
         return mapping.format
     if is_bag(recording):

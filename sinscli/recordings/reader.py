@@ -122,7 +122,12 @@ def read_file(path: Path, mapping: Mapping, mp: str, sort: bool = False,
     if fmt == "csv" and mapping.sample_rate_key is not None:
         raise ConfigError(f"{mp}: sample_rate_key names an array of an .npz archive; "
                           f"{path} is read as CSV (give sample_rate_hz or columns.time)")
-    source = open_source(path, fmt, mapping.csv, mapping.topic)
+    if fmt == "rosbag":
+        from sinscli.recordings.rosbag import RosbagSource
+
+        source = RosbagSource(path, mapping.topic)
+    else:
+        source = open_source(path, fmt, mapping.csv)
     # a column the mapping names but the file lacks: refused before any value is read
     for key, names in ((prefix + "columns.gyro", cols.gyro or ()),
                        (prefix + "columns.accel", cols.accel or ()),
@@ -175,8 +180,8 @@ def read_file(path: Path, mapping: Mapping, mp: str, sort: bool = False,
         values, ints, factor, text = _time(source, mapping, n, mp, first_sensor, prefix)
         try:
             perm, order_info = time_base.order(values if ints is None else ints,
-                                               sort or mapping.sort, source.row, cols.time, mp,
-                                               text)
+                                               sort or mapping.sort, source.row,
+                                               source.shown(cols.time), mp, text)
         except SinsError as exc:
             raise exc.located(path)
         if perm is not None:

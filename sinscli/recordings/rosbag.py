@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from sinscli.errors import ArtefactError, ConfigError, SinsError
+from sinscli.recordings.mapping import single_mapping
 from sinscli.recordings.sources import NpzSource
 
 IMU_TYPE = "sensor_msgs/msg/Imu"
@@ -39,23 +40,12 @@ BAG_KEYS = ("format", "topic", "sections_json", "schedule", "schedule_overrides"
             "static_factor", "gyro_range", "gyro_range_deg_s", "accel_range_g", "saturation",
             "saturation_fraction", "time_base", "sort", "frame", "description", "source")
 #: the mapping named in messages when a bag is imported without one
-NO_MAPPING = "(none given: a bag's defaults)"
+NO_MAPPING = "MAP.yaml (none given)"
 #: peak import memory per message of the topic, bytes: the per-message arrays (96 B) and
 #: their copies through the importer's table and Parquet (measured ~1.1 kB on 20 000
 #: messages; 2 kB kept for a safe margin)
 BYTES_PER_MESSAGE = 2048
 EXTRA = "reading ROS bags needs the optional extra: pip install 'sinscli[ros]'"
-
-
-def is_bag(path: Path | None) -> bool:
-    """Whether ``path`` is named or laid out as a bag: a ``.bag`` / ``.db3`` / ``.mcap`` file
-    or a folder with ``metadata.yaml`` (ROS 2)."""
-    if path is None:
-        return False
-    path = Path(path)
-    if path.is_dir():
-        return (path / "metadata.yaml").is_file()
-    return path.suffix.lower() in (".bag", ".db3", ".mcap")
 
 
 def bag_mapping_dict(raw: dict | None, where: str) -> dict:
@@ -155,6 +145,9 @@ class RosbagSource(NpzSource):
     def row(self, i):
         return f"message {i}"
 
+    def shown(self, name):
+        return self.info["time"].split(" (")[0] if name == "stamp" else name
+
     def time_source(self, name, unit):
         return f"{self.info['time']} of topic {self.topic!r} (ns)"
 
@@ -231,8 +224,6 @@ def load_bag_mapping(mapping_path: Path | None, topic: str | None):
     """A bag's mapping: the file's keys (:func:`bag_mapping_dict`) or none, and the topic
     chosen (``topic`` over the file's ``topic``); returns ``(Mapping, name for messages)``."""
     import dataclasses
-
-    from sinscli.recordings.mapping import single_mapping
 
     raw, mp = {}, NO_MAPPING
     if mapping_path is not None:

@@ -56,6 +56,10 @@ class Source:
         """The column as int64 when every value is an integer (exact time arithmetic)."""
         return None
 
+    def shown(self, name: str) -> str:
+        """A column's name as messages give it."""
+        return name
+
     def time_source(self, name: str, unit: str) -> str:
         """What gave the stamps of ``name``, as the metadata and messages say it."""
         return f"time column {name!r} ({unit})"
@@ -265,11 +269,7 @@ class NpzSource(Source):
         return a.astype(np.int64) if np.issubdtype(a.dtype, np.integer) else None
 
 
-def open_source(path: Path, fmt: str, dialect, topic: str | None = None) -> Source:
-    """The recording at ``path`` as ``fmt`` (``csv``, ``npz`` or ``rosbag``: ``topic`` of
-    the bag, :mod:`.rosbag`)."""
-    if fmt == "rosbag":
-        from sinscli.recordings.rosbag import RosbagSource
-
-        return RosbagSource(path, topic)
+def open_source(path: Path, fmt: str, dialect) -> Source:
+    """The recording at ``path`` as ``fmt`` (``csv`` or ``npz``; a ROS bag:
+    :class:`.rosbag.RosbagSource`)."""
     return NpzSource(path) if fmt == "npz" else CsvSource(path, dialect)
