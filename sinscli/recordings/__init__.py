@@ -1,7 +1,8 @@
 """Real recordings -> the IMU Parquet schema, through a small YAML mapping.
 
 ``sinscli import RECORDING --map MAPPING.yaml -o OUT.parquet`` reads a CSV (any common
-dialect) or a NumPy ``.npz`` archive (or, with ``files``, one file per sensor: below). The mapping says where each quantity is, in which
+dialect) or a NumPy ``.npz`` archive (or, with ``files``, one file per sensor: below); a ROS
+bag's ``sensor_msgs/Imu`` topic needs no mapping (:mod:`.rosbag`). The mapping says where each quantity is, in which
 unit, and how time is given. Paths in a mapping are relative to the mapping file.
 Examples: ``configs/real/ferraris_mapping.yaml`` (CSV, rate given),
 ``configs/real/vqf_mapping.yaml`` (``.npz``, rate stored in the archive)::
@@ -32,7 +33,12 @@ time: exactly one of
     ``true``: sort rows by time (stable) instead of refusing rows out of order (also
     ``--sort``). Repeated stamps are refused either way.
 ``format``
-    ``auto`` (``.npz`` by the file name, else CSV), ``csv`` or ``npz``.
+    ``auto`` (``.npz`` by the file name, a ROS bag by its name or folder, else CSV),
+    ``csv``, ``npz`` or ``rosbag``.
+``topic``
+    a ROS bag's ``sensor_msgs/Imu`` topic (also ``--topic``; default: the bag's only one).
+    A bag's mapping gives only ``topic``, sections, schedule, ranges, saturation,
+    ``time_base``, ``sort`` and ``frame``: the message fixes the rest (:mod:`.rosbag`).
 ``csv``
     the dialect: ``delimiter`` (``,``, ``;``, ``tab``, ``|``, ``whitespace``),
     ``header_rows``, ``name_row``, ``comment``, ``skip_rows``, ``decimal``; sniffed when
@@ -136,6 +142,7 @@ Metadata
 ``calibration_session``, ``mapping_config``.
 
 Modules: :mod:`.mapping`, :mod:`.csv_dialect`, :mod:`.sources`, :mod:`.time_base`,
-:mod:`.reference`, :mod:`.saturation`, :mod:`.sections`, :mod:`.reader`, :mod:`.importer`;
+:mod:`.reference`, :mod:`.saturation`, :mod:`.sections`, :mod:`.reader`, :mod:`.importer`,
+:mod:`.rosbag`;
 multi-file: :mod:`.multifile_mapping`, :mod:`.multifile`, :mod:`.skew`.
 """

@@ -41,10 +41,9 @@ BAG_KEYS = ("format", "topic", "sections_json", "schedule", "schedule_overrides"
             "saturation_fraction", "time_base", "sort", "frame", "description", "source")
 #: the mapping named in messages when a bag is imported without one
 NO_MAPPING = "MAP.yaml (none given)"
-#: peak import memory per message of the topic, bytes: the per-message arrays (96 B) and
-#: their copies through the importer's table and Parquet (measured ~1.1 kB on 20 000
-#: messages; 2 kB kept for a safe margin)
-BYTES_PER_MESSAGE = 2048
+#: peak import memory per message of the topic, bytes: measured 250 B (peak resident set of
+#: `sinscli import` of a 200 000-message bag less that of a 1 000-message one), 4x kept
+BYTES_PER_MESSAGE = 1024
 EXTRA = "reading ROS bags needs the optional extra: pip install 'sinscli[ros]'"
 
 
