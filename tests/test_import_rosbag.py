@@ -64,7 +64,7 @@ def _messages(store, tr, ros1):
             linear_acceleration_covariance=np.zeros(9))
 
 
-def write_bag(path, kind, topics):
+def write_bag(path, kind, topics, big_endian=False):
     """A bag of ``kind`` with ``topics``: name -> truth (an Imu topic), or name -> a
     message type (a connection of that type without messages)."""
     ros1 = kind == "ros1"
@@ -79,7 +79,7 @@ def write_bag(path, kind, topics):
                 continue
             for t_recv, msg in _messages(store, tr, ros1):
                 data = (store.serialize_ros1(msg, IMU) if ros1 else
-                        store.serialize_cdr(msg, IMU))
+                        store.serialize_cdr(msg, IMU, little_endian=not big_endian))
                 w.write(conn, t_recv, data)
     return path
 
@@ -150,6 +150,24 @@ def test_bag_equals_its_rostopic_csv_and_the_truth(tmp_path, kind):
     assert b.meta["sample_interval_s"] == pytest.approx(5e-3, rel=1e-5)
     assert "topic /imu/data (400 messages), time from header.stamp" in text
     assert "ref_q0" not in b.data
+
+
+@pytest.mark.parametrize("kind", ("ros1", "big-endian CDR"))
+def test_messages_decoded_by_rosbags_when_not_in_the_fixed_layout(tmp_path, kind,
+                                                                  monkeypatch):
+    from sinscli.recordings import rosbag
+
+    tr = truth()
+    if kind == "ros1":                 # as if every message had another layout
+        monkeypatch.setattr(rosbag, "_ros1", lambda raw: None)
+        rec = bag(tmp_path, "ros1", **{"/imu": tr})
+    else:                              # a layout the fast path does not read
+        rec = write_bag(tmp_path / "be", "sqlite3", {"/imu": tr}, big_endian=True)
+    b, _ = imported(rec)
+    assert np.array_equal(b.data[GYRO].to_numpy(), tr["gyro"])
+    assert np.array_equal(b.data[ACCEL].to_numpy(), tr["accel"])
+    assert np.array_equal(b.data["t"].to_numpy(), (tr["stamp"] - tr["stamp"][0]) / 1e9)
+    assert b.meta["rosbag"]["orientation"]["messages_without"] == 400
 
 
 def test_a_ros2_storage_file_alone_and_the_topic_chosen(tmp_path):

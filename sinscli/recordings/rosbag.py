@@ -22,6 +22,7 @@ A bag needs no mapping; a mapping given with it (``format: rosbag``) may set onl
 
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -151,32 +152,72 @@ class RosbagSource(NpzSource):
         return f"{self.info['time']} of topic {self.topic!r} (ns)"
 
 
+#: the 37 float64 after an Imu's header: orientation (4), its covariance (9), angular
+#: velocity (3), its covariance (9), linear acceleration (3), its covariance (9)
+_FLOATS = struct.Struct("<37d")
+_Q, _Q_COV, _W, _F = slice(0, 4), 4, slice(13, 16), slice(25, 28)
+
+
+def _ros1(raw) -> tuple[int, int, tuple] | None:
+    """An Imu in ROS 1's serialisation (little-endian; header seq, secs, nsecs, frame_id),
+    or None when its length is not that layout's (then rosbags decodes it)."""
+    if len(raw) < 16:
+        return None
+    _, sec, nsec, n = struct.unpack_from("<4I", raw, 0)
+    if len(raw) != 16 + n + _FLOATS.size:
+        return None
+    return sec, nsec, _FLOATS.unpack_from(raw, 16 + n)
+
+
+def _cdr(raw) -> tuple[int, int, tuple] | None:
+    """An Imu in little-endian CDR (ROS 2: encapsulation 00 01; header sec, nanosec,
+    frame_id with its NUL; the floats aligned to 8), or None for another encoding or
+    length."""
+    if len(raw) < 16 or bytes(raw[:2]) != b"\x00\x01":
+        return None
+    sec, nsec, n = struct.unpack_from("<iII", raw, 4)
+    at = (12 + n + 7) // 8 * 8
+    if len(raw) != 4 + at + _FLOATS.size:
+        return None
+    return sec, nsec, _FLOATS.unpack_from(raw, 4 + at)
+
+
+def _fields(m) -> tuple[int, int, tuple]:
+    """The same from a message rosbags decoded."""
+    o, w, f = m.orientation, m.angular_velocity, m.linear_acceleration
+    vals = ((o.x, o.y, o.z, o.w, *m.orientation_covariance, w.x, w.y, w.z,
+             *m.angular_velocity_covariance, f.x, f.y, f.z, *m.linear_acceleration_covariance))
+    return m.header.stamp.sec, m.header.stamp.nanosec, vals
+
+
 def _read(reader, path: Path, topic: str) -> tuple[dict, dict]:
     conns = [c for c in reader.connections if c.topic == topic]
     n = sum(c.msgcount for c in conns)
-    w, f, q = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4))
-    stamp, recv = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
-    no_orientation = 0
+    vals = np.empty((n, _FLOATS.size // 8))
+    sec, nsec, recv = (np.empty(n, dtype=np.int64) for _ in range(3))
+    # the message's fixed layout read straight from its bytes (rosbags' decoding of every
+    # message costs 50 us each); a message in another layout is decoded by rosbags
+    fast = _cdr if reader.is2 else _ros1
     k = 0
     for conn, t_recv, raw in reader.messages(connections=conns):
         if k == n:                          # an index that undercounts: grow
-            w, f, q = (np.concatenate([a, np.empty_like(a)]) for a in (w, f, q))
-            stamp, recv = (np.concatenate([a, np.empty_like(a)]) for a in (stamp, recv))
+            vals = np.concatenate([vals, np.empty_like(vals)])
+            sec, nsec, recv = (np.concatenate([a, np.empty_like(a)]) for a in (sec, nsec, recv))
             n *= 2
-        m = reader.deserialize(raw, conn.msgtype)
-        av, la, o = m.angular_velocity, m.linear_acceleration, m.orientation
-        w[k] = av.x, av.y, av.z
-        f[k] = la.x, la.y, la.z
-        q[k] = o.x, o.y, o.z, o.w
-        no_orientation += m.orientation_covariance[0] == -1.0
-        stamp[k] = m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
+        got = fast(raw)
+        sec[k], nsec[k], vals[k] = got if got is not None else _fields(
+            reader.deserialize(raw, conn.msgtype))
         recv[k] = t_recv
         k += 1
     if k == 0:
         raise ArtefactError(f"{path}: topic {topic!r} has no messages")
-    stamp, recv = stamp[:k], recv[:k]
+    vals, recv = vals[:k], recv[:k]
+    stamp = sec[:k] * 1_000_000_000 + nsec[:k]
     header = bool(np.any(stamp != 0))
-    arrays = {"angular_velocity": w[:k], "linear_acceleration": f[:k], "orientation": q[:k],
+    no_orientation = int(np.count_nonzero(vals[:, _Q_COV] == -1.0))
+    # copies: the covariances are not kept
+    arrays = {"angular_velocity": vals[:, _W].copy(), "linear_acceleration": vals[:, _F].copy(),
+              "orientation": vals[:, _Q].copy(),
               "header.stamp": stamp, "receive_time": recv,
               "stamp": stamp if header else recv}
     info = {"topic": topic, "msgtype": IMU_TYPE, "messages": k,
