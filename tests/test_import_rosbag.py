@@ -176,11 +176,14 @@ def test_a_ros2_storage_file_alone_and_the_topic_chosen(tmp_path):
     b, _ = imported(mcap, "--topic", "/imu/raw")
     assert np.array_equal(b.data[GYRO].to_numpy(), truth(seed=4)["gyro"])
     m = tmp_path / "m.yaml"
+    (tmp_path / "sections.json").write_text('{"turn": {"start": 100, "end": 300}}')
     m.write_text(yaml.safe_dump({"topic": "/imu/raw", "gyro_range_deg_s": 250,
-                                 "time_base": {"jitter_tolerance": 0.3}}))
-    b, _ = imported(rec, "--map", m)
-    assert b.meta["rosbag"]["topic"] == "/imu/raw"
+                                 "time_base": {"jitter_tolerance": 0.3},
+                                 "sections_json": "sections.json"}))
+    b, text = imported(rec, "--map", m)
+    assert b.meta["rosbag"]["topic"] == "/imu/raw" and b.meta["mapping"] == str(m)
     assert b.meta["time_base"]["jitter_tolerance"] == 0.3
+    assert (b.data["section"] == "turn").sum() == 200 and "1 section(s)" in text
     b, _ = imported(rec, "--map", m, "--topic", "/imu/data", "--force")
     assert b.meta["rosbag"]["topic"] == "/imu/data"
 
@@ -269,6 +272,10 @@ def test_map_required_unless_a_bag_and_bag_mapping_keys(tmp_path):
     res = run("import", csv, "--map", CSV_MAP, "--topic", "/imu", "-o", tmp_path / "o.parquet")
     assert res.exit_code == 1 and "--topic is for a ROS bag" in res.output
     m = tmp_path / "m.yaml"
+    m.write_text(yaml.safe_dump({"format": "rosbag"}))
+    res = run("import", csv, "--map", m, "-o", tmp_path / "o.parquet")
+    assert res.exit_code == 1
+    assert f"{m}: format rosbag, but {csv} is not named as a bag" in res.output
     m.write_text(yaml.safe_dump({"gyro_unit": "deg/s"}))
     res = run("import", bag(tmp_path, "ros1"), "--map", m, "-o", tmp_path / "o.parquet")
     assert res.exit_code == 1

@@ -68,7 +68,11 @@ def import_recording(path: Path | str | None, mapping_path: Path | str | None, n
     """
     from sinscli.recordings import rosbag
 
-    if path is not None and (is_bag(Path(path)) or rosbag.says_rosbag(mapping_path)):
+    if path is not None and not is_bag(Path(path)) and rosbag.says_rosbag(mapping_path):
+        raise ConfigError(f"{mapping_path}: format rosbag, but {path} is not named as a bag "
+                          "(a .bag, .db3 or .mcap file, or a ROS 2 bag folder with "
+                          "metadata.yaml)", key="format")
+    if path is not None and is_bag(Path(path)):
         mapping, mp = rosbag.load_bag_mapping(mapping_path, topic)
         f = read_file(Path(path), mapping, mp, sort)
         split = split or mapping.time_base.gaps == "split"
@@ -78,7 +82,7 @@ def import_recording(path: Path | str | None, mapping_path: Path | str | None, n
     if mapping_path is None:
         raise ConfigError(f"{path}: give its mapping; only a ROS bag has defaults")
     if topic is not None:
-        raise ConfigError(f"{path}: <<topic>> is for a ROS bag (a .bag, .db3 or .mcap file, "
+        raise ConfigError(f"{path or mapping_path}: <<topic>> is for a ROS bag (a .bag, .db3 or .mcap file, "
                           "or a ROS 2 bag folder)")
     mapping_path = Path(mapping_path)
     mapping = load_any(mapping_path)

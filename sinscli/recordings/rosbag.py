@@ -248,7 +248,8 @@ def memory_needed(path: Path) -> tuple[float, str]:
 
 
 def says_rosbag(mapping_path: Path | None) -> bool:
-    """Whether a mapping file declares ``format: rosbag`` (a bag not named as one)."""
+    """Whether a mapping file declares ``format: rosbag`` (refused for a file not named as a
+    bag: rosbags tells the bag's kind by its name)."""
     if mapping_path is None or not Path(mapping_path).is_file():
         return False
     from sinscli.io.yaml_io import read_yaml
