@@ -64,14 +64,17 @@ def _messages(store, tr, ros1):
             linear_acceleration_covariance=np.zeros(9))
 
 
-def write_bag(path, kind, topics, big_endian=False):
+def write_bag(path, kind, topics, big_endian=False, bz2=False):
     """A bag of ``kind`` with ``topics``: name -> truth (an Imu topic), or name -> a
-    message type (a connection of that type without messages)."""
+    message type (a connection of that type without messages); ``bz2``: ROS 1 chunks
+    compressed."""
     ros1 = kind == "ros1"
     store = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
     writer = (Writer1(path) if ros1 else
               Writer2(path, version=9, storage_plugin=StoragePlugin.SQLITE3 if kind == "sqlite3"
                       else StoragePlugin.MCAP))
+    if bz2:
+        writer.set_compression(Writer1.CompressionFormat.BZ2)
     with writer as w:
         for name, tr in topics.items():
             conn = w.add_connection(name, tr if isinstance(tr, str) else IMU, typestore=store)
@@ -111,12 +114,48 @@ def rostopic_csv(path, tr):
                + [str(v) for v in tr["accel"][k]] + zeros)
         lines.append(",".join(row))
     assert len(lines[1].split(",")) == len(head) == 4 + 4 + 9 + 3 + 9 + 3 + 9
-    path.write_text("\n".join(lines) + "\n")
+    text = "\n".join(lines) + "\n"
+    if path.name.endswith(".gz"):
+        import gzip
+
+        with open(path, "wb") as fh, gzip.GzipFile(fileobj=fh, mode="wb", mtime=0) as gz:
+            gz.write(text.encode())
+    else:
+        path.write_text(text)
     return path
 
 
-def imported(path, *args):
-    out = path.parent / (path.name + ".parquet")
+def write_examples(folder):
+    """configs/ros/'s example: 200 messages of :func:`truth` on /imu/data as a ROS 1 bag
+    (bz2 chunks) and its rostopic-echo CSV (gzip)."""
+    tr = truth(n=200)
+    write_bag(folder / "example_imu.bag", "ros1", {"/imu/data": tr}, bz2=True)
+    rostopic_csv(folder / "example_imu.csv.gz", tr)
+    return tr
+
+
+def test_the_shipped_example_is_this_files_and_imports_to_its_truth(tmp_path):
+    """configs/ros/example_imu.*: made by :func:`write_examples` (compared by content:
+    the compressors' bytes may differ between library versions)."""
+    import gzip
+    import shutil
+
+    tr = write_examples(tmp_path)
+    shipped = CSV_MAP.parent
+    assert gzip.decompress((tmp_path / "example_imu.csv.gz").read_bytes()) == \
+        gzip.decompress((shipped / "example_imu.csv.gz").read_bytes())
+    shutil.copy(shipped / "example_imu.bag", tmp_path / "shipped.bag")
+    b, _ = imported(tmp_path / "shipped.bag")
+    c, _ = imported(shipped / "example_imu.csv.gz", "--map", CSV_MAP,
+                    out=tmp_path / "csv.parquet")
+    for cols, key in ((GYRO, "gyro"), (ACCEL, "accel")):
+        assert np.array_equal(b.data[cols].to_numpy(), tr[key])
+        assert np.array_equal(c.data[cols].to_numpy(), tr[key])
+    assert np.array_equal(b.data["t"].to_numpy(), c.data["t"].to_numpy())
+
+
+def imported(path, *args, out=None):
+    out = out or path.parent / (path.name + ".parquet")
     res = run("import", path, "-o", out, *args)
     assert res.exit_code == 0, res.output
     return read_table(out), res.output

@@ -30,8 +30,8 @@ WIDTH = 100
 #: the folders beside the package: path -> what it holds
 FOLDERS = {
     "configs/": "alignment, calibration and noise configs; configs/thesis/ for the thesis, "
-                "configs/real/ real recordings with their mappings, configs/ros/ the mapping of "
-                "a ROS IMU topic's rostopic CSV",
+                "configs/real/ real recordings with their mappings, configs/ros/ an example ROS "
+                "bag and the mapping of its rostopic CSV",
     "docs/thesis.md": "the thesis in brief, and the readings we chose",
     "mk/, reproduce.mk": "the Make rules of `make reproduce`, one fragment per artefact group",
     "tools/": "import graph, layer table, Make prerequisites, this layout (stdlib only)",

@@ -63,6 +63,7 @@ def import_cmd(recording, mapping, topic, output, sort, split_gaps, no_check, fo
           --map configs/real/ferraris_mapping.yaml -o runs/ferraris_session.parquet
       sinscli import configs/real/vqf_imu_data.npz \\
           --map configs/real/vqf_mapping.yaml -o runs/vqf.parquet
+      sinscli import configs/ros/example_imu.bag -o runs/ros_imu.parquet
     """
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs, sibling
