@@ -14,7 +14,7 @@ from click.testing import CliRunner
 from sinscli.cli.main import cli
 from sinscli.io import read_table
 
-rosbags = pytest.importorskip("rosbags")
+rosbags = pytest.importorskip("rosbags")     # `make test` installs it (the test extra)
 from rosbags.rosbag1 import Writer as Writer1  # noqa: E402
 from rosbags.rosbag2 import StoragePlugin, Writer as Writer2  # noqa: E402
 from rosbags.typesys import Stores, get_typestore  # noqa: E402

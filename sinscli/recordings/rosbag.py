@@ -82,7 +82,7 @@ def _open(path: Path):
     AnyReader, Stores, get_typestore = _rosbags()
     if not path.exists():
         raise ArtefactError(f"{path}: no such file or folder")
-    # ROS 2 bags before Iron store no message definitions: the standard ones are assumed
+    # older ROS 2 bags (before Iron) store no message definitions: the standard ones assumed
     reader = AnyReader([path], default_typestore=get_typestore(Stores.ROS2_HUMBLE))
     try:
         reader.open()
