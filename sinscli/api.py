@@ -34,22 +34,27 @@ __all__ = ["Alignment", "Attitude", "Calibration", "CalibrationSession", "Record
            "simulate_calibration", "simulate_motion", "simulate_stand", "sweep_coning"]
 
 
-def import_recording(path, mapping, *, no_check=(), sort: bool = False,
-                     split_gaps: bool = False, fill_gaps: int | None = None):
-    """Read a recording (CSV in any dialect, or a NumPy ``.npz``) through a YAML mapping.
+def import_recording(path, mapping=None, *, no_check=(), sort: bool = False,
+                     split_gaps: bool = False, fill_gaps: int | None = None,
+                     topic: str | None = None):
+    """Read a recording (CSV in any dialect, a NumPy ``.npz``, or a ROS bag) through a YAML
+    mapping.
 
     Parameters
     ----------
     path : str or Path, the recording; None for a mapping that names one file per
         sensor (``files``, :mod:`sinscli.recordings`).
     mapping : str or Path, its mapping (columns or arrays, units, sample rate or time
-        column, sections, schedule; ``configs/real/*_mapping.yaml``).
+        column, sections, schedule; ``configs/real/*_mapping.yaml``); optional for a ROS
+        bag (a ``.bag``, ``.db3`` or ``.mcap`` file or a ROS 2 bag folder: its
+        ``sensor_msgs/Imu`` topic, :mod:`sinscli.recordings.rosbag`).
     no_check : iterable of str, plausibility checks to override (``"all"``: every one).
     sort : sort rows by time instead of refusing rows out of order.
     split_gaps : split the record at gaps in its time stamps instead of refusing them.
     fill_gaps : fill gaps of at most this many missing samples by linear interpolation,
         the rows flagged 1 in column ``filled`` and listed in metadata
         ``time_base.filled`` [default: the mapping's ``time_base.fill_gaps``, 0].
+    topic : str, a ROS bag's IMU topic (default: its only ``sensor_msgs/Imu`` topic).
 
     Returns
     -------
@@ -71,7 +76,7 @@ def import_recording(path, mapping, *, no_check=(), sort: bool = False,
         raise SinsError(f"must be a whole number of samples >= 0, got {fill_gaps!r}",
                         option="fill_gaps")
     tables = _import(path, mapping, no_check, sort=sort, split=split_gaps,
-                     resolve_schedule=import_schedule, fill_gaps=fill_gaps)
+                     resolve_schedule=import_schedule, fill_gaps=fill_gaps, topic=topic)
     records = [Record(t.data, {**t.meta, "units": t.units}) for t in tables]
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     return records if split else records[0]

@@ -56,6 +56,14 @@ class Source:
         """The column as int64 when every value is an integer (exact time arithmetic)."""
         return None
 
+    def shown(self, name: str) -> str:
+        """A column's name as messages give it."""
+        return name
+
+    def time_source(self, name: str, unit: str) -> str:
+        """What gave the stamps of ``name``, as the metadata and messages say it."""
+        return f"time column {name!r} ({unit})"
+
     def datetimes(self, name: str, key: str, mapping: str) -> tuple[np.ndarray, list[str]]:
         """ISO 8601 date-times as int64 ns since 1970-01-01 UTC, and their text."""
         raise NotImplementedError
@@ -262,5 +270,6 @@ class NpzSource(Source):
 
 
 def open_source(path: Path, fmt: str, dialect) -> Source:
-    """The recording at ``path`` as ``fmt`` (``csv`` or ``npz``)."""
+    """The recording at ``path`` as ``fmt`` (``csv`` or ``npz``; a ROS bag:
+    :class:`.rosbag.RosbagSource`)."""
     return NpzSource(path) if fmt == "npz" else CsvSource(path, dialect)
