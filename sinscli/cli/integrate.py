@@ -29,6 +29,11 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
 @click.option("--alignment", type=_FILE, default=None,
               help="Initial attitude of the IMU from `sinscli align` (the integration must "
                    "start on its window).")
+@click.option("--continue-from", type=_FILE, default=None, metavar="ATT.parquet",
+              help="Initial attitude: the last of the previous segment's attitude (a split "
+                   "import's NAME.segK.parquet integrated), carried unchanged across the "
+                   "gap; checked to be segment K-1 of the same recording, integrated to "
+                   "its end.")
 @click.option("--alignment-bias", is_flag=True,
               help="Remove the alignment's gyro_bias_rad_s from the gyros.")
 @click.option("--bias-window", callback=time_span, metavar="T0:T1", default=None,
@@ -75,7 +80,7 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
 @force_option
 @quiet_option
 def integrate(record, output, method, initial, initial_euler_deg, initial_quaternion,
-              initial_dcm, alignment, alignment_bias, bias_window, calibration,
+              initial_dcm, alignment, continue_from, alignment_bias, bias_window, calibration,
               mounting_euler_deg, estimate_mounting, earth_rate, latitude_deg,
               rate_to_increment, section, window, columns, every, batch_rows,
               coning_compensation, coning_window, force, quiet):
@@ -114,7 +119,8 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
     want = _columns(columns)
     spec = PipelineSpec(method=method, initial=initial, initial_euler_deg=initial_euler_deg,
                         initial_quaternion=initial_quaternion, initial_dcm=initial_dcm,
-                        alignment=alignment, alignment_bias=alignment_bias,
+                        alignment=alignment, continue_from=continue_from,
+                        alignment_bias=alignment_bias,
                         calibration=calibration, bias_window=bias_window,
                         mounting_euler_deg=mounting_euler_deg,
                         estimate_mounting=estimate_mounting, earth_rate=earth_rate,
@@ -126,7 +132,7 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
         spec.validate()           # every rule between options, before any reading
     except UsageError as exc:
         raise click.UsageError(exc.render(flag_of)) from None
-    prepare_outputs([output], [record, alignment, calibration], force)
+    prepare_outputs([output], [record, alignment, calibration, continue_from], force)
     with progress(None, quiet, "integrate", length=1) as bar:
         done = [0]
 

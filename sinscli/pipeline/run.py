@@ -132,7 +132,8 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
                             file=path)
         return initial_from_meta(meta)
 
-    c0, source_label, alignment = initial_attitude(spec, conv, mount, t_start, h, truth_start, a)
+    c0, source_label, alignment = initial_attitude(spec, conv, mount, t_start, h, truth_start, a,
+                                                   meta)
     if alignment is not None:
         from sinscli.pipeline.initial import check_alignment_calibration
 
@@ -230,6 +231,7 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
 def _finish(r: Resolved, est, output, sink) -> None:
     """The metadata and lines of the bias, the mounting, the span and the initial attitude."""
     from sinscli.attitude import euler_from_dcm, quat_from_dcm
+    from sinscli.pipeline.carry import record_identity
 
     plan, spec, conv = r.plan, r.spec, r.plan.conv
     if r.bias_info is not None:
@@ -253,6 +255,7 @@ def _finish(r: Resolved, est, output, sink) -> None:
                  "t_end_s": float(t_end)},
         "initial_attitude": {"source": r.source_label, "frame": conv, "euler_deg": euler_deg,
                              "q": [float(v) for v in quat_from_dcm(b0)]},
+        "record": record_identity(plan.source.meta),
         "columns": list(sink.names), "every": int(spec.every),
         "streamed": {"batch_rows": int(plan.batch_rows)}})
     if "from_alignment_s" in r.label:

@@ -27,7 +27,9 @@ class PipelineSpec:
     method : name or alias of a registered method (``sinscli methods``).
     initial : "truth", "level" or "reference"; or one of ``initial_euler_deg`` (yaw, pitch,
         roll of the body), ``initial_quaternion`` (4, scalar first), ``initial_dcm`` (9,
-        row by row), ``alignment`` (an ``align`` YAML: the IMU's attitude); at most one.
+        row by row), ``alignment`` (an ``align`` YAML: the IMU's attitude),
+        ``continue_from`` (the attitude Parquet of the previous segment of a split import:
+        its last attitude, carried across the gap); at most one.
     alignment_bias : remove the alignment's gyro bias. bias_window : (t0, t1) s, remove
         the mean rate of this static window.
     calibration : a ``calibrate`` YAML applied to the outputs.
@@ -50,6 +52,7 @@ class PipelineSpec:
     initial_quaternion: tuple | None = None
     initial_dcm: tuple | None = None
     alignment: Path | str | None = None
+    continue_from: Path | str | None = None
     alignment_bias: bool = False
     calibration: Path | str | None = None
     bias_window: tuple | None = None
@@ -82,7 +85,8 @@ class PipelineSpec:
         except SinsError as exc:
             raise SinsError(exc.message, option="method", value=self.method) from None
         given = [n for n in ("initial", "initial_euler_deg", "initial_quaternion",
-                             "initial_dcm", "alignment") if getattr(self, n) is not None]
+                             "initial_dcm", "alignment", "continue_from")
+                 if getattr(self, n) is not None]
         if len(given) > 1:
             _conflict(given[0], given[1])
         if self.initial not in (None, "truth", "level", "reference"):

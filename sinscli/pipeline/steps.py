@@ -14,11 +14,12 @@ from sinscli.errors import SinsError
 
 
 def initial_attitude(spec, conv: str, mount: np.ndarray, t_start: float, h: float,
-                     truth: Callable[[], np.ndarray], row: int):
+                     truth: Callable[[], np.ndarray], row: int, record_meta: dict | None = None):
     """(IMU initial DCM or None for the reference, source label, alignment or None).
 
     ``truth()`` gives the record's true attitude at the start (asked only for
-    ``--initial truth``); ``row`` is the first row integrated.
+    ``--initial truth``); ``row`` is the first row integrated; ``record_meta`` the
+    record's metadata (for ``continue_from``).
     """
     from sinscli.pipeline.initial import alignment_attitude, given_attitude
 
@@ -26,6 +27,11 @@ def initial_attitude(spec, conv: str, mount: np.ndarray, t_start: float, h: floa
         a = alignment_attitude(spec.alignment, conv, t_start, h)
         return a.dcm, (f"alignment {alignment_name(spec)} (window {a.window.t_start_s:g}–"
                        f"{a.window.t_end_s:g} s, heading {a.heading})"), a
+    if spec.continue_from is not None:
+        from sinscli.pipeline.carry import carried_attitude
+
+        c, source = carried_attitude(spec.continue_from, conv, t_start, record_meta)
+        return c @ mount.T, source, None
     if any(v is not None for v in (spec.initial_euler_deg, spec.initial_quaternion,
                                    spec.initial_dcm)):
         c, source = given_attitude(conv, spec.initial_euler_deg, spec.initial_quaternion,

@@ -1,0 +1,87 @@
+"""Carry the attitude across a gap: the next segment of a split import starts from the
+last attitude of the previous one (``integrate --continue-from ATT.parquet``).
+
+`import --split-gaps` writes one IMU Parquet per stretch between gaps, on one time axis.
+Integrating segment k+1 from the attitude segment k ended with is then the user's
+explicit choice, with what it assumes said: nothing was measured during the gap, so the
+attitude is carried unchanged over it, and the body's rotation there is an error of the
+carried attitude (at most the largest rate near the gap times its length).
+
+What is checked, from the record identity every attitude carries in its metadata
+(``record``: the recording file, its mapping, its first stamp ``t0_s`` and its
+``segment``): that the attitude was integrated from the segment just before this one of
+the same recording, up to that segment's end, in the same frame.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sinscli.errors import SinsError
+
+#: the attitude must end within this many sample intervals of its segment's last stamp
+END_TOLERANCE_SAMPLES = 2
+
+
+def record_identity(meta: dict) -> dict:
+    """What identifies an IMU record for :func:`carried_attitude`: its recording file, its
+    mapping, its first stamp on the recording's clock and its segment (None unless split)."""
+    return {"source": meta.get("source"), "mapping": meta.get("mapping"),
+            "t0_s": meta.get("t0_s"), "segment": meta.get("segment"),
+            "sample_interval_s": meta.get("sample_interval_s")}
+
+
+def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: dict):
+    """(DCM body -> reference (3, 3), source label): the last attitude of ``path`` (an
+    attitude Parquet), checked to be the previous segment's of the record ``record_meta``
+    (its metadata), ending where that segment ends; ``t_start`` s the new integration's
+    first stamp.
+
+    Raises
+    ------
+    SinsError
+        Naming the attitude file (option ``continue_from``): not an attitude of a split
+        import's segment, of another recording or frame, of a segment other than the one
+        before, or ending before its segment does.
+    """
+    from sinscli.attitude import dcm_from_quat
+    from sinscli.io.parquet import read_table
+
+    def bad(text):
+        return SinsError(text, option="continue_from", value=str(path))
+
+    table = read_table(path, "attitude")
+    prev = table.meta.get("record") or {}
+    here = record_identity(record_meta)
+    if here["segment"] is None:
+        raise bad(f"continues a split import's segments, but the record is not a segment "
+                  "of one (no metadata 'segment'; `sinscli import --split-gaps` writes them)")
+    if prev.get("segment") is None:
+        raise bad("is not the attitude of a segment of a split import (its metadata "
+                  "'record.segment' is missing)")
+    for key, what in (("source", "recording"), ("mapping", "mapping"), ("t0_s", "first stamp")):
+        if prev.get(key) != here[key]:
+            raise bad(f"was integrated from another {what} ({prev.get(key)!r}, this record's "
+                      f"{here[key]!r})")
+    k_prev, k = int(prev["segment"]["index"]), int(here["segment"]["index"])
+    if k_prev != k - 1:
+        raise bad(f"ends segment {k_prev}, but this record is segment {k} of "
+                  f"{here['segment']['count']}: continue from segment {k - 1}'s attitude")
+    if table.meta.get("frame") != conv:
+        raise bad(f"is in frame {table.meta.get('frame')!r}, the record in {conv!r}")
+    t = table.data["t"].to_numpy()
+    seg_end = float(prev["segment"]["t_end_s"])
+    h = float(prev.get("sample_interval_s") or here["sample_interval_s"])
+    if t[-1] < seg_end - END_TOLERANCE_SAMPLES * h - 1e-9:
+        raise bad(f"ends at {t[-1]:g} s, before its segment does ({seg_end:g} s): integrate "
+                  "the whole previous segment (every update; no --window)")
+    q = table.data[["q0", "q1", "q2", "q3"]].to_numpy()[-1]
+    gap = float(t_start - t[-1])
+    if not gap > 0:
+        raise bad(f"ends at {t[-1]:g} s, not before this segment starts ({t_start:g} s)")
+    c = dcm_from_quat(q / np.linalg.norm(q))
+    return c, (f"carried from {path} (segment {k_prev}'s last attitude, t = {t[-1]:g} s) "
+               f"across the {gap:.6g} s gap unchanged: the rotation during the gap is not "
+               "measured")
