@@ -56,7 +56,7 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
     prev = table.meta.get("record") or {}
     here = record_identity(record_meta)
     if here["segment"] is None:
-        raise bad(f"continues a split import's segments, but the record is not a segment "
+        raise bad("continues a split import's segments, but the record is not a segment "
                   "of one (no metadata 'segment'; `sinscli import --split-gaps` writes them)")
     if prev.get("segment") is None:
         raise bad("is not the attitude of a segment of a split import (its metadata "
