@@ -15,12 +15,16 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 
 @click.command(name="import")
 @click.argument("recording", required=False, type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--map", "mapping", required=True,
-              type=click.Path(dir_okay=False, path_type=Path),
-              help="YAML mapping: columns or arrays, units, sample rate or time column, CSV "
-                   "dialect, reference attitude, sensor ranges, sections, schedule; or, "
-                   "with files:, one file per sensor (then no RECORDING).")
-@output_option(help="IMU Parquet to write (with --split-gaps: NAME.seg1.parquet, "
+@click.option("--map", "mapping", type=click.Path(dir_okay=False, path_type=Path),
+              help="YAML mapping (required unless --guess): columns or arrays, units, sample "
+                   "rate or time column, CSV dialect, reference attitude, sensor ranges, "
+                   "sections, schedule; or, with files:, one file per sensor (then no "
+                   "RECORDING). Every key: docs/mapping.md.")
+@click.option("--guess", "guess", is_flag=True,
+              help="Print a proposed mapping for RECORDING (YAML on stdout, each inference "
+                   "explained in a comment, placeholders FILL_IN where the file cannot tell) "
+                   "and write nothing; no --map or -o.")
+@output_option(required=False, help="IMU Parquet to write (required unless --guess; with --split-gaps: NAME.seg1.parquet, "
                     "NAME.seg2.parquet ... instead, one per segment; with --force, segment "
                     "files of an earlier import beyond the new count are removed).")
 @click.option("--sort", is_flag=True,
@@ -32,7 +36,7 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 @no_check_option()
 @force_option
 @quiet_option
-def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, quiet):
+def import_cmd(recording, mapping, guess, output, sort, split_gaps, no_check, force, quiet):
     """Turn a recording into an IMU Parquet through a YAML mapping: a CSV in any dialect
     (delimiter, header rows, comments; sniffed when not given) or a NumPy .npz; gyro and
     accelerometer units, rates or increments; a sample rate, the archive's rate key or a
@@ -53,7 +57,15 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
           --map configs/real/ferraris_mapping.yaml -o runs/ferraris_session.parquet
       sinscli import configs/real/vqf_imu_data.npz \\
           --map configs/real/vqf_mapping.yaml -o runs/vqf.parquet
+      sinscli import configs/real/example_ferraris_session.csv --guess
     """
+    if guess:
+        return _guess(recording, mapping, output)
+    if mapping is None:
+        raise click.UsageError("give --map MAPPING.yaml (or --guess to have one proposed "
+                               "for RECORDING)")
+    if output is None:
+        raise click.UsageError("Missing option '-o' / '--output'.")
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.io import atomic_set, write_table
@@ -107,6 +119,20 @@ def import_cmd(recording, mapping, output, sort, split_gaps, no_check, force, qu
         if s["samples"]:
             click.echo(f"  warning: {s['samples']} {key} sample(s) at the rail "
                        f"({', '.join(s['columns'])}), flagged in the metadata", err=True)
+
+
+def _guess(recording, mapping, output):
+    """--guess: the proposed mapping on stdout, nothing written."""
+    from sinscli.recordings.guess import guess_mapping
+
+    if recording is None:
+        raise click.UsageError("--guess needs the RECORDING to look at")
+    if mapping is not None or output is not None:
+        raise click.UsageError("--guess prints a proposed mapping and writes nothing: give "
+                               "it without --map and -o")
+    if not recording.is_file():
+        raise click.UsageError(f"RECORDING {recording}: no such file")
+    click.echo(guess_mapping(recording).text(), nl=False)
 
 
 def _stale_segments(output: Path, count: int) -> list[Path]:
