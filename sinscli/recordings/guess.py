@@ -318,10 +318,8 @@ def _by_data(columns, left, missing, cols, notes, hints):
             g = sorted(g, key=lambda k: hints[k].axis)
         c = g[0] if len(g) == 1 else g
         v = _values(columns, c)
-        quiet = gu.quietest(v, max(WINDOW_ROWS[0], min(WINDOW_ROWS[1], len(v) // 50)))
-        ratio = float(np.linalg.norm(v[quiet].mean(axis=0)) /
-                      (np.median(v[quiet].std(axis=0)) + 1e-12 * (1 + np.abs(v).max())))
-        scored.append((ratio, c))
+        scored.append((_steady_ratio(v, max(WINDOW_ROWS[0], min(WINDOW_ROWS[1],
+                                                                 len(v) // 50))), c))
     # gravity against its noise: hundreds; a gyro's bias against its noise: a few
     scored.sort(key=lambda rc: rc[0], reverse=True)
     if len(missing) == 2 and len(scored) >= 2:
@@ -336,6 +334,20 @@ def _by_data(columns, left, missing, cols, notes, hints):
                 cols[sensor] = c
                 notes[sensor] = f"by data: |mean|/spread at rest {r:.3g}" + (
                     " (gravity)" if sensor == "accel" else " (no gravity in it)")
+
+
+def _steady_ratio(v: np.ndarray, window: int) -> float:
+    """The least |mean| / spread over the quietest quarter of the windows of ``window``
+    rows: gravity keeps an accelerometer's high in every still window, while a gyro's
+    falls to its bias/noise wherever it is at rest (a turn at a steady rate is as quiet
+    as a rest, hence not the single quietest window)."""
+    n = max(1, len(v) // window)
+    parts = [v[k * window:(k + 1) * window] for k in range(n)]
+    spread = np.array([float(np.median(p.std(axis=0))) for p in parts])
+    floor = 1e-12 * (1.0 + float(np.abs(v).max()))
+    ratio = np.array([float(np.linalg.norm(p.mean(axis=0))) for p in parts]) / (spread + floor)
+    quiet = np.argsort(spread)[:max(1, n // 4)]
+    return float(ratio[quiet].min())
 
 
 def _window(columns, time, n) -> int:
