@@ -405,6 +405,14 @@ COMMAND_CASES = [
          small_csv(edit_csv=lambda c: c.replace("\n200,", "\n200x,", 1))),
     Case("import-mapping-missing", ("import", "{repo}/configs/real/example_ferraris_session.csv",
                                     "--map", "{case}/m.yaml", "-o", OUT), 1, "m.yaml: no such file"),
+    Case("import-neither-map-nor-guess", ("import", "{repo}/configs/real/vqf_imu_data.npz",
+                                          "-o", OUT), 2,
+         "give --map MAPPING.yaml (or --guess to have one proposed for RECORDING)"),
+    Case("import-guess-with-output", ("import", "{repo}/configs/real/vqf_imu_data.npz",
+                                      "--guess", "-o", OUT), 2,
+         "--guess prints a proposed mapping and writes nothing"),
+    Case("import-guess-not-a-recording", ("import", "{repo}/README.md", "--guess"), 1,
+         "README.md: not a recording --guess can read (no line of numbers"),
 ]
 
 FAULT_CASES = [
