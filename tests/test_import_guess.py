@@ -248,3 +248,20 @@ def test_gyro_unit_thresholds():
     mid = rng.normal(0, 0.05, (300, 3))                 # either unit: assumed, and said
     unit, why = gu.gyro_unit(mid, quiet, False)
     assert unit == "rad/s" and "assumed" in why
+
+
+@pytest.mark.parametrize("letter", ["a", "b", "c", "e"])
+def test_guess_of_each_doc_example_imports_as_the_doc_mapping(tmp_path, letter):
+    # the single-file worked examples of docs/mapping.md (the two-file one, d, takes a
+    # files: mapping, which --guess does not write)
+    from tests.test_mapping_docs import examples
+
+    blocks = examples()[letter]
+    for _, name, text in blocks:
+        (tmp_path / name).write_text(text, encoding="utf-8")
+    recording = tmp_path / next(name for lang, name, _ in blocks if lang == "csv")
+    assert guess_mapping(recording).unknown == []
+    mine = import_recording(recording, guessed(recording, tmp_path))
+    theirs = import_recording(recording, tmp_path / blocks[0][1])
+    np.testing.assert_allclose(arrays(mine), arrays(theirs), rtol=1e-12)
+    np.testing.assert_allclose(mine.data["t"], theirs.data["t"], rtol=1e-12)

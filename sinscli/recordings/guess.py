@@ -237,7 +237,9 @@ def _infer(columns: dict, n: int, prop: Proposal, path: Path):
             prop.notes[f"columns.{sensor}"] = notes[sensor]
     if "gyro" not in cols:
         prop.put("columns", {**prop.mapping["columns"], "gyro": FILL_IN}, unknown=True)
-        prop.notes["columns.gyro"] = "no gyro triad found: UNKNOWN, name its 3 columns"
+        prop.notes["columns.gyro"] = "no gyro triad found: UNKNOWN, name its 3 columns" + (
+            " (an accelerometer-only file: with the gyro in a file of its own, write a "
+            "files: mapping, docs/mapping.md example d)" if "accel" in cols else "")
     if time is not None:
         prop.mapping["columns"]["time"] = time
         prop.notes["columns.time"] = "by name" if hints[time].sensor == "time" else \
@@ -261,11 +263,14 @@ def _infer(columns: dict, n: int, prop: Proposal, path: Path):
             unit, why = gu.gyro_unit(v, quiet, accel_raw)
         if len(named) == 1:
             name_unit = named.pop()
-            agree = "; the data agree" if unit == name_unit else f"; but the data say: {why}"
+            if unit == name_unit:
+                agree = "; the data agree"
+            elif unit is None or "assumed" in why:
+                agree = f"; the data alone cannot tell ({why})"
+            else:
+                agree = f"; but the data say: {why}: check"
             unit, why = name_unit, f"unit from the column names{agree}"
         prop.put(key, unit or FILL_IN, why, unknown=unit is None)
-        if sensor == "gyro" and "accel" in values:       # the accel's decides raw below
-            pass
     if "raw" in (prop.mapping.get("gyro_unit"), prop.mapping.get("accel_unit")):
         bits = 16 if all(np.abs(values[s]).max() <= 32768 for s in values
                          if prop.mapping.get(f"{s}_unit") == "raw") else FILL_IN

@@ -19,7 +19,7 @@ GYRO_WORDS = ("gyr", "gyro", "gyroscope", "omega", "angular", "angularvelocity",
 ACCEL_WORDS = ("acc", "accel", "accelerometer", "acceleration", "linear", "a", "ac", "f",
                "gf", "specific")
 TIME_WORDS = ("time", "timestamp", "t", "millis", "micros", "stamp", "ts", "seconds",
-              "elapsed", "sec", "tick")
+              "elapsed", "sec", "tick", "zeit")
 #: words of a sample counter (a row index, not a time)
 INDEX_WORDS = ("n", "samples", "sample", "index", "idx", "count", "counter", "nr", "no")
 #: words of quantities the import does not take (left out of a proposal)

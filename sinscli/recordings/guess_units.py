@@ -43,6 +43,8 @@ MAX_RAD_S = 34.9
 MAX_NOISE_RAD_S = 0.1
 MIN_NOISE_DEG_S = 0.01
 ASSUME_RAD_S_PEAK = 6.0
+#: rows a quiet stretch needs for its spread to count as the sensor's noise
+MIN_QUIET_ROWS = 8
 RATE_BAND = (1.0, 10_000.0)
 #: (low, high) of a Unix-epoch first stamp in each unit (2001-09-09 ... 2036-07-18)
 EPOCH = {u: (1e9 / f * 1.0, 2.1e9 / f * 1.0) for u, f in TIME_UNITS.items()}
@@ -93,12 +95,17 @@ def gyro_unit(values: np.ndarray, quiet: slice, counts: bool) -> tuple[str | Non
     if is_integer(values) and (counts or p > COUNTS_ABOVE):
         return "raw", (f"{what}, integers -> raw counts: give raw.gyro_sensitivity "
                        "(counts per deg/s) or calibrate")
-    if p > MAX_RAD_S or s > MAX_NOISE_RAD_S:
+    # no noise seen (a stretch of identical samples: coarse rounding, or too few rows)
+    # says nothing of the noise level, so only the peaks can decide
+    noise = s > 0 and quiet.stop - quiet.start >= MIN_QUIET_ROWS
+    if p > MAX_RAD_S or (noise and s > MAX_NOISE_RAD_S):
         why = (f"peak > {MAX_RAD_S} (2000 deg/s in rad/s)" if p > MAX_RAD_S
                else f"spread > {MAX_NOISE_RAD_S} (too noisy at rest for rad/s)")
         return "deg/s", f"{what}: {why} -> deg/s"
-    if s < MIN_NOISE_DEG_S:
+    if noise and s < MIN_NOISE_DEG_S:
         return "rad/s", f"{what}: spread < {MIN_NOISE_DEG_S} (too quiet for deg/s) -> rad/s"
+    if not noise:
+        what += " (no noise seen: identical samples or too few rows)"
     if p < ASSUME_RAD_S_PEAK:
         return "rad/s", f"{what}: either unit fits; rad/s assumed (peak < {ASSUME_RAD_S_PEAK})"
     return "deg/s", f"{what}: either unit fits; deg/s assumed (peak >= {ASSUME_RAD_S_PEAK})"
