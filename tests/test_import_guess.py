@@ -265,3 +265,53 @@ def test_guess_of_each_doc_example_imports_as_the_doc_mapping(tmp_path, letter):
     theirs = import_recording(recording, tmp_path / blocks[0][1])
     np.testing.assert_allclose(arrays(mine), arrays(theirs), rtol=1e-12)
     np.testing.assert_allclose(mine.data["t"], theirs.data["t"], rtol=1e-12)
+
+
+def test_guess_reads_the_first_rows_of_a_long_csv(tmp_path, monkeypatch):
+    import sinscli.recordings.guess as guess
+
+    monkeypatch.setattr(guess, "GUESS_ROWS", 100)
+    t, gyro, accel = motion(300, 100.0, seed=5)
+    path = tmp_path / "long.csv"
+    path.write_text("t,gx,gy,gz,ax,ay,az\n" + "".join(
+        ",".join(f"{v:.6f}" for v in (t[i], *gyro[i], *accel[i])) + "\n" for i in range(300)))
+    p = guess_mapping(path)
+    assert "the data inferences use the first 100 rows" in p.text()
+    assert (p.mapping["gyro_unit"], p.mapping["accel_unit"], p.mapping["time_unit"]) == \
+        ("rad/s", "m/s^2", "s")
+
+
+def test_datetime_time_column_and_a_lone_accelerometer(tmp_path):
+    # an accelerometer-only phone export with date-time stamps: the iOS Physics Toolbox
+    # `sensor.csv` layout `time,gFx,gFy,gFz,gFTotal` (g-force in g, stamps like
+    # `2018-10-03 17:23:55.4640`), as shown in a public notebook the search index gave
+    # without its repository; not one of the cited formats above
+    _, _, accel = motion(100, 100.0, seed=6)
+    stamps = np.datetime64("2024-05-01T12:00:00") + np.arange(100) * np.timedelta64(10, "ms")
+    path = tmp_path / "sensor.csv"
+    path.write_text("time,gFx,gFy,gFz,gFTotal\n" + "".join(
+        f"{str(stamps[i]).replace('T', ' ')}0," + ",".join(f"{v / G:.5f}" for v in accel[i]) +
+        f",{np.linalg.norm(accel[i]) / G:.5f}\n" for i in range(100)))
+    p = guess_mapping(path)
+    assert p.mapping["columns"]["accel"] == ["gFx", "gFy", "gFz"]
+    assert (p.mapping["accel_unit"], p.mapping["time_unit"]) == ("g", "datetime")
+    assert p.unknown == ["columns.gyro", "gyro_unit"]
+    assert "files: mapping" in p.notes["columns.gyro"]
+    assert path.read_text().splitlines()[1].startswith("2024-05-01 12:00:00.0000,")
+
+
+def test_npz_of_one_array_per_axis_and_a_time_array(tmp_path):
+    t, gyro, accel = motion(300, 200.0, seed=7)
+    path = tmp_path / "log.npz"
+    np.savez(path, timestamp_us=(10_000_000 + 5000 * np.arange(300)).astype(np.int64),
+             **{f"gyro_{a}": np.degrees(gyro[:, j]) for j, a in enumerate("xyz")},
+             **{f"acc_{a}": accel[:, j] / G for j, a in enumerate("xyz")},
+             temperature=np.full(300, 25.0))
+    p = guess_mapping(path)
+    assert p.mapping["columns"] == {"gyro": ["gyro_x", "gyro_y", "gyro_z"],
+                                    "accel": ["acc_x", "acc_y", "acc_z"],
+                                    "time": "timestamp_us"}
+    assert (p.mapping["gyro_unit"], p.mapping["accel_unit"], p.mapping["time_unit"]) == \
+        ("deg/s", "g", "us")
+    rec = import_recording(path, guessed(path, tmp_path), no_check="all")
+    np.testing.assert_allclose(rec.data[COLS].to_numpy(), np.hstack([gyro, accel]), rtol=1e-12)

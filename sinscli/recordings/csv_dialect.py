@@ -194,13 +194,14 @@ def _scan(path: Path, dialect: CsvDialect, compression: str | None = None):
     return n, skipped, comments, head, line.endswith(("\n", "\r"))
 
 
-def read_csv_columns(path: Path, dialect: CsvDialect):
+def read_csv_columns(path: Path, dialect: CsvDialect, max_rows: int | None = None):
     """The data of a CSV as a DataFrame with named columns.
 
     Parameters
     ----------
     path : the file
     dialect : the mapping's ``csv`` keys (None fields are sniffed)
+    max_rows : read at most this many data rows (None: all); the first ones
 
     Returns
     -------
@@ -272,7 +273,7 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
         df = pd.read_csv(path, sep=sep, header=None, skiprows=sorted(skip), decimal=decimal,
                          engine="c", encoding=_encoding(dialect), skip_blank_lines=True,
                          low_memory=False, skipinitialspace=True,
-                         compression=compression)
+                         compression=compression, nrows=max_rows)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as exc:
         raise ArtefactError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]}; "
                             f"{resolved.text()})") from None
@@ -282,8 +283,11 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
     names = (names + [f"col{j + 1}" for j in range(len(names), width)])[:width]
     df.columns = names
     lines = np.setdiff1d(np.arange(n_lines), np.fromiter(skip, dtype=np.int64, count=len(skip)))
+    if max_rows is not None and len(df) == max_rows:
+        lines = lines[:max_rows]
     lines = lines + 1 if len(lines) == len(df) else None
-    cut = None if ends_newline else _partial_last_row(df)
+    whole = max_rows is None or len(df) < max_rows
+    cut = None if ends_newline or not whole else _partial_last_row(df)
     if cut is not None:
         # a logger killed mid-write: the last line has no newline and fewer fields
         from dataclasses import replace

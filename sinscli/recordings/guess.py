@@ -36,6 +36,9 @@ FILL_IN = "FILL_IN"
 FILL_IN_HZ = "FILL_IN_HZ"
 #: names of an archive's scalar holding the sample rate
 RATE_WORDS = ("rate", "fs", "freq", "frequency", "hz", "sampling", "samplerate")
+#: data rows of a CSV the guess reads at most (its inferences need a still stretch and a
+#: few turns, not a whole day's log)
+GUESS_ROWS = 200_000
 #: rows of the quiet-stretch window when the rate is unknown: a fiftieth of the record,
 #: within these bounds (with a time column: half a second of rows)
 WINDOW_ROWS = (8, 200)
@@ -119,11 +122,13 @@ def _csv(path: Path, prop: Proposal):
     from sinscli.recordings.mapping import CsvDialect
 
     try:
-        df, _, resolved = read_csv_columns(path, CsvDialect())
+        df, _, resolved = read_csv_columns(path, CsvDialect(), max_rows=GUESS_ROWS)
     except ArtefactError as exc:
         why = exc.message.removeprefix(f"{path}: ")
         raise ArtefactError(f"{path}: not a recording --guess can read ({why})") from None
     prop.head.append(f"{resolved.text()} (sniffed; written out below to confirm)")
+    if len(df) == GUESS_ROWS:
+        prop.head.append(f"the data inferences use the first {GUESS_ROWS} rows")
     delim = {"\t": "tab"}.get(resolved.delimiter, resolved.delimiter)
     prop.put("csv", {"delimiter": delim, "header_rows": resolved.header_rows,
                      "decimal": resolved.decimal})
@@ -236,7 +241,8 @@ def _infer(columns: dict, n: int, prop: Proposal, path: Path):
             prop.mapping["columns"][sensor] = cols[sensor]
             prop.notes[f"columns.{sensor}"] = notes[sensor]
     if "gyro" not in cols:
-        prop.put("columns", {**prop.mapping["columns"], "gyro": FILL_IN}, unknown=True)
+        prop.mapping["columns"]["gyro"] = FILL_IN
+        prop.unknown.append("columns.gyro")
         prop.notes["columns.gyro"] = "no gyro triad found: UNKNOWN, name its 3 columns" + (
             " (an accelerometer-only file: with the gyro in a file of its own, write a "
             "files: mapping, docs/mapping.md example d)" if "accel" in cols else "")
