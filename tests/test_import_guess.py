@@ -268,9 +268,9 @@ def test_guess_of_each_doc_example_imports_as_the_doc_mapping(tmp_path, letter):
 
 
 def test_guess_reads_the_first_rows_of_a_long_csv(tmp_path, monkeypatch):
-    import sinscli.recordings.guess as guess
+    import sinscli.recordings.guess_read as guess_read
 
-    monkeypatch.setattr(guess, "GUESS_ROWS", 100)
+    monkeypatch.setattr(guess_read, "GUESS_ROWS", 100)
     t, gyro, accel = motion(300, 100.0, seed=5)
     path = tmp_path / "long.csv"
     path.write_text("t,gx,gy,gz,ax,ay,az\n" + "".join(
@@ -315,3 +315,17 @@ def test_npz_of_one_array_per_axis_and_a_time_array(tmp_path):
         ("deg/s", "g", "us")
     rec = import_recording(path, guessed(path, tmp_path), no_check="all")
     np.testing.assert_allclose(rec.data[COLS].to_numpy(), np.hstack([gyro, accel]), rtol=1e-12)
+
+
+def test_counts_of_a_still_gyro_are_counts_when_the_accelerometer_is(tmp_path):
+    # a still record in raw words: the gyro's counts stay below 100 (its bias and noise),
+    # which alone would not say counts; the accelerometer's 16384 per g does
+    rng = np.random.default_rng(8)
+    a = np.round(rng.normal(0, 20, (200, 3)) + [0, 0, 16384]).astype(int)
+    g = np.round(rng.normal(0, 3, (200, 3)) + [-12, 5, 3]).astype(int)
+    path = tmp_path / "still.csv"
+    path.write_text("".join(",".join(map(str, (10 * i, *a[i], *g[i]))) + "\n"
+                            for i in range(200)))
+    p = guess_mapping(path)
+    assert (p.mapping["gyro_unit"], p.mapping["accel_unit"]) == ("raw", "raw")
+    assert p.mapping["raw"] == {"encoding": "signed", "bits": 16}

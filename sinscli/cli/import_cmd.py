@@ -50,6 +50,9 @@ def import_cmd(recording, mapping, guess, output, sort, split_gaps, no_check, fo
     (each with its own time column) and takes no RECORDING (sinscli import --map MAP.yaml
     -o OUT.parquet): the base sensor's stamps become the record's, the other sensor is
     interpolated onto them, and the skew between the two is measured and reported.
+    --guess prints a proposed mapping for RECORDING instead (columns, units and time unit
+    inferred from the header and the data, each inference in a comment, FILL_IN where
+    the file cannot tell) and writes nothing; every key: docs/mapping.md.
 
     \b
     Examples:

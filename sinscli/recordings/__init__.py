@@ -135,7 +135,19 @@ Metadata
 ``saturation``, ``segment`` (split recordings: index, count, rows), ``plausibility``,
 ``calibration_session``, ``mapping_config``.
 
+Guessing a mapping
+------------------
+``sinscli import RECORDING --guess`` prints a proposed mapping (and writes nothing): the
+dialect as the sniffer reads it, the columns' roles from their names or, when the names
+are opaque, from the data, and the units from the names or the data (gravity at rest for
+the accelerometer, noise at rest and peaks for the gyro, the steps and a Unix-epoch
+magnitude for a time column), each explained in a comment, every threshold in
+:mod:`.guess_units`; what cannot be inferred is a ``FILL_IN`` the import refuses naming
+the key. The key reference with worked examples: ``docs/mapping.md``.
+
 Modules: :mod:`.mapping`, :mod:`.csv_dialect`, :mod:`.sources`, :mod:`.time_base`,
 :mod:`.reference`, :mod:`.saturation`, :mod:`.sections`, :mod:`.reader`, :mod:`.importer`;
-multi-file: :mod:`.multifile_mapping`, :mod:`.multifile`, :mod:`.skew`.
+multi-file: :mod:`.multifile_mapping`, :mod:`.multifile`, :mod:`.skew`; the guess:
+:mod:`.guess`, :mod:`.guess_read`, :mod:`.guess_names`, :mod:`.guess_units`,
+:mod:`.guess_proposal`.
 """
