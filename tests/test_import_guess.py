@@ -329,3 +329,25 @@ def test_counts_of_a_still_gyro_are_counts_when_the_accelerometer_is(tmp_path):
     p = guess_mapping(path)
     assert (p.mapping["gyro_unit"], p.mapping["accel_unit"]) == ("raw", "raw")
     assert p.mapping["raw"] == {"encoding": "signed", "bits": 16}
+
+
+def test_missing_values_and_an_unsorted_time_column_are_said(tmp_path):
+    t, gyro, accel = motion(60, 100.0, seed=9)
+    rows = [[f"{v:.6f}" for v in (t[i], *gyro[i], *accel[i])] for i in range(60)]
+    rows[7][2] = ""                                   # a missing gyro_y
+    rows[20][0], rows[21][0] = rows[21][0], rows[20][0]    # two stamps swapped
+    path = tmp_path / "gappy.csv"
+    path.write_text("time,gx,gy,gz,ax,ay,az\n" + "".join(",".join(r) + "\n" for r in rows))
+    p = guess_mapping(path)
+    text = p.text()
+    assert "1 gyro row(s) with a missing or non-numeric value" in text
+    assert "column 'time' is named as a time but does not increase" in text
+    assert "time" not in p.mapping["columns"] and p.mapping["sample_rate_hz"] == FILL_IN_HZ
+    assert (p.mapping["gyro_unit"], p.mapping["accel_unit"]) == ("rad/s", "m/s^2")
+
+
+def test_too_few_rows_is_not_a_recording(tmp_path):
+    path = tmp_path / "short.csv"
+    path.write_text("t,gx,gy,gz\n0,0,0,0\n1,0,0,0\n")
+    with pytest.raises(ArtefactError, match="2 data row"):
+        guess_mapping(path)

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sinscli.errors import ArtefactError
 from sinscli.recordings import guess_units as gu
 from sinscli.recordings.guess_names import hint
 from sinscli.recordings.guess_proposal import FILL_IN, FILL_IN_HZ, Proposal  # noqa: F401
@@ -34,6 +35,8 @@ from sinscli.recordings.guess_proposal import FILL_IN, FILL_IN_HZ, Proposal  # n
 WINDOW_ROWS = (8, 200)
 #: |mean| / spread over the still stretches above which a lone triad is an accelerometer
 GRAVITY_RATIO = 30.0
+#: data rows a recording needs for a guess
+MIN_ROWS = 3
 
 
 def guess_mapping(path: Path | str) -> Proposal:
@@ -59,13 +62,16 @@ def guess_mapping(path: Path | str) -> Proposal:
     from sinscli.recordings.guess_read import read_csv, read_npz
 
     columns, n = (read_npz(path, prop) if npz else read_csv(path, prop))
+    if n < MIN_ROWS:
+        raise ArtefactError(f"{path}: not a recording: {n} data row(s); a guess needs at "
+                            f"least {MIN_ROWS}")
     _infer(columns, n, prop, path)
     return prop
 
 
 def _infer(columns: dict, n: int, prop: Proposal, path: Path):
     hints = {k: hint(shown) for k, (shown, _, _) in columns.items()}
-    cols, notes, time = _roles(columns, hints)
+    cols, notes, time = _roles(columns, hints, prop)
     prop.put("columns", {s: cols[s] for s in ("gyro", "accel") if s in cols})
     for sensor in prop.mapping["columns"]:
         prop.notes[f"columns.{sensor}"] = notes[sensor]
@@ -83,7 +89,7 @@ def _infer(columns: dict, n: int, prop: Proposal, path: Path):
     _rate(columns, time, hints, prop)
 
 
-def _roles(columns: dict, hints: dict):
+def _roles(columns: dict, hints: dict, prop: Proposal):
     """({sensor: column(s)}, {sensor: how it was found}, the time column or None)."""
     cols: dict = {}
     notes: dict = {}
@@ -101,7 +107,7 @@ def _roles(columns: dict, hints: dict):
             continue
         notes[sensor] = "by name"
     left = [k for k in columns if hints[k].sensor is None]
-    time = _time_column(columns, hints, left)
+    time = _time_column(columns, hints, left, prop)
     left = [k for k in left if k != time and not _counter(columns[k][1])]
     missing = [s for s in ("gyro", "accel") if s not in cols]
     if missing:
@@ -113,6 +119,12 @@ def _units(columns: dict, hints: dict, cols: dict, window: int, prop: Proposal):
     """gyro_unit, accel_unit (and a raw block for counts) into ``prop``; the accelerometer
     first, since counts there make integer gyro words counts too."""
     values = {s: _values(columns, c) for s, c in cols.items()}
+    for sensor, v in values.items():
+        total = len(columns[_names(cols[sensor])[0]][1])
+        if len(v) < total:
+            prop.head.append(f"{total - len(v)} {sensor} row(s) with a missing or non-numeric "
+                             "value: the import refuses them (the guess used the others)")
+    values = {s: v for s, v in values.items() if len(v) >= MIN_ROWS}
     units = {}
     for sensor in ("accel", "gyro"):
         if sensor not in values:
@@ -140,8 +152,12 @@ def _units(columns: dict, hints: dict, cols: dict, window: int, prop: Proposal):
             unit = units[sensor]
             prop.put(f"{sensor}_unit", unit or FILL_IN, units[sensor + "_why"],
                      unknown=unit is None)
-        elif sensor == "gyro":
+        elif sensor == "gyro" and "gyro" not in cols:
             prop.put("gyro_unit", FILL_IN, "UNKNOWN: no gyro columns", unknown=True)
+    for sensor in ("gyro", "accel"):
+        if sensor in cols and sensor not in values:
+            prop.put(f"{sensor}_unit", FILL_IN, f"UNKNOWN: fewer than {MIN_ROWS} complete "
+                     "rows", unknown=True)
     raw = [s for s in values if units[s] == "raw"]
     if raw:
         bits = 16 if all(np.abs(values[s]).max() <= 32768 for s in raw) else FILL_IN
@@ -157,9 +173,10 @@ def _names(c) -> list:
 
 
 def _values(columns: dict, c) -> np.ndarray:
-    if isinstance(c, str):
-        return columns[c][1]
-    return np.stack([columns[k][1] for k in c], axis=1)
+    """The (N, 3) values of a triad, its rows with a missing value left out (the import
+    refuses those rows; the inferences use the others)."""
+    v = columns[c][1] if isinstance(c, str) else np.stack([columns[k][1] for k in c], axis=1)
+    return v[np.isfinite(v).all(axis=1)]
 
 
 def _increasing(v) -> bool:
@@ -171,9 +188,14 @@ def _counter(v) -> bool:
     return v is not None and v.ndim == 1 and len(v) > 1 and bool(np.all(np.diff(v) == 1))
 
 
-def _time_column(columns: dict, hints: dict, left: list):
+def _time_column(columns: dict, hints: dict, left: list, prop: Proposal):
     named = [k for k in columns if hints[k].sensor == "time"
              and (columns[k][1] is None or _increasing(columns[k][1]))]
+    for k in columns:
+        if hints[k].sensor == "time" and k not in named:
+            prop.head.append(f"column {k!r} is named as a time but does not increase from "
+                             "row to row (unsorted, repeated or missing stamps): not used; "
+                             "if it is the time, give columns.time (and sort: true)")
     if named:
         return named[0]
     by_data = [k for k in left if _increasing(columns[k][1]) and not _counter(columns[k][1])]
@@ -193,6 +215,8 @@ def _by_data(columns, left, missing, cols, notes, hints):
             g = sorted(g, key=lambda k: hints[k].axis)
         c = g[0] if len(g) == 1 else g
         v = _values(columns, c)
+        if len(v) < MIN_ROWS:
+            continue
         scored.append((_steady_ratio(v, max(WINDOW_ROWS[0], min(WINDOW_ROWS[1],
                                                                  len(v) // 50))), c))
     # gravity against its noise: hundreds; a gyro's bias against its noise: a few
@@ -200,15 +224,19 @@ def _by_data(columns, left, missing, cols, notes, hints):
     if len(missing) == 2 and len(scored) >= 2:
         (ra, a), (rg, g) = scored[0], scored[-1]
         cols["accel"], cols["gyro"] = a, g
-        notes["accel"] = f"by data: |mean|/spread at rest {ra:.3g} (gravity)"
-        notes["gyro"] = f"by data: |mean|/spread at rest {rg:.3g}"
+        notes["accel"] = f"by data: |mean|/spread at rest {_ratio(ra)} (gravity)"
+        notes["gyro"] = f"by data: |mean|/spread at rest {_ratio(rg)}"
     elif len(scored) >= 1:
         for sensor in missing:
             r, c = scored[0] if sensor == "accel" else scored[-1]
             if (sensor == "accel") == (r > GRAVITY_RATIO):
                 cols[sensor] = c
-                notes[sensor] = f"by data: |mean|/spread at rest {r:.3g}" + (
+                notes[sensor] = f"by data: |mean|/spread at rest {_ratio(r)}" + (
                     " (gravity)" if sensor == "accel" else " (no gravity in it)")
+
+
+def _ratio(r: float) -> str:
+    return f"{r:.3g}" if r < 1e6 else "unbounded (no noise: identical samples)"
 
 
 def _steady_ratio(v: np.ndarray, window: int) -> float:
