@@ -135,3 +135,18 @@ def test_example_imports_to_the_still_sample_in_si(tmp_path, letter):
 def test_readme_links_the_mapping_reference():
     readme = (REPO / "README.md").read_text(encoding="utf-8")
     assert "docs/mapping.md" in readme
+
+
+def test_the_guess_section_states_the_thresholds_the_code_uses():
+    from sinscli.recordings import guess, guess_read, guess_units as gu
+
+    part = TEXT.split("## Guessing a mapping", 1)[1]
+    figures = [gu.G_BAND, gu.MS2_BAND, gu.MG_BAND, gu.COUNTS_ABOVE, gu.MAX_RAD_S,
+               gu.MAX_NOISE_RAD_S, gu.MIN_NOISE_DEG_S, gu.ASSUME_RAD_S_PEAK,
+               guess.GRAVITY_RATIO]
+    for f in figures:
+        for v in (f if isinstance(f, tuple) else (f,)):
+            assert f"{v:g}" in part, v
+    assert f"{guess_read.GUESS_ROWS:,}".replace(",", " ") in part
+    assert "1 Hz–10 kHz" in part and gu.RATE_BAND == (1.0, 10_000.0)
+    assert sorted(gu.G_COUNTS) == [2048, 4096, 8192, 16384]
