@@ -104,6 +104,8 @@ def test_not_a_recording_is_one_line_exit_1(tmp_path):
     res = run("import", text, "--guess")
     assert res.exit_code == 1 and res.output.count("\n") == 1
     assert "not a recording" in res.output and str(text) in res.output
+    res = run("import", tmp_path / "none.csv", "--guess")
+    assert res.exit_code == 1 and "none.csv: no such file" in res.output
     two = tmp_path / "two.csv"
     two.write_text("a,b\n1,2\n3,4\n")
     with pytest.raises(ArtefactError, match="fewer than three numeric columns"):

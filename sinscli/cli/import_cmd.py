@@ -133,8 +133,6 @@ def _guess(recording, mapping, output):
     if mapping is not None or output is not None:
         raise click.UsageError("--guess prints a proposed mapping and writes nothing: give "
                                "it without --map and -o")
-    if not recording.is_file():
-        raise click.UsageError(f"RECORDING {recording}: no such file")
     click.echo(guess_mapping(recording).text(), nl=False)
 
 

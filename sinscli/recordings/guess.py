@@ -52,7 +52,9 @@ def guess_mapping(path: Path | str) -> Proposal:
         Not a readable recording (naming the file): not CSV text, no line of numbers, or
         fewer than three numeric columns.
     """
-    path = Path(path)
+    from sinscli.io.atomic import require_file
+
+    path = require_file(path, "a recording (CSV or .npz)")
     with open(path, "rb") as fh:
         npz = fh.read(4) == b"PK\x03\x04" or path.name.lower().endswith(".npz")
     prop = Proposal(head=[f"mapping proposed by `sinscli import --guess {path}`: check each",
