@@ -30,6 +30,7 @@ from sinscli.errors import ArtefactError
 from sinscli.recordings import guess_units as gu
 from sinscli.recordings.guess_names import hint
 from sinscli.recordings.guess_proposal import FILL_IN, FILL_IN_HZ, Proposal  # noqa: F401
+from sinscli.recordings.guess_read import read_csv, read_npz
 
 #: rows of a still-stretch window: a fiftieth of the record, within these bounds
 WINDOW_ROWS = (8, 200)
@@ -49,8 +50,8 @@ def guess_mapping(path: Path | str) -> Proposal:
     Raises
     ------
     ArtefactError
-        Not a readable recording (naming the file): not CSV text, no line of numbers, or
-        fewer than three numeric columns.
+        Not a readable recording (naming the file): no such file, not CSV text or an
+        archive, no line of numbers, fewer than three numeric columns or three rows.
     """
     from sinscli.io.atomic import require_file
 
@@ -61,17 +62,15 @@ def guess_mapping(path: Path | str) -> Proposal:
                           "line (the comments say what each was inferred from), fill in any",
                           f"{FILL_IN}, then: sinscli import {path} --map THIS.yaml -o OUT.parquet"])
     prop.put("source", path.name)
-    from sinscli.recordings.guess_read import read_csv, read_npz
-
     columns, n = (read_npz(path, prop) if npz else read_csv(path, prop))
     if n < MIN_ROWS:
         raise ArtefactError(f"{path}: not a recording: {n} data row(s); a guess needs at "
                             f"least {MIN_ROWS}")
-    _infer(columns, n, prop, path)
+    _infer(columns, n, prop)
     return prop
 
 
-def _infer(columns: dict, n: int, prop: Proposal, path: Path):
+def _infer(columns: dict, n: int, prop: Proposal):
     hints = {k: hint(shown) for k, (shown, _, _) in columns.items()}
     cols, notes, time = _roles(columns, hints, prop)
     prop.put("columns", {s: cols[s] for s in ("gyro", "accel") if s in cols})
