@@ -20,6 +20,7 @@ Units are SI (s, rad, rad/s, m/s²) except where a name says ``_deg``.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from sinscli.alignment.artefact import Alignment
@@ -33,19 +34,27 @@ __all__ = ["Alignment", "Attitude", "Calibration", "CalibrationSession", "Record
            "simulate_calibration", "simulate_motion", "simulate_stand", "sweep_coning"]
 
 
-def import_recording(path, mapping, *, no_check=(), sort: bool = False,
-                     split_gaps: bool = False):
-    """Read a recording (CSV in any dialect, or a NumPy ``.npz``) through a YAML mapping.
+def import_recording(path, mapping=None, *, no_check=(), sort: bool = False,
+                     split_gaps: bool = False, fill_gaps: int | None = None,
+                     topic: str | None = None):
+    """Read a recording (CSV in any dialect, a NumPy ``.npz``, or a ROS bag) through a YAML
+    mapping.
 
     Parameters
     ----------
     path : str or Path, the recording; None for a mapping that names one file per
         sensor (``files``, :mod:`sinscli.recordings`).
     mapping : str or Path, its mapping (columns or arrays, units, sample rate or time
-        column, sections, schedule; ``configs/real/*_mapping.yaml``).
+        column, sections, schedule; ``configs/real/*_mapping.yaml``); optional for a ROS
+        bag (a ``.bag``, ``.db3`` or ``.mcap`` file or a ROS 2 bag folder: its
+        ``sensor_msgs/Imu`` topic, :mod:`sinscli.recordings.rosbag`).
     no_check : iterable of str, plausibility checks to override (``"all"``: every one).
     sort : sort rows by time instead of refusing rows out of order.
     split_gaps : split the record at gaps in its time stamps instead of refusing them.
+    fill_gaps : fill gaps of at most this many missing samples by linear interpolation,
+        the rows flagged 1 in column ``filled`` and listed in metadata
+        ``time_base.filled`` [default: the mapping's ``time_base.fill_gaps``, 0].
+    topic : str, a ROS bag's IMU topic (default: its only ``sensor_msgs/Imu`` topic).
 
     Returns
     -------
@@ -62,8 +71,12 @@ def import_recording(path, mapping, *, no_check=(), sort: bool = False,
     from sinscli.calibration.session import import_schedule
     from sinscli.recordings.importer import import_recording as _import
 
+    if fill_gaps is not None and (isinstance(fill_gaps, bool) or not isinstance(fill_gaps, int)
+                                  or fill_gaps < 0):
+        raise SinsError(f"must be a whole number of samples >= 0, got {fill_gaps!r}",
+                        option="fill_gaps")
     tables = _import(path, mapping, no_check, sort=sort, split=split_gaps,
-                     resolve_schedule=import_schedule)
+                     resolve_schedule=import_schedule, fill_gaps=fill_gaps, topic=topic)
     records = [Record(t.data, {**t.meta, "units": t.units}) for t in tables]
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     return records if split else records[0]
@@ -115,7 +128,8 @@ def align(record, *, latitude_deg: float | None = None, window=None,
 
     Parameters
     ----------
-    record : Record or path of an IMU Parquet (calibrated: not raw counts).
+    record : Record or path of an IMU Parquet; raw counts only with a calibration (the
+        config's ``calibration``, applied before leveling unless the record is calibrated).
     latitude_deg : site latitude, degrees [default: the config's, else the record's].
     window : (t0, t1) s of the record's stamps [default: the static window detected].
     heading : ``"auto"`` (gyrocompass when well conditioned, else heading unknown),
@@ -140,7 +154,35 @@ def align(record, *, latitude_deg: float | None = None, window=None,
              if v is not None}
     cfg = load_settings(AlignmentConfig, config, overrides, given)
     rec = Record.of(record)
-    return align_table(rec.table, cfg, str(rec.path) if rec.path is not None else "record")
+    where = str(rec.path) if rec.path is not None else "record"
+    rec, applied = _calibrated_for_alignment(rec, cfg.calibration, where)
+    result = align_table(rec.table, cfg, where)
+    return dataclasses.replace(result, calibration=applied)
+
+
+def _calibrated_for_alignment(rec: Record, calibration, where: str):
+    """(record, ``{file, digest}`` or None): the record corrected by ``calibration`` (a
+    path) unless it already is. Leveling on uncorrected accelerometers would tilt the
+    attitude by bias/g (0.5 m/s² of a MEMS triad: 3°), and the gyro bias measured there
+    would be the raw one, which a calibrated integration removes a second time."""
+    from sinscli.pipeline.calibration import calibration_digest, load_calibration
+
+    meta = rec.meta
+    if meta.get("calibrated") is True:
+        done = meta.get("calibration") or {}
+        if calibration is not None and done.get("digest") is not None:
+            digest = calibration_digest(load_calibration(calibration))
+            if digest != done["digest"]:
+                raise SinsError(f"{where} is calibrated by {done.get('file')}, whose "
+                                f"coefficients differ from {calibration}'s: give the "
+                                "calibration the record was corrected by, or the raw record",
+                                option="calibration", value=str(calibration))
+        return rec, {"file": done.get("file"), "digest": done.get("digest")}
+    if calibration is None:
+        return rec, None
+    rec = Calibration.load(calibration).apply(rec, where)
+    info = rec.meta["calibration"]
+    return rec, {"file": info["file"], "digest": info["digest"]}
 
 
 def noise(record, *, window=None, sections=None, detect: bool = False, config=None,

@@ -407,7 +407,7 @@ COMMAND_CASES = [
                                     "--map", "{case}/m.yaml", "-o", OUT), 1, "m.yaml: no such file"),
     Case("import-neither-map-nor-guess", ("import", "{repo}/configs/real/vqf_imu_data.npz",
                                           "-o", OUT), 2,
-         "give --map MAPPING.yaml (or --guess to have one proposed for RECORDING)"),
+         "Missing option '--map' (give a mapping, or --guess to have one proposed"),
     Case("import-guess-with-output", ("import", "{repo}/configs/real/vqf_imu_data.npz",
                                       "--guess", "-o", OUT), 2,
          "--guess prints a proposed mapping and writes nothing"),

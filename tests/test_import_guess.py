@@ -93,7 +93,7 @@ def test_guess_writes_nothing_and_map_is_required_without_it(tmp_path):
     assert res.exit_code == 0 and "sample_rate_key: sampling_rate" in res.output
     assert sorted(tmp_path.iterdir()) == before
     res = run("import", REAL / "vqf_imu_data.npz", "-o", tmp_path / "x.parquet")
-    assert res.exit_code == 2 and "give --map MAPPING.yaml (or --guess" in res.output
+    assert res.exit_code == 2 and "or --guess to have one proposed" in res.output
     res = run("import", REAL / "vqf_imu_data.npz", "--guess", "-o", tmp_path / "x.parquet")
     assert res.exit_code == 2 and "writes nothing" in res.output
 

@@ -13,7 +13,7 @@ from sinscli.io.schemas import (ACCEL, ACCEL_KIND_UNITS, GYRO, GYRO_KIND_UNITS, 
                                 SECTION, T)
 from sinscli.sensors import counts as raw_counts
 from sinscli.recordings import saturation, time_base
-from sinscli.recordings.mapping import DATETIME, Mapping
+from sinscli.recordings.mapping import DATETIME, Mapping, is_bag
 from sinscli.recordings.multifile_mapping import load_any
 from sinscli.recordings.reader import FileData, read_file
 from sinscli.units import CSV_ACCEL_UNITS, CSV_GYRO_UNITS, TIME_UNITS
@@ -28,15 +28,17 @@ class Imported:
     meta: dict
 
 
-def import_recording(path: Path | str | None, mapping_path: Path | str, no_check=(),
+def import_recording(path: Path | str | None, mapping_path: Path | str | None, no_check=(),
                      sort: bool = False, split: bool = False,
-                     resolve_schedule=None) -> list[Imported]:
-    """Read a recording (CSV in any dialect, or ``.npz``) through its mapping.
+                     resolve_schedule=None, fill_gaps: int | None = None,
+                     topic: str | None = None) -> list[Imported]:
+    """Read a recording (CSV in any dialect, ``.npz``, or a ROS bag) through its mapping.
 
     Parameters
     ----------
     path, mapping_path : the recording and its YAML mapping; ``path`` None (or the
-        mapping's own files) for a multi-file mapping (``files``, :mod:`.multifile`)
+        mapping's own files) for a multi-file mapping (``files``, :mod:`.multifile`); a
+        ROS bag (:mod:`.rosbag`) needs no mapping (``mapping_path`` None)
     no_check : plausibility checks to override (``"all"`` for every one)
     sort : sort rows by time (also mapping ``sort: true``) instead of refusing rows out of
         order
@@ -47,6 +49,9 @@ def import_recording(path: Path | str | None, mapping_path: Path | str, no_check
         (:func:`sinscli.calibration.session.import_schedule`); passed in, so that the
         importer does not depend on the calibration. A mapping that names a schedule
         needs it.
+    fill_gaps : fill gaps of at most this many missing samples by interpolation
+        (:mod:`.gap_fill`; rows flagged in column ``filled``) [default: mapping
+        ``time_base.fill_gaps``, 0]
 
     Returns
     -------
@@ -65,21 +70,47 @@ def import_recording(path: Path | str | None, mapping_path: Path | str, no_check
         or repeated, gaps or jitter beyond the tolerance, samples at the rail, a reference
         quaternion that is not a unit one, a plausibility check that fails.
     """
+    from sinscli.recordings import rosbag
+
+    if path is not None and not is_bag(Path(path)) and rosbag.says_rosbag(mapping_path):
+        raise ConfigError(f"{mapping_path}: format rosbag, but {path} is not named as a bag "
+                          "(a .bag, .db3 or .mcap file, or a ROS 2 bag folder with "
+                          "metadata.yaml)", key="format")
+    if path is not None and is_bag(Path(path)):
+        mapping, mp = rosbag.load_bag_mapping(mapping_path, topic)
+        f, split = _read_checked(Path(path), mapping, mp, sort, split, fill_gaps)
+        return assemble(f, mapping, mp, split, no_check, resolve_schedule,
+                        extra={"rosbag": f.source.info})
+    if mapping_path is None:
+        raise ConfigError(f"{path}: give its mapping; only a ROS bag has defaults")
+    if topic is not None:
+        raise ConfigError(f"{path or mapping_path}: <<topic>> is for a ROS bag (a .bag, .db3 "
+                          "or .mcap file, or a ROS 2 bag folder)")
     mapping_path = Path(mapping_path)
     mapping = load_any(mapping_path)
     mp = str(mapping_path)
     if not isinstance(mapping, Mapping):
         from sinscli.recordings.multifile import read_files
 
-        f, extra = read_files(path, mapping, mapping_path, sort, split)
+        f, extra = read_files(path, mapping, mapping_path, sort, split, fill_gaps)
         return assemble(f, mapping.record(), mp, split, no_check, resolve_schedule,
                         config=mapping.config(), extra=extra)
     if path is None:
         raise ConfigError(f"{mp}: names no files (files: ...); give the recording")
-    f = read_file(Path(path), mapping, mp, sort)
-    split = split or mapping.time_base.gaps == "split"
-    f.enforce(split, mp)
+    f, split = _read_checked(Path(path), mapping, mp, sort, split, fill_gaps)
     return assemble(f, mapping, mp, split, no_check, resolve_schedule)
+
+
+def _read_checked(path: Path, mapping: Mapping, mp: str, sort: bool, split: bool,
+                  fill_gaps: int | None) -> tuple[FileData, bool]:
+    """One file read, its short gaps filled on request, its time base enforced; and
+    whether it is split at the gaps left."""
+    f = read_file(path, mapping, mp, sort)
+    split = split or mapping.time_base.gaps == "split"
+    fill = mapping.time_base.fill_gaps if fill_gaps is None else fill_gaps
+    f = f.fill_gaps(fill)
+    f.enforce(split, mp, fill)
+    return f, split
 
 
 def assemble(f: FileData, mapping: Mapping, mp: str, split: bool, no_check=(),
@@ -106,6 +137,11 @@ def assemble(f: FileData, mapping: Mapping, mp: str, split: bool, no_check=(),
     if f.labels is not None:
         data[SECTION] = f.labels
         units[SECTION] = "-"
+    if f.filled is not None:
+        from sinscli.recordings.gap_fill import FILLED
+
+        data[FILLED] = f.filled["flags"]
+        units[FILLED] = "-"
     meta = {"gyro_kind": g_kind, "accel_kind": a_kind, "sample_interval_s": tb.h,
             "frame": mapping.frame, "calibrated": False, "source": str(path), "mapping": mp,
             "mapping_config": config if config is not None else to_dict(mapping),
@@ -117,6 +153,8 @@ def assemble(f: FileData, mapping: Mapping, mp: str, split: bool, no_check=(),
     if f.fmt == "csv":
         meta["csv_dialect"] = f.source.dialect.record()
     meta["time_base"] = {**time_base.record(tb, t, row, t0), "order": f.order_info}
+    if f.filled is not None:
+        meta["time_base"]["filled"] = {k: v for k, v in f.filled.items() if k != "flags"}
     meta.update(extra or {})
     ref = mapping.reference
     if ref is not None:
@@ -242,6 +280,8 @@ def recording_files(path: Path | None, mapping_path: Path) -> list[Path]:
     then says what is wrong)."""
     if path is not None:
         return [Path(path)]
+    if mapping_path is None:
+        return []
     try:
         mapping = load_any(mapping_path)
     except SinsError:
@@ -264,10 +304,15 @@ COMPRESSED_TEXT_RATIO = 10
 def memory_needed(path: Path) -> tuple[float, str]:
     """Peak memory of importing ``path`` (bytes) and what it was estimated from: the CSV's
     size (:func:`sinscli.memory.import_bytes`; measured 2.1 MB for the 1 MB Ferraris CSV),
-    or an archive's uncompressed arrays (:data:`NPZ_BYTES_PER_ARRAY_BYTE`)."""
+    or an archive's uncompressed arrays (:data:`NPZ_BYTES_PER_ARRAY_BYTE`), or a ROS bag's
+    IMU messages (:func:`.rosbag.memory_needed`)."""
     import zipfile
 
     from sinscli.memory import import_bytes
+    from sinscli.recordings import rosbag
+
+    if is_bag(path):
+        return rosbag.memory_needed(path)
 
     if zipfile.is_zipfile(path):
         with zipfile.ZipFile(path) as z:

@@ -70,14 +70,25 @@ class FileData:
     epoch: tuple | None = None
     ints: np.ndarray | None = None      # the stamps as integers, in time order
     written: object = None              # each row's stamp as written, in time order
+    filled: dict | None = None          # the gaps filled (:mod:`.gap_fill`), with row flags
 
     def row(self, i: int) -> str:
         return self.source.row(int(self.rows[int(i)]))
 
-    def enforce(self, split: bool, mp: str) -> None:
-        """The single-file checks of the time base: gaps (unless ``split``), jitter."""
+    def fill_gaps(self, k_max: int) -> "FileData":
+        """Gaps of at most ``k_max`` missing samples filled (:mod:`.gap_fill`)."""
+        from sinscli.recordings.gap_fill import fill_gaps
+
+        if k_max <= 0 or not self.tb.fitted:
+            return self
+        out, report = fill_gaps(self, k_max)
+        return out if report is None else dataclasses.replace(out, filled=report)
+
+    def enforce(self, split: bool, mp: str, fill: int = 0) -> None:
+        """The single-file checks of the time base: gaps (unless ``split``; ``fill``, the
+        largest gap filled, named when one is left), jitter."""
         try:
-            time_base.enforce(self.tb, self.t, self.row, self.t0, split, mp)
+            time_base.enforce(self.tb, self.t, self.row, self.t0, split, mp, fill)
         except SinsError as exc:
             raise exc.located(self.path)
 
@@ -98,7 +109,9 @@ class FileData:
             self, gyro=cut(self.gyro), accel=cut(self.accel), ref_values=cut(self.ref_values),
             labels=cut(self.labels), t=t, t0=self.t0 + float(self.t[a]), t0_meta=t0_meta,
             rows=self.rows[a:b], tb=tb, epoch=epoch, ints=cut(self.ints),
-            written=cut(self.written))
+            written=cut(self.written),
+            filled=None if self.filled is None else {**self.filled,
+                                                      "flags": self.filled["flags"][a:b]})
         return out
 
     def stamp_text(self, i: int):
@@ -117,11 +130,17 @@ def read_file(path: Path, mapping: Mapping, mp: str, sort: bool = False,
 
     base, cols = Path(mp).parent, mapping.columns
     fmt = file_format(mapping, path)
-    require_file(path, "an .npz archive" if fmt == "npz" else "a CSV file")
+    if fmt != "rosbag":                 # a ROS 2 bag is a folder: its reader checks it
+        require_file(path, "an .npz archive" if fmt == "npz" else "a CSV file")
     if fmt == "csv" and mapping.sample_rate_key is not None:
         raise ConfigError(f"{mp}: sample_rate_key names an array of an .npz archive; "
                           f"{path} is read as CSV (give sample_rate_hz or columns.time)")
-    source = open_source(path, fmt, mapping.csv)
+    if fmt == "rosbag":
+        from sinscli.recordings.rosbag import RosbagSource
+
+        source = RosbagSource(path, mapping.topic)
+    else:
+        source = open_source(path, fmt, mapping.csv)
     # a column the mapping names but the file lacks: refused before any value is read
     for key, names in ((prefix + "columns.gyro", cols.gyro or ()),
                        (prefix + "columns.accel", cols.accel or ()),
@@ -174,8 +193,8 @@ def read_file(path: Path, mapping: Mapping, mp: str, sort: bool = False,
         values, ints, factor, text = _time(source, mapping, n, mp, first_sensor, prefix)
         try:
             perm, order_info = time_base.order(values if ints is None else ints,
-                                               sort or mapping.sort, source.row, cols.time, mp,
-                                               text)
+                                               sort or mapping.sort, source.row,
+                                               source.shown(cols.time), mp, text)
         except SinsError as exc:
             raise exc.located(path)
         if perm is not None:
@@ -194,7 +213,7 @@ def read_file(path: Path, mapping: Mapping, mp: str, sort: bool = False,
                    "value": first.item() if text is None else written[0]}
         if ints is not None:
             epoch = (int(first), factor)
-        what = f"time column {cols.time!r} ({mapping.time_unit})"
+        what = source.time_source(cols.time, mapping.time_unit)
         tb = time_base.fit_time_base(t, tol, what)
     else:
         if mapping.sample_rate_hz is not None:
