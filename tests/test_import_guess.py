@@ -98,6 +98,12 @@ def test_guess_writes_nothing_and_map_is_required_without_it(tmp_path):
     assert res.exit_code == 2 and "writes nothing" in res.output
 
 
+def test_guess_of_a_ros_bag_says_it_needs_no_mapping():
+    bag = REPO / "configs" / "ros" / "example_imu.bag"
+    res = run("import", bag, "--guess")
+    assert res.exit_code == 2 and "is a ROS bag, which needs no mapping" in res.output
+
+
 def test_not_a_recording_is_one_line_exit_1(tmp_path):
     text = tmp_path / "notes.csv"
     text.write_text("just,some,words\nand,more,words\n")
