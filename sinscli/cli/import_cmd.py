@@ -16,20 +16,26 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 @click.command(name="import")
 # a folder: a ROS 2 bag (metadata.yaml beside its storage files)
 @click.argument("recording", required=False, type=click.Path(path_type=Path))
-# required unless the recording is a ROS bag (checked in the body)
+# required unless --guess or the recording is a ROS bag (checked in the body)
 @click.option("--map", "mapping", required=False,
               type=click.Path(dir_okay=False, path_type=Path),
               help="YAML mapping: columns or arrays, units, sample rate or time column, CSV "
                    "dialect, reference attitude, sensor ranges, sections, schedule; or, "
-                   "with files:, one file per sensor (then no RECORDING). Required, except "
-                   "for a ROS bag (then optional: topic, sections, schedule, ranges, "
-                   "time_base).")
+                   "with files:, one file per sensor (then no RECORDING); every key: "
+                   "docs/mapping.md. Required, except with --guess and for a ROS bag (then "
+                   "optional: topic, sections, schedule, ranges, time_base).")
+@click.option("--guess", "guess", is_flag=True,
+              help="Print a proposed mapping for RECORDING (YAML on stdout, each inference "
+                   "explained in a comment, placeholders FILL_IN where the file cannot tell) "
+                   "and write nothing; no --map or -o.")
 @click.option("--topic", metavar="NAME",
               help="The sensor_msgs/Imu topic of a ROS bag (default: its only one; mapping "
                    "key topic).")
-@output_option(help="IMU Parquet to write (with --split-gaps: NAME.seg1.parquet, "
-                    "NAME.seg2.parquet ... instead, one per segment; with --force, segment "
-                    "files of an earlier import beyond the new count are removed).")
+@output_option(required=False,
+               help="IMU Parquet to write (required unless --guess; with --split-gaps: "
+                    "NAME.seg1.parquet, NAME.seg2.parquet ... instead, one per segment; with "
+                    "--force, segment files of an earlier import beyond the new count are "
+                    "removed).")
 @click.option("--sort", is_flag=True,
               help="Sort rows by time instead of refusing rows out of order (mapping key "
                    "sort: true).")
@@ -43,8 +49,8 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 @no_check_option()
 @force_option
 @quiet_option
-def import_cmd(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_check,
-               force, quiet):
+def import_cmd(recording, mapping, guess, topic, output, sort, split_gaps, fill_gaps,
+               no_check, force, quiet):
     """Turn a recording into an IMU Parquet through a YAML mapping: a CSV in any dialect
     (delimiter, header rows, comments; sniffed when not given) or a NumPy .npz; gyro and
     accelerometer units, rates or increments; a sample rate, the archive's rate key or a
@@ -61,6 +67,9 @@ def import_cmd(recording, mapping, topic, output, sort, split_gaps, fill_gaps, n
     (each with its own time column) and takes no RECORDING (sinscli import --map MAP.yaml
     -o OUT.parquet): the base sensor's stamps become the record's, the other sensor is
     interpolated onto them, and the skew between the two is measured and reported.
+    --guess prints a proposed mapping for RECORDING instead (columns, units and time unit
+    inferred from the header and the data, each inference in a comment, FILL_IN where
+    the file cannot tell) and writes nothing; every key: docs/mapping.md.
 
     \b
     Examples:
@@ -69,7 +78,12 @@ def import_cmd(recording, mapping, topic, output, sort, split_gaps, fill_gaps, n
       sinscli import configs/real/vqf_imu_data.npz \\
           --map configs/real/vqf_mapping.yaml -o runs/vqf.parquet
       sinscli import configs/ros/example_imu.bag -o runs/ros_imu.parquet
+      sinscli import configs/real/example_ferraris_session.csv --guess
     """
+    if guess:
+        return _guess(recording, mapping, output)
+    if output is None:
+        raise click.UsageError("Missing option '-o' / '--output'.")
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.io import atomic_set, write_table
@@ -79,7 +93,8 @@ def import_cmd(recording, mapping, topic, output, sort, split_gaps, fill_gaps, n
     from sinscli.recordings.mapping import is_bag
 
     if mapping is None and not is_bag(recording):
-        raise click.UsageError("Missing option '--map' (only a ROS bag needs no mapping).")
+        raise click.UsageError("Missing option '--map' (give a mapping, or --guess to have "
+                               "one proposed for RECORDING; only a ROS bag needs none).")
     inputs = recording_files(recording, mapping)
     prepare_outputs([output], [*inputs, *([mapping] if mapping else [])], force)
     files = [p for p in inputs if p.is_file() or is_bag(p)]
@@ -133,6 +148,23 @@ def import_cmd(recording, mapping, topic, output, sort, split_gaps, fill_gaps, n
         if s["samples"]:
             click.echo(f"  warning: {s['samples']} {key} sample(s) at the rail "
                        f"({', '.join(s['columns'])}), flagged in the metadata", err=True)
+
+
+def _guess(recording, mapping, output):
+    """--guess: the proposed mapping on stdout, nothing written."""
+    from sinscli.recordings.guess import guess_mapping
+
+    if recording is None:
+        raise click.UsageError("--guess needs the RECORDING to look at")
+    if mapping is not None or output is not None:
+        raise click.UsageError("--guess prints a proposed mapping and writes nothing: give "
+                               "it without --map and -o")
+    from sinscli.recordings.mapping import is_bag
+
+    if is_bag(recording):
+        raise click.UsageError(f"{recording} is a ROS bag, which needs no mapping: sinscli "
+                               f"import {recording} -o OUT.parquet")
+    click.echo(guess_mapping(recording).text(), nl=False)
 
 
 def _stale_segments(output: Path, count: int) -> list[Path]:
