@@ -3,6 +3,13 @@ renamed into place only when complete — one file (:func:`atomic_path`) or a wh
 files (:func:`atomic_set`), so an interrupted run never leaves a half-written artefact or
 half a set of them for Make to trust.
 
+Two runs writing one output at once cannot both succeed: a run holds the output's lock
+(``.NAME.sinscli-lock``, :func:`sinscli.io.temporaries.lock_output`) from its first byte
+to its rename, and the second is refused naming the first's PID; and without ``--force``
+the rename is a no-clobber hard link, so an output that appeared while the run worked
+(another run started before the lock) is kept and this run's result dropped, saying so.
+A run killed with SIGKILL leaves its lock; the next writer of that output takes it over.
+
 Temporary files are named ``.NAME.sinscli-tmp-PID-TOKEN`` (hidden, beside ``NAME``). A run
 that is killed before its renames leaves them behind; the next write into that folder
 removes those whose process is gone, or whose PID now belongs to a process started after
@@ -24,7 +31,8 @@ from pathlib import Path
 
 from sinscli.errors import ArtefactError, OutputError
 from sinscli.io.temporaries import (TMP_TAG, clean_stale_temporaries, create_temporary,
-                                    folder_of, is_temporary, temporary_name, unlink)
+                                    folder_of, is_temporary, lock_output, temporary_name,
+                                    unlink)
 
 __all__ = ["TMP_TAG", "AtomicSet", "atomic_path", "atomic_set", "check_output",
            "clean_stale_temporaries", "is_temporary", "require_file", "temporary_name"]
@@ -101,17 +109,39 @@ def atomic_path(path: Path | str, force: bool = False):
             yield tmp
         return
     clean_stale_temporaries(folder_of(path))
-    tmp = create_temporary(path)
+    lock = lock_output(path)
     try:
-        yield tmp
-        _fsync(tmp)
+        tmp = create_temporary(path)
+        try:
+            yield tmp
+            _fsync(tmp)
+            _rename(tmp, path, force)
+        except OSError as exc:
+            unlink(tmp)
+            raise _write_failed(path, exc) from None
+        except BaseException:
+            unlink(tmp)
+            raise
+    finally:
+        unlink(lock)
+
+
+def _rename(tmp: Path, path: Path, force: bool) -> None:
+    """``tmp`` onto ``path``: replacing it with ``force``, else only if it still does not
+    exist (a hard link, which fails on an existing name, then the temporary removed)."""
+    if force:
         os.replace(tmp, path)
-    except OSError as exc:
-        unlink(tmp)
-        raise _write_failed(path, exc) from None
-    except BaseException:
-        unlink(tmp)
-        raise
+        return
+    try:
+        os.link(tmp, path)
+    except FileExistsError:
+        raise OutputError(f"{path}: written meanwhile by another run (it did not exist when "
+                          "this one started); this run's result is dropped: use <<force>> "
+                          "to overwrite") from None
+    except OSError:                      # no hard links here (FAT, some network shares)
+        os.replace(tmp, path)
+        return
+    unlink(tmp)
 
 
 # ---------------------------------------------------------------- several files
@@ -130,6 +160,8 @@ class AtomicSet:
         self._failure: OutputError | None = None
         self._cleaned: set[Path] = set()
         self._protected: dict[Path, tuple[Path, int]] = {}   # path -> (hard link, inode)
+        self._locks: dict[Path, Path] = {}            # destination -> its lock
+        self._forced: dict[Path, bool] = {}           # destination -> may replace
         self.committed: list[Path] = []
 
     def _clean(self, folder: Path) -> None:
@@ -170,8 +202,12 @@ class AtomicSet:
     def _allocate(self, path: Path | str, force: bool | None) -> tuple[Path, Path]:
         """(checked destination, its new temporary file); a previous temporary of the same
         member is removed."""
-        path = check_output(path, self.force if force is None else force)
+        forced = self.force if force is None else force
+        path = check_output(path, forced)
         self._clean(folder_of(path))
+        if path not in self._locks:
+            self._locks[path] = lock_output(path)
+        self._forced[path] = forced
         tmp = create_temporary(path)
         old = self._members.pop(path, None)
         if old is not None:
@@ -238,6 +274,11 @@ class AtomicSet:
     def members(self) -> list[Path]:
         return list(self._members)
 
+    def _unlock(self) -> None:
+        for lock in self._locks.values():
+            unlink(lock)
+        self._locks.clear()
+
     def abort(self) -> None:
         """Remove every temporary file; the destinations stay as they were."""
         for tmp in self._members.values():
@@ -245,6 +286,7 @@ class AtomicSet:
         self._members.clear()
         self._removals.clear()
         self._restore()
+        self._unlock()
 
     def commit(self) -> list[Path]:
         """Rename every member into place (or, after a failure, none: raises it)."""
@@ -268,9 +310,9 @@ class AtomicSet:
                         os.link(dest, backup)
                         backups[dest] = backup
             for dest, tmp in items:
-                os.replace(tmp, dest)
+                _rename(tmp, dest, self._forced.get(dest, self.force))
                 done.append(dest)
-        except OSError as exc:
+        except (OSError, OutputError) as exc:
             for dest in done:                     # roll back what was renamed
                 if dest in backups:
                     with contextlib.suppress(OSError):
@@ -281,6 +323,8 @@ class AtomicSet:
                 unlink(backup)
             failed = items[len(done)][0] if len(done) < len(items) else items[-1][0]
             self.abort()
+            if isinstance(exc, OutputError):
+                raise
             raise _write_failed(failed, exc) from None
         for backup in backups.values():
             unlink(backup)
@@ -292,6 +336,7 @@ class AtomicSet:
         self._members.clear()
         self._removals.clear()
         self._release()
+        self._unlock()
         self.committed = [d for d, _ in items]
         return self.committed
 

@@ -1,5 +1,6 @@
 """sinscli's temporary files: ``.NAME.sinscli-tmp-PID-TOKEN`` beside ``NAME``, and the
-cleaning of those a killed run left behind (see :mod:`sinscli.io.atomic`)."""
+cleaning of those a killed run left behind (see :mod:`sinscli.io.atomic`); and the lock
+``.NAME.sinscli-lock`` a run holds while it writes ``NAME`` (:func:`lock_output`)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from sinscli.errors import OutputError
 #: marks the temporary files of sinscli in a folder
 TMP_TAG = ".sinscli-tmp-"
 _TMP_RE = re.compile(r"^\..+\.sinscli-tmp-(?P<pid>\d+)-[0-9a-f]+$")
+_LOCK_RE = re.compile(r"^\..+\.sinscli-lock$")
 
 
 def folder_of(path: Path) -> Path:
@@ -27,8 +29,8 @@ def temporary_name(path: Path | str) -> Path:
 
 
 def is_temporary(name: str) -> bool:
-    """Whether a file name is one of sinscli's temporary names."""
-    return _TMP_RE.match(name) is not None
+    """Whether a file name is one of sinscli's temporary names (or an output's lock)."""
+    return _TMP_RE.match(name) is not None or _LOCK_RE.match(name) is not None
 
 
 def create_temporary(path: Path) -> Path:
@@ -106,13 +108,83 @@ def clean_stale_temporaries(folder: Path | str) -> list[Path]:
         return removed
     for entry in entries:
         m = _TMP_RE.match(entry.name)
-        if m is None or not entry.is_file(follow_symlinks=False):
+        if not entry.is_file(follow_symlinks=False):
             continue
+        if m is None and _LOCK_RE.match(entry.name) is not None:
+            pid = _lock_pid(Path(entry.path))          # a lock a killed run left
+            if pid is None:
+                continue
+        elif m is None:
+            continue
+        else:
+            pid = int(m["pid"])
         path = Path(entry.path)
-        if _stale(path, int(m["pid"])):
+        if _stale(path, pid):
             try:
                 os.unlink(path)
                 removed.append(path)
             except OSError:
                 pass
     return removed
+
+
+#: marks the lock file of an output being written
+LOCK_TAG = ".sinscli-lock"
+
+
+def lock_name(path: Path | str) -> Path:
+    path = Path(path)
+    return path.with_name(f".{path.name}{LOCK_TAG}")
+
+
+def _age_s(path: Path) -> float:
+    import time
+
+    try:
+        return time.time() - path.lstat().st_mtime
+    except OSError:
+        return float("inf")
+
+
+def _lock_pid(lock: Path) -> int | None:
+    """The PID a lock holds; None while it is being written (or unreadable)."""
+    try:
+        text = lock.read_text(encoding="ascii").strip()
+        return int(text) if text else None
+    except (OSError, ValueError):
+        return None
+
+
+def lock_output(path: Path) -> Path:
+    """Take the lock of output ``path``: ``.NAME.sinscli-lock`` created exclusively, holding
+    this process's PID. A lock whose process is gone (a run killed with SIGKILL) or whose
+    PID was reused is taken over.
+
+    Raises
+    ------
+    OutputError
+        Another live run holds it (naming its PID), or the lock cannot be created.
+    """
+    lock = lock_name(path)
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        except FileExistsError:
+            pid = _lock_pid(lock) or 0
+            if pid == 0 and _age_s(lock) < 2.0:
+                pid = -1                 # just created, its PID not yet written: held
+            if pid == -1 or pid > 0 and not _stale(lock, pid):
+                who = f"PID {pid}" if pid > 0 else "just started"
+                raise OutputError(f"{path}: another sinscli run ({who}) is writing it "
+                                  "now; wait for it to finish, or choose another output "
+                                  f"(a lock left by a killed run is {lock.name})") from None
+            unlink(lock)                 # stale (or being written this instant): take over
+            continue
+        except OSError as exc:
+            raise OutputError(f"{path}: cannot write in {folder_of(path)}: "
+                              f"{exc.strerror or exc}") from None
+        with os.fdopen(fd, "w", encoding="ascii") as f:
+            f.write(str(os.getpid()))
+        return lock
+    raise OutputError(f"{path}: another sinscli run is writing it now (its lock "
+                      f"{lock.name} came back); wait for it to finish")
