@@ -164,3 +164,23 @@ def test_info_json_holds_what_the_text_says(made):
     assert doc["schema"] == "imu" and doc["rows"] == len(table.data)
     assert doc["columns"] == {c: table.units[c] for c in table.data.columns}
     assert doc["metadata"]["sample_interval_s"] == table.meta["sample_interval_s"]
+
+
+@pytest.mark.parametrize("name", sorted(n for n in COMMANDS if n != "report"))
+def test_an_output_named_with_another_extension_is_refused(name, made, tmp_path):
+    """`-o att.csv` from a command that writes Parquet (or YAML, PNG...) is refused, the
+    right extension named, nothing written; `-o -` likewise, except where it streams."""
+    argv = _argv(name, made, tmp_path)
+    i = argv.index("-o") + 1
+    right = Path(argv[i]).suffix
+    wrong = ".txt" if right != ".txt" else ".csv"
+    argv[i] = str(Path(argv[i]).with_suffix(wrong))
+    res = CliRunner().invoke(cli, argv)
+    assert res.exit_code == 2, res.output
+    assert right in res.output and (f"not {wrong}" in res.output or name == "export"), \
+        res.output
+    assert list(tmp_path.iterdir()) == []
+    if name != "export":
+        argv[i] = "-"
+        res = CliRunner().invoke(cli, argv)
+        assert res.exit_code == 2 and "standard output" in res.output, res.output

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import click
 
+from sinscli.cli.options import PARQUET, YAML
 from sinscli.cli.options import OutputFile, force_option, quiet_option
 
 
@@ -43,11 +44,11 @@ def _budget(ctx, param, value):
               help="Cost table (`make bench` writes runs/bench/costs.yaml) "
                    "[default: the environment's 'costs', else configs/advise/costs.yaml].")
 @click.option("--no-compensation", is_flag=True, help="Leave out the coning compensation.")
-@click.option("-o", "--output", type=OutputFile((".yaml", ".yml")), default=None,
+@click.option("-o", "--output", type=OutputFile(YAML, "an advice YAML"), default=None,
               help="YAML of the advice.")
-@click.option("--table", "table", type=OutputFile((".parquet",)), default=None,
+@click.option("--table", "table", type=OutputFile(PARQUET, "the options Parquet"), default=None,
               help="Parquet of every option (method x rate x compensation).")
-@click.option("--figure", type=OutputFile((".png", ".svg", ".pdf")), default=None,
+@click.option("--figure", type=OutputFile((".png", ".svg", ".pdf"), "a figure"), default=None,
               help="Figure of cost against drift (.png, .svg or .pdf).")
 @click.option("--rows", type=click.IntRange(0), default=None,
               help="Print the cheapest N options meeting the budget besides the Pareto front.")

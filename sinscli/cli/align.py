@@ -7,13 +7,15 @@ import click
 
 from pathlib import Path
 
+from sinscli.cli.options import YAML
 from sinscli.cli.options import (config_option, force_option, output_option, quiet_option,
                                  seed_option, set_option, time_span)
 
 
 @click.command(name="align")
 @click.argument("record", required=False, type=click.Path(dir_okay=False, path_type=Path))
-@output_option(help="Alignment YAML to write (with --study: the study's YAML).")
+@output_option(help="Alignment YAML to write (with --study: the study's YAML).", suffixes=YAML,
+               what="an alignment YAML")
 @config_option
 @set_option("detector.min_duration_s=20")
 @click.option("--latitude-deg", type=float, default=None,

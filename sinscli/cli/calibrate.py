@@ -10,6 +10,7 @@ import click
 from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS, TRIADS
 from sinscli.cli.checks import no_check_option
 from sinscli.cli.distributed_options import resume_option, scheduler_option
+from sinscli.cli.options import PARQUET, YAML
 from sinscli.cli.options import OutputFile, config_option, force_option, output_option, \
     quiet_option, seed_option, set_option
 from sinscli.plausibility.base import CHECKS
@@ -34,7 +35,8 @@ class _WithApply(click.Command):
 @click.command(name="apply")
 @click.argument("calibration", type=click.Path(dir_okay=False, path_type=Path))
 @click.argument("record", type=click.Path(dir_okay=False, path_type=Path))
-@output_option(help="calibrated IMU Parquet (SI units).")
+@output_option(help="calibrated IMU Parquet (SI units).", suffixes=PARQUET,
+               what="an IMU Parquet")
 @force_option
 @quiet_option
 def apply(calibration, record, output, force, quiet):
@@ -62,7 +64,8 @@ def apply(calibration, record, output, force, quiet):
 
 @click.command(name="calibrate", cls=_WithApply)
 @click.argument("session", required=False, type=click.Path(dir_okay=False, path_type=Path))
-@output_option(help="calibration YAML (or, with --study, the per-run Parquet).")
+@output_option(help="calibration YAML (or, with --study, the per-run Parquet).",
+               suffixes=(*YAML, *PARQUET))
 @click.option("--method", type=click.Choice(METHOD_NAMES),
               help="Estimator to use instead of the session schedule's (the thesis's "
                    + ", ".join(f"{THESIS_LABELS[m]!r} is {m}" for m in METHOD_NAMES
@@ -77,7 +80,7 @@ def apply(calibration, record, output, force, quiet):
 @no_check_option((*CHECKS, "scale-factor"))
 @click.option("--study", is_flag=True,
               help="Run the Monte Carlo accuracy study described by --config.")
-@click.option("--summary", type=OutputFile(),
+@click.option("--summary", type=OutputFile(YAML, "a summary YAML"),
               help="With --study: summary YAML [default: OUTPUT with .summary.yaml in "
                    "place of .parquet].")
 @config_option
@@ -115,6 +118,14 @@ def calibrate(session, output, method, schedule, no_static_check, g_sensitivity,
       sinscli calibrate --study -c configs/thesis/calibration_accel_aks05.yaml \\
           --seed 1 --scheduler processes --batch 50 -o runs/accel_pool_runs.parquet
     """
+    want = PARQUET if study else YAML
+    if output.suffix.lower() not in want:
+        from sinscli.cli.options import WRONG_SUFFIX, wrong_suffix
+
+        # refused by prepare_outputs, after the check that the output is not an input
+        what = "the study's per-run Parquet" if study else "a calibration YAML"
+        click.get_current_context().meta.setdefault(WRONG_SUFFIX, []).append(
+            ("'-o' / '--output'", wrong_suffix(str(output), want, what)))
     if study:
         if session is not None:
             raise click.UsageError("--study takes no SESSION (the study is described by --config).")

@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from sinscli.cli.checks import no_check_option
+from sinscli.cli.options import PARQUET
 from sinscli.cli.options import force_option, output_option, quiet_option
 
 #: what replaces ``.parquet`` in the name of segment K's output (``--split-gaps``)
@@ -31,7 +32,7 @@ SEGMENT_SUFFIX = ".seg{k}.parquet"
 @click.option("--topic", metavar="NAME",
               help="The sensor_msgs/Imu topic of a ROS bag (default: its only one; mapping "
                    "key topic).")
-@output_option(required=False,
+@output_option(required=False, suffixes=PARQUET, what="an IMU Parquet",
                help="IMU Parquet to write (required unless --guess; with --split-gaps: "
                     "NAME.seg1.parquet, NAME.seg2.parquet ... instead, one per segment; with "
                     "--force, segment files of an earlier import beyond the new count are "

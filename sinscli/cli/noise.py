@@ -6,6 +6,7 @@ from pathlib import Path
 
 import click
 
+from sinscli.cli.options import PARQUET, YAML
 from sinscli.cli.options import (OutputFile, config_option, force_option, input_argument,
                                  output_option, quiet_option, set_option, time_span)
 
@@ -19,8 +20,10 @@ def curve_path(output: Path) -> Path:
 
 @click.command(name="noise")
 @input_argument("record")
-@output_option(help="Noise terms YAML (kind noise_terms).")
-@click.option("--curve", "curve", type=OutputFile(), default=None,
+@output_option(help="Noise terms YAML (kind noise_terms).", suffixes=YAML,
+               what="a noise-terms YAML")
+@click.option("--curve", "curve", type=OutputFile(PARQUET, "an Allan-curve Parquet"),
+              default=None,
               help="Allan deviation table [default: OUTPUT with .curve.parquet in place of "
                    ".yaml].")
 @click.option("--window", callback=time_span, metavar="T0:T1", default=None,

@@ -23,31 +23,70 @@ import click
 
 class OutputFile(click.Path):
     """A file to write: refused (usage error naming the option) when it is an existing
-    folder or ends with a path separator (``-o runs/`` would otherwise write ``runs``)."""
+    folder or ends with a path separator (``-o runs/`` would otherwise write ``runs``),
+    when it is ``-`` (standard output: only `export` streams, and it says so with ``-``
+    in ``suffixes``), or when its extension is not one of ``suffixes`` (lower case, with
+    the dot; empty: any) — the extension says what is written, ``what``."""
 
-    def __init__(self, suffixes: tuple[str, ...] = ()):
-        super().__init__(dir_okay=False, path_type=Path)
+    def __init__(self, suffixes: tuple[str, ...] = (), what: str | None = None):
+        super().__init__(dir_okay=False, path_type=Path, allow_dash="-" in suffixes)
         self.suffixes = suffixes
+        self.what = what
 
     def convert(self, value, param, ctx):
         text = os.fspath(value) if not isinstance(value, str) else value
+        files = tuple(s for s in self.suffixes if s != "-")
         if text.endswith(("/", os.sep)):
             self.fail(f"{text!r} names a folder (it ends with '/'); give a file name, e.g. "
-                      f"{text}out{self.suffixes[0] if self.suffixes else _suffix_hint(param)}",
+                      f"{text}out{files[0] if files else _suffix_hint(param)}",
                       param, ctx)
-        if self.suffixes and Path(text).suffix.lower() not in self.suffixes:
-            self.fail(f"{text!r}: the file's extension says what is written, one of "
-                      f"{', '.join(self.suffixes)}", param, ctx)
-        return super().convert(value, param, ctx)
+        if text == "-" and "-" not in self.suffixes:
+            self.fail(f"'-' (standard output): this writes {self.what or 'a file'}, which "
+                      "cannot go to a stream; give a file name (`sinscli export FILE -o -` "
+                      "streams a table as CSV)", param, ctx)
+        out = super().convert(value, param, ctx)
+        if files and text != "-" and Path(text).suffix.lower() not in files:
+            # raised by prepare_outputs after its checks against the inputs: `-o input.csv`
+            # is refused as naming an input first, which is what matters most
+            pending = ctx.meta.setdefault(WRONG_SUFFIX, []) if ctx is not None else None
+            if pending is None:
+                self.fail(wrong_suffix(text, files, self.what), param, ctx)
+            pending.append((param.get_error_hint(ctx) if param is not None else "output",
+                            wrong_suffix(text, files, self.what)))
+        return out
+
+
+#: ``click.Context.meta`` key of the outputs named with the wrong extension, refused by
+#: :func:`sinscli.cli.outputs.prepare_outputs` once the outputs are checked against inputs
+WRONG_SUFFIX = "sinscli.wrong_suffix"
+
+
+def wrong_suffix(text: str, suffixes: tuple[str, ...], what: str | None) -> str:
+    """The message for an output named with another extension than it is written in."""
+    given = Path(text).suffix.lower()
+    msg = (f"{text!r}: the extension says what is written, and this writes "
+           f"{what or 'a ' + suffixes[0][1:] + ' file'}: give a name ending in "
+           f"{', '.join(suffixes)} ({f'not {given}' if given else 'it has none'})")
+    if suffixes[0] == ".parquet" and given in (".csv", ".tsv", ".txt", ".json", ".jsonl"):
+        msg += (f"; for {given[1:].upper()}, write the Parquet and convert it: sinscli "
+                f"export {Path(text).with_suffix('.parquet')} -o {text}")
+    return msg
 
 
 def _suffix_hint(param) -> str:
     return ".yaml" if param is not None and param.name in ("fits_path", "summary") else ".parquet"
 
 
-def output_option(required: bool = True, help: str = "Artefact to write."):
-    return click.option("-o", "--output", "output", type=OutputFile(), required=required,
-                        help=help)
+#: the extensions of each kind of output file
+PARQUET, YAML = (".parquet",), (".yaml", ".yml")
+
+
+def output_option(required: bool = True, help: str = "Artefact to write.",
+                  suffixes: tuple[str, ...] = (), what: str | None = None):
+    """``-o/--output``: a file whose extension is one of ``suffixes`` (``what`` says what
+    it holds, for the message)."""
+    return click.option("-o", "--output", "output", type=OutputFile(suffixes, what),
+                        required=required, help=help)
 
 
 def output_dir_option(required: bool = True, help: str = "Folder to write."):

@@ -101,9 +101,17 @@ def prepare_outputs(outputs: Iterable[Path | str | None], inputs: Iterable[Path 
         As :func:`refuse_shared`; or one line naming the output when it exists without
         ``force``, is a folder, or its folder does not exist.
     """
+    import click
+
+    from sinscli.cli.options import WRONG_SUFFIX
     from sinscli.io import check_output
 
     outs = refuse_shared(outputs, inputs)
+    ctx = click.get_current_context(silent=True)
+    wrong = ctx.meta.get(WRONG_SUFFIX) if ctx is not None else None
+    if wrong:
+        hint, message = wrong[0]
+        raise click.BadParameter(message, param_hint=hint)
     for out in outs:
         check_output(out, force)
     return outs

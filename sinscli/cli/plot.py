@@ -10,7 +10,7 @@ from sinscli.cli.options import OutputFile, force_option, input_argument, quiet_
 @click.command(name="plot")
 @input_argument("artefact")
 @click.option("-o", "--output", "output", required=True,
-              type=OutputFile((".png", ".svg", ".pdf")),
+              type=OutputFile((".png", ".svg", ".pdf"), "a figure"),
               help="Figure to write (.png, .svg or .pdf, as the extension says).")
 @click.option("--title", default=None, help="Title [default: the file and its schema].")
 @force_option

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import click
 
+from sinscli.cli.options import PARQUET
 from sinscli.cli.options import OutputFile, config_option, force_option, output_option, \
     quiet_option, seed_option, set_option
 
@@ -11,11 +12,12 @@ from sinscli.cli.options import OutputFile, config_option, force_option, output_
 @click.command(name="calibration")
 @config_option
 @seed_option
-@output_option(help="Session to write (IMU Parquet with section labels).")
-@click.option("--stand-states", "stand_states", type=OutputFile(),
+@output_option(help="Session to write (IMU Parquet with section labels).", suffixes=PARQUET,
+               what="an IMU Parquet")
+@click.option("--stand-states", "stand_states", type=OutputFile(PARQUET, "a Parquet"),
               help="Stand states to write [default: OUTPUT with .stand.parquet in place "
                    "of .parquet].")
-@click.option("--csv", "csv_path", type=OutputFile(),
+@click.option("--csv", "csv_path", type=OutputFile((".csv",), "a CSV"),
               help="Also write the raw words as a logger would (CSV n_samples, gyr_*, acc_*; "
                    "encoding of the config's 'output.encoding'); needs an 'output:' block.")
 @set_option("sample_rate_hz=5")

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import click
 
+from sinscli.cli.options import PARQUET
 from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
     set_option
 
 
 @click.command(name="motion")
 @config_option
-@output_option(help="IMU Parquet with exact gyro outputs and truth attitude.")
+@output_option(help="IMU Parquet with exact gyro outputs and truth attitude.",
+               suffixes=PARQUET, what="an IMU Parquet")
 @set_option("motion.omega_hz=2")
 @force_option
 @quiet_option

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import click
 
+from sinscli.cli.options import PARQUET
 from sinscli.cli.options import config_option, force_option, output_option, quiet_option, \
     seed_option, set_option
 
@@ -11,7 +12,8 @@ from sinscli.cli.options import config_option, force_option, output_option, quie
 @click.command(name="stand")
 @config_option
 @seed_option
-@output_option(help="IMU Parquet with sensor outputs and the exact truth.")
+@output_option(help="IMU Parquet with sensor outputs and the exact truth.", suffixes=PARQUET,
+               what="an IMU Parquet")
 @set_option("sample_rate_hz=400")
 @force_option
 @quiet_option

@@ -5,14 +5,16 @@ from __future__ import annotations
 import click
 
 from sinscli.cli.distributed_options import resume_option, scheduler_option
+from sinscli.cli.options import PARQUET, YAML
 from sinscli.cli.options import (OutputFile, config_option, force_option, output_option,
                                  quiet_option, set_option)
 
 
 @click.command(name="sweep-coning")
 @config_option
-@output_option(help="Parquet of drift results, one row per case.")
-@click.option("--fits", "fits_path", type=OutputFile(), default=None,
+@output_option(help="Parquet of drift results, one row per case.", suffixes=PARQUET,
+               what="a coning-sweep Parquet")
+@click.option("--fits", "fits_path", type=OutputFile(YAML, "a fits YAML"), default=None,
               help="YAML of model fits (11)-(13) [default: OUTPUT with .fits.yaml in place "
                    "of .parquet].")
 @click.option("--method", "methods", multiple=True, help="Method(s), overriding 'methods'.")
