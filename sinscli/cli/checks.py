@@ -14,6 +14,8 @@ _WHAT = {
     "gyro-units": f"integrated turns within {TURN_BAND[0]:g} ... {TURN_BAND[1]:g} times the "
                   "schedule's (or a static reading under 20 deg/s, or rates under 4000 deg/s)",
     "rotation-direction": "every turn in the schedule's direction, on every axis",
+    "gravity-turns": "the gyro, integrated over the time stamps, turns gravity between static "
+                     "holds as the accelerometers saw it turn (median miss at most half the tilt)",
     "scale-factor": "estimated matrix diagonal within 1 +- 0.5 (calibrate only)",
 }
 

@@ -24,7 +24,7 @@ MIN_TURN_RAD = math.radians(90.0)
 #: an axis takes part in the direction check where its commanded share is at least this
 AXIS_SHARE = 0.25
 #: the order the checks run in, and their ``--no-check`` names
-CHECKS = ("sample-rate", "accel-units", "gyro-units", "rotation-direction")
+CHECKS = ("sample-rate", "accel-units", "gyro-units", "rotation-direction", "gravity-turns")
 
 
 class ImplausibleError(SinsError):
@@ -146,6 +146,9 @@ def summary(records: dict) -> str:
             parts.append(f"{r['measured']:.4g} Hz{tag}")
         elif name == "rotation-direction":
             parts.append(f"directions {'agree' if tag == '' else 'reversed'}{tag}")
+        elif name == "gravity-turns":
+            parts.append(f"turns between holds missed by {r['measured']:.2g} of the tilt "
+                         f"({r['pairs']} pairs){tag}")
         elif name == "scale-factor":
             parts.append(f"largest |scale factor - 1| {r['measured']:.3g}{tag}")
     return "plausibility: " + "; ".join(parts) if parts else ""

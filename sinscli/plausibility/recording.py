@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sinscli.plausibility.base import Declared, Finding, located
+from sinscli.plausibility.kinematics import check_gravity_turns
 from sinscli.plausibility.checks import check_accel, check_direction, check_gyro, \
     check_sample_rate, motions
 
@@ -81,7 +82,11 @@ def check_recording(rec: Recording) -> list[Finding]:
     direction = (check_direction(moving) if sched is not None else
                  Finding("rotation-direction", "not applicable",
                          {"reason": "no schedule: nothing says how the recording turns"}))
+    holds = [(int(r[0]), int(r[-1]) + 1) for r in static
+             if len(r) >= 2 and r[-1] - r[0] + 1 == len(r)]
     return located([check_sample_rate(rec.dt, rec.time, rec.rate_key),
                     check_accel(rec.accel, static_rows, g, g_what, rec.accel_unit),
                     check_gyro(rec.gyro, moving, static, rec.gyro_unit),
-                    direction], rec.where)
+                    direction,
+                    check_gravity_turns(rec.gyro, rec.accel, rec.dt, rec.gyro_unit, rec.time,
+                                        rec.rate_key, holds)], rec.where)

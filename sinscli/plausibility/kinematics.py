@@ -1,0 +1,231 @@
+"""The ``gravity-turns`` check: does the gyro, integrated over the declared time base,
+turn the body the way the accelerometers saw gravity turn between two static holds?
+
+Evidence. Between two holds A and B the accelerometers measure gravity in body axes, f_A
+and f_B (unit vectors; units, scale and time play no part in a direction). The gyro,
+its rest rate (the mean of the two holds' rates: bias and Earth rate) removed, integrated
+sample by sample over the rows from the end of A to the start of B with the declared
+sample interval, gives the rotation R from the body at B to the body at A, so that
+f_A = R f_B. The integrated angle is the sum of ``rate x dt``: it is wrong by the factor
+of a wrong time unit (ms read as s: x1000), a wrong gyro unit (rad/s read as deg/s: /57.3),
+increments read as rates (x the sample interval), and a pair of gyro axes swapped turns
+gravity about the wrong axis. None of these moves the accelerometers' directions, so the
+test holds whatever rate the stamps claim — unlike the noise (white at rest at any rate)
+or the sample-rate band (a 2 kHz record with ms stamps read as s gives 2 Hz, inside it).
+
+Rule. The holds are a labelled schedule's static sections, else the static intervals of
+the product's detector (:mod:`sinscli.statics`) with its windows counted in samples, not
+seconds (the declared rate is what is in question): windows of ``max(8, N / 3000)``
+samples, intervals of at least three windows. Of consecutive holds whose gravity
+directions differ by at least :data:`MIN_TILT_DEG` (30°: a residual bias of 1 °/s over a
+5 s move, 5°, stays well under it) and with a motion recorded between them (the gyro's
+mean square there, rest rate removed, above :data:`MOTION_RATIO` times the holds' noise
+variance: a ratio, free of units and time base; a record with its transitions cut out
+shows none), the figure is the median over the pairs of
+``angle(f_A, R f_B) / angle(f_A, f_B)`` — 0 when the gyro explains the tilt exactly, about
+1 or more when it does not. It must be at most :data:`MAX_MISS` (0.5) over at least
+:data:`MIN_PAIRS` (2) pairs; fewer pairs: not applicable (a static record, or one turned
+about the vertical only, shows nothing here — its time and gyro units go unchecked by this
+test, and the report says so). On failure the message names the assumptions (sample
+interval and what gave it, the gyro unit) and the alternatives that fit (median at most
+:data:`FIT_MISS`): another time unit, another gyro unit (including increments), or a
+permutation of the gyro axes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sinscli.plausibility.base import Declared, Finding
+
+#: two holds take part when their gravity directions differ by at least this, deg
+MIN_TILT_DEG = 30.0
+#: median miss (angle between predicted and measured gravity over the tilt) accepted
+MAX_MISS = 0.5
+#: an alternative is named when its median miss is at most this
+FIT_MISS = 0.2
+#: a motion was recorded between two holds when the gyro's mean square there (rest rate
+#: removed) exceeds this many times the holds' noise variance
+MOTION_RATIO = 10.0
+#: fewest pairs of holds the check needs
+MIN_PAIRS = 2
+#: at most this many pairs are used (the first ones)
+MAX_PAIRS = 40
+
+_XYZ = "xyz"
+
+
+def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton products of (M, 4) quaternions, scalar first."""
+    a0, a1, a2, a3 = a.T
+    b0, b1, b2, b3 = b.T
+    return np.stack([a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
+                     a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+                     a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
+                     a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0], axis=1)
+
+
+def rotation(phi: np.ndarray) -> np.ndarray:
+    """The rotation matrix of the ordered product of the rotation-vector increments ``phi``
+    (M, 3), rad: ``v_first = R v_last`` (a pairwise tree product, O(M))."""
+    ang = np.linalg.norm(phi, axis=1)
+    half = 0.5 * ang
+    k = np.where(ang > 1e-12, np.sin(half) / np.where(ang > 1e-12, ang, 1.0), 0.5)
+    q = np.column_stack([np.cos(half), phi * k[:, None]])
+    if len(q) == 0:
+        return np.eye(3)
+    while len(q) > 1:
+        if len(q) % 2:
+            q = np.vstack([q, [1.0, 0.0, 0.0, 0.0]])
+        q = _qmul(q[0::2], q[1::2])
+        q /= np.linalg.norm(q, axis=1)[:, None]
+    w, x, y, z = q[0]
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def _angle(u: np.ndarray, v: np.ndarray) -> float:
+    return math.atan2(np.linalg.norm(np.cross(u, v)), float(u @ v))
+
+
+def detected_holds(gyro: np.ndarray, accel: np.ndarray) -> list[tuple[int, int]]:
+    """Static intervals found with windows counted in samples (module docstring)."""
+    from sinscli.statics import StaticDetector
+    from sinscli.static_intervals import static_intervals
+
+    n = len(gyro)
+    w = max(8, n // 3000)
+    det = StaticDetector(window_s=float(w), min_duration_s=float(3 * w), min_window_samples=8)
+    try:
+        return static_intervals(gyro, accel, 1.0, det)
+    except Exception:                                      # too short a record to judge
+        return []
+
+
+def moved(gyro: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> bool:
+    """Was a motion recorded between holds ``a`` and ``b``? The mean square of the gyro
+    less the rest rate over the rows between them must exceed :data:`MOTION_RATIO` times
+    the holds' noise variance on some axis (a ratio: any unit, any time base)."""
+    if b[0] <= a[1]:
+        return False
+    ga, gb = gyro[a[0]:a[1]], gyro[b[0]:b[1]]
+    rest = 0.5 * (ga.mean(axis=0) + gb.mean(axis=0))
+    noise = 0.5 * (ga.var(axis=0) + gb.var(axis=0))
+    power = ((gyro[a[1]:b[0]] - rest) ** 2).mean(axis=0)
+    return bool(np.any(power > MOTION_RATIO * np.maximum(noise, 1e-300)))
+
+
+def pairs(accel: np.ndarray, holds: list[tuple[int, int]], gyro: np.ndarray):
+    """Consecutive holds whose gravity directions differ by at least :data:`MIN_TILT_DEG`,
+    with a motion recorded between them (:func:`moved`; a record with the transitions cut
+    out shows none): ``(a, b, f_a, f_b, tilt)`` with a, b the (start, stop) rows."""
+    out = []
+    holds = sorted(holds)
+    for a, b in zip(holds, holds[1:]):
+        fa, fb = accel[a[0]:a[1]].mean(axis=0), accel[b[0]:b[1]].mean(axis=0)
+        na, nb = np.linalg.norm(fa), np.linalg.norm(fb)
+        if not (na > 0 and nb > 0) or not moved(gyro, a, b):
+            continue
+        fa, fb = fa / na, fb / nb
+        tilt = _angle(fa, fb)
+        if math.degrees(tilt) >= MIN_TILT_DEG:
+            out.append((a, b, fa, fb, tilt))
+        if len(out) >= MAX_PAIRS:
+            break
+    return out
+
+
+def misses(gyro: np.ndarray, dt: float, found) -> np.ndarray:
+    """Per pair: angle between the measured and the gyro-predicted gravity over the tilt."""
+    out = []
+    for a, b, fa, fb, tilt in found:
+        rest = 0.5 * (gyro[a[0]:a[1]].mean(axis=0) + gyro[b[0]:b[1]].mean(axis=0))
+        r = rotation((gyro[a[1]:b[0]] - rest) * dt)
+        out.append(_angle(fa, r @ fb) / tilt)
+    return np.asarray(out)
+
+
+def _permutations():
+    import itertools
+
+    for p in itertools.permutations(range(3)):
+        if p != (0, 1, 2):
+            yield p
+
+
+def check_gravity_turns(gyro: np.ndarray, accel: np.ndarray | None, dt: float,
+                        gyro_unit: Declared | None, time: Declared | None, rate_key: str,
+                        holds: list[tuple[int, int]] | None = None,
+                        hold_source: str = "labelled static sections") -> Finding:
+    """The ``gravity-turns`` check (module docstring).
+
+    Parameters
+    ----------
+    gyro : (N, 3) rad/s as declared (increments already divided by ``dt``)
+    accel : (N, 3) specific force in any unit, or None
+    dt : the declared sample interval, s; ``rate_key`` what gave it, ``time`` the time
+        column's declared unit (None when the rate was given)
+    gyro_unit : the gyro's declared unit (None: raw, not checked)
+    holds : (start, stop) rows of the static holds, or None for the detector
+    """
+    name = "gravity-turns"
+    if accel is None:
+        return Finding(name, "not applicable", {"reason": "no accelerometer columns"})
+    if gyro_unit is None:
+        return Finding(name, "not applicable", {"reason": "raw gyro outputs (no unit to check)"})
+    if holds is None or len(holds) < 2:
+        holds, hold_source = detected_holds(gyro, accel), "detected static intervals"
+    found = pairs(accel, holds, gyro)
+    if len(found) < MIN_PAIRS:
+        return Finding(name, "not applicable", {
+            "reason": f"{len(found)} pair(s) of consecutive {hold_source} tilted by at least "
+                      f"{MIN_TILT_DEG:g} deg from each other with a motion recorded between them (at least {MIN_PAIRS} needed): "
+                      "the time and gyro units are not checked against the turns"})
+    miss = misses(gyro, dt, found)
+    median = float(np.median(miss))
+    record = {"measured": median, "unit": "-", "max": MAX_MISS, "pairs": len(found),
+              "holds": hold_source,
+              "what": "median over pairs of holds of angle(measured gravity, gyro-predicted "
+                      "gravity) / tilt between the holds"}
+    if median <= MAX_MISS:
+        return Finding(name, "passed", record)
+    k = int(np.argsort(miss)[len(miss) // 2])
+    a, b, fa, fb, tilt = found[k]
+    fits = []
+    # another time unit or gyro unit scales every integrated angle by one factor
+    scales = {}
+    if time is not None:
+        for u, f in time.factors.items():
+            if u != time.unit:
+                s = f / time.factors[time.unit]
+                scales.setdefault(s, []).append(
+                    f"{time.key} {u!r} (sample interval {dt * s:.4g} s, {1 / (dt * s):.4g} Hz)")
+    for u, f in gyro_unit.factors.items():
+        if u != gyro_unit.unit:
+            s = f / gyro_unit.factors[gyro_unit.unit]
+            scales.setdefault(s, []).append(f"{gyro_unit.key} {u!r}")
+    for s, what in scales.items():
+        m = float(np.median(misses(gyro * s, dt, found)))
+        if m <= FIT_MISS:
+            fits.append((m, " or ".join(what) + f" (median {m:.2g})"))
+    for p in _permutations():
+        m = float(np.median(misses(gyro[:, list(p)], dt, found)))
+        if m <= FIT_MISS:
+            cols = ", ".join(f"gyro_{_XYZ[j]}" for j in p)
+            fits.append((m, f"the gyro axes in the order {cols} (median {m:.2g})"))
+    fits.sort()
+    declared = (f"the sample interval {dt:.4g} s ({1 / dt:.4g} Hz, from the {rate_key}"
+                + (f", {time.says()}" if time is not None else "") + f") and {gyro_unit.says()}")
+    fit = ("; " + " or ".join(f for _, f in fits) + " would fit" if fits else
+           "; no other time unit, gyro unit or order of the gyro axes fits: check the columns")
+    msg = (f"the gyro does not turn gravity the way the accelerometers saw it turn between "
+           f"{hold_source}: rows {a[0]}-{a[1] - 1} and {b[0]}-{b[1] - 1} tilt by "
+           f"{math.degrees(tilt):.3g} deg, and the gyro integrated with {declared} "
+           f"predicts gravity {math.degrees(miss[k] * tilt):.3g} deg from where it was "
+           f"measured (median miss {median:.2g} of the tilt over {len(found)} pair(s), at "
+           f"most {MAX_MISS:g} accepted){fit}")
+    record["rows"] = [[int(a[0]), int(a[1])], [int(b[0]), int(b[1])]]
+    return Finding(name, "failed", record, msg)

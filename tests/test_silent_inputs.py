@@ -1,0 +1,174 @@
+"""Nothing passes silently: bad inputs that gave a wrong result with exit 0.
+
+Each case starts from a simulated record whose units are known (``simulate calibration``
+of a hand-made multipose session: rad/s, m/s^2, a known sample rate), exported to CSV by
+the CLI, then spoilt the way a user spoils it (a wrong time unit, gyro unit, kind, swapped
+columns, another record's artefact, a contradicting option). The truth each refusal is
+judged by is the simulation's: the unit or order it names as the one that fits is the
+one the record was made with.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from sinscli.cli.main import cli
+from sinscli.io import read_table
+
+REPO = Path(__file__).resolve().parents[1]
+CAL = REPO / "configs" / "calibration"
+COLS = ["t_s", "gyro_x_rad_s", "gyro_y_rad_s", "gyro_z_rad_s", "accel_x_m_s2", "accel_y_m_s2",
+        "accel_z_m_s2"]
+
+
+def run(*args):
+    return CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
+
+
+def ok(*args):
+    res = run(*args)
+    assert res.exit_code == 0, res.output
+    return res
+
+
+def refused(res, out: Path, code: int, *fragments) -> str:
+    """Exit ``code``, one line holding every fragment, no traceback, nothing written."""
+    assert res.exit_code == code, res.output
+    lines = res.output.strip().splitlines()
+    assert len(lines) == 1, res.output
+    assert "Traceback" not in res.output
+    for f in fragments:
+        assert f in lines[0], (f, lines[0])
+    assert not out.exists()
+    return lines[0]
+
+
+def mapping(path: Path, time_unit="s", gyro_unit="rad/s", accel_unit="m/s^2") -> Path:
+    path.write_text(yaml.safe_dump({
+        "columns": {"time": "t_s", "gyro": COLS[1:4], "accel": COLS[4:7]},
+        "time_unit": time_unit, "gyro_unit": gyro_unit, "accel_unit": accel_unit}))
+    return path
+
+
+def session_csv(d: Path, rate_hz: float) -> Path:
+    """A multipose hand session at ``rate_hz`` (9 poses, SI units), as the CLI exports it."""
+    pq, csv = d / f"mp{rate_hz:g}.parquet", d / f"mp{rate_hz:g}.csv"
+    ok("simulate", "calibration", "-c", CAL / "multipose.yaml", "--set",
+       f"sample_rate_hz={rate_hz:g}", "--set", "initial_rest_s=5", "--set", "poses=9",
+       "--set", "output=null", "--seed", 1, "-o", pq, "-q")
+    ok("export", pq, "--columns", "t,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z", "-o", csv,
+       "-q")
+    assert list(pd.read_csv(csv, nrows=1).columns) == COLS
+    return csv
+
+
+@pytest.fixture(scope="module")
+def rec(tmp_path_factory):
+    d = tmp_path_factory.mktemp("silent")
+    return {"dir": d, 2000: session_csv(d, 2000.0), 10: session_csv(d, 10.0)}
+
+
+def spoilt(rec, name: str, edit) -> Path:
+    df = pd.read_csv(rec[2000])
+    edit(df)
+    p = rec["dir"] / name
+    df.to_csv(p, index=False)
+    return p
+
+
+# -- 1-4: time unit, gyro unit, kind, axes against the turns between holds -------------------
+
+@pytest.mark.parametrize("rate", [2000, 10])
+def test_right_units_pass_the_turns_check(rec, tmp_path, rate):
+    out = tmp_path / "ok.parquet"
+    res = ok("import", rec[rate], "--map", mapping(tmp_path / "m.yaml"), "-o", out)
+    check = read_table(out).meta["plausibility"]["gravity-turns"]
+    assert check["status"] == "passed" and check["pairs"] >= 5
+    # the simulated gyro's scale-factor and cross-coupling errors (2 %) and noise: a few
+    # hundredths of each tilt
+    assert check["measured"] < 0.15
+    assert "turns between holds missed by" in res.output
+
+
+def test_ms_stamps_of_2khz_declared_s(rec, tmp_path):
+    """ms stamps read as s: 2 Hz, inside the rate band; the turns last 1000x too long."""
+    csv = spoilt(rec, "ms.csv", lambda d: d.__setitem__("t_s", d["t_s"] * 1000))
+    out = tmp_path / "x.parquet"
+    refused(run("import", csv, "--map", mapping(tmp_path / "m.yaml"), "-o", out), out, 1,
+            f"{csv}: the gyro does not turn gravity the way the accelerometers saw it turn",
+            "the sample interval 0.5 s (2 Hz, from the time column 't_s', time_unit 's'",
+            "gyro_unit 'rad/s'", "time_unit 'ms' (sample interval 0.0005 s, 2000 Hz)",
+            "would fit", "(override: --no-check gravity-turns)")
+    # the override lets it through and says so
+    res = ok("import", csv, "--map", tmp_path / "m.yaml", "-o", out, "--no-check",
+             "gravity-turns")
+    assert "warning: check gravity-turns overridden" in res.output
+    assert read_table(out).meta["plausibility"]["gravity-turns"]["status"] == "overridden"
+
+
+def test_s_stamps_of_10hz_declared_ms(rec, tmp_path):
+    """s stamps read as ms: 10 kHz, inside the rate band; the turns 1000x too short."""
+    out = tmp_path / "x.parquet"
+    refused(run("import", rec[10], "--map", mapping(tmp_path / "m.yaml", time_unit="ms"),
+                "-o", out), out, 1,
+            "the sample interval 0.0001 s (1e+04 Hz", "time_unit 'ms'",
+            "time_unit 's' (sample interval 0.1 s, 10 Hz)")
+
+
+def test_rad_s_gyro_declared_deg_s(rec, tmp_path):
+    out = tmp_path / "x.parquet"
+    refused(run("import", rec[2000], "--map", mapping(tmp_path / "m.yaml", gyro_unit="deg/s"),
+                "-o", out), out, 1, "gyro_unit 'deg/s'", "gyro_unit 'rad/s' (median")
+
+
+def test_gyro_increments_declared_rates(rec, tmp_path):
+    """Increments (rad, m/s per sample) in the columns, the gyro declared rad/s: its turns
+    are dt = 1/2000 of the truth (the accelerometer, declared m/s, is right)."""
+    dt = 1.0 / 2000
+
+    def edit(d):
+        for c in COLS[1:]:
+            d[c] = d[c] * dt
+    csv = spoilt(rec, "inc.csv", edit)
+    out = tmp_path / "x.parquet"
+    refused(run("import", csv, "--map", mapping(tmp_path / "m.yaml", accel_unit="m/s"),
+                "-o", out), out, 1, "gyro_unit 'rad/s'", "gyro_unit 'rad' (median")
+    ok("import", csv, "--map", mapping(tmp_path / "m.yaml", "s", "rad", "m/s"), "-o", out)
+
+
+def test_swapped_gyro_axes(rec, tmp_path):
+    def edit(d):
+        d[["gyro_x_rad_s", "gyro_y_rad_s"]] = d[["gyro_y_rad_s", "gyro_x_rad_s"]].to_numpy()
+    csv = spoilt(rec, "swapped.csv", edit)
+    out = tmp_path / "x.parquet"
+    refused(run("import", csv, "--map", mapping(tmp_path / "m.yaml"), "-o", out), out, 1,
+            "the gyro axes in the order gyro_y, gyro_x, gyro_z (median")
+
+
+def test_static_record_leaves_the_turns_unchecked(tmp_path):
+    """A record that never turns shows nothing about its time or gyro unit: the check says
+    so (not applicable) rather than refusing or passing."""
+    pq = tmp_path / "st.parquet"
+    ok("simulate", "motion", "--set", "motion.kind=static", "--set", "duration=5", "--set", "gyro_kind=rate", "-o", pq,
+       "-q")
+    csv = tmp_path / "st.csv"
+    ok("export", pq, "--columns", "t,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z", "-o", csv,
+       "-q")
+    head = list(pd.read_csv(csv, nrows=1).columns)
+    m = tmp_path / "m.yaml"
+    m.write_text(yaml.safe_dump({"columns": {"time": head[0], "gyro": head[1:4],
+                                             "accel": head[4:7]},
+                                 "time_unit": "s", "gyro_unit": "rad/s",
+                                 "accel_unit": "m/s^2"}))
+    out = tmp_path / "x.parquet"
+    ok("import", csv, "--map", m, "-o", out)
+    check = read_table(out).meta["plausibility"]["gravity-turns"]
+    assert check["status"] == "not applicable"
+    assert "the time and gyro units are not checked against the turns" in check["reason"]
+    assert np.isfinite(read_table(out).data["gyro_x"]).all()
