@@ -172,3 +172,36 @@ def test_static_record_leaves_the_turns_unchecked(tmp_path):
     assert check["status"] == "not applicable"
     assert "the time and gyro units are not checked against the turns" in check["reason"]
     assert np.isfinite(read_table(out).data["gyro_x"]).all()
+
+
+def test_rad_s_gyro_declared_deg_s_on_a_six_position_session(tmp_path):
+    """No turn is recorded between the six holds (the stand moves between sections), so
+    the turns tell nothing; the Earth's rate does: the holds' mean rates, bias removed,
+    change by 1/57.3 of the Earth's rate projected with the schedule's attitudes."""
+    pq, csv = tmp_path / "six.parquet", tmp_path / "six.csv"
+    ok("simulate", "calibration", "-c", CAL / "six_position.yaml", "--seed", 2, "--set",
+       "sample_rate_hz=100", "-o", pq, "-q")
+    ok("export", pq, "--columns", "t,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z,section",
+       "-o", csv, "-q")
+
+    def m(unit):
+        p = tmp_path / f"m{unit.replace('/', '_')}.yaml"
+        p.write_text(yaml.safe_dump({
+            "columns": {"gyro": COLS[1:4], "accel": COLS[4:7], "section": "section"},
+            "sample_rate_hz": 100, "gyro_unit": unit, "accel_unit": "m/s^2",
+            "schedule": str(CAL / "six_position.yaml")}))
+        return p
+    out = tmp_path / "x.parquet"
+    line = refused(run("import", csv, "--map", m("deg/s"), "-o", out), out, 1,
+                   "the mean gyro rates of 6 static holds change ",
+                   "times as much as the Earth's rate projected on the IMU axes",
+                   "with gyro_unit 'deg/s'", "gyro_unit 'rad/s' would give",
+                   "(override: --no-check earth-rate)")
+    scale = float(line.split(" change ")[1].split(" times")[0])
+    assert scale == pytest.approx(np.pi / 180, rel=0.3)
+    ok("import", csv, "--map", m("rad/s"), "-o", out)
+    er = read_table(out).meta["plausibility"]["earth-rate"]
+    # the simulated consumer gyro's noise leaves the scale uncertain by about 0.1: the
+    # right unit is not judged by it (not applicable), and its estimate is near 1
+    assert er["status"] in ("passed", "not applicable")
+    assert er["measured"] == pytest.approx(1.0, abs=0.4)

@@ -16,6 +16,8 @@ _WHAT = {
     "rotation-direction": "every turn in the schedule's direction, on every axis",
     "gravity-turns": "the gyro, integrated over the time stamps, turns gravity between static "
                      "holds as the accelerometers saw it turn (median miss at most half the tilt)",
+    "earth-rate": "the static holds' mean gyro rates change as the Earth's rate in their "
+                  "attitudes does, 0.5 ... 2 times (a gyro that resolves it)",
     "scale-factor": "estimated matrix diagonal within 1 +- 0.5 (calibrate only)",
 }
 

@@ -24,7 +24,8 @@ MIN_TURN_RAD = math.radians(90.0)
 #: an axis takes part in the direction check where its commanded share is at least this
 AXIS_SHARE = 0.25
 #: the order the checks run in, and their ``--no-check`` names
-CHECKS = ("sample-rate", "accel-units", "gyro-units", "rotation-direction", "gravity-turns")
+CHECKS = ("sample-rate", "accel-units", "gyro-units", "rotation-direction", "gravity-turns",
+          "earth-rate")
 
 
 class ImplausibleError(SinsError):
@@ -149,6 +150,8 @@ def summary(records: dict) -> str:
         elif name == "gravity-turns":
             parts.append(f"turns between holds missed by {r['measured']:.2g} of the tilt "
                          f"({r['pairs']} pairs){tag}")
+        elif name == "earth-rate":
+            parts.append(f"Earth's rate {r['measured']:.3g}x{tag}")
         elif name == "scale-factor":
             parts.append(f"largest |scale factor - 1| {r['measured']:.3g}{tag}")
     return "plausibility: " + "; ".join(parts) if parts else ""

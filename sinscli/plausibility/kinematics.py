@@ -229,3 +229,76 @@ def check_gravity_turns(gyro: np.ndarray, accel: np.ndarray | None, dt: float,
            f"most {MAX_MISS:g} accepted){fit}")
     record["rows"] = [[int(a[0]), int(a[1])], [int(b[0]), int(b[1])]]
     return Finding(name, "failed", record, msg)
+
+
+# -- the Earth's rate over static holds -------------------------------------------------------
+
+#: the fitted Earth-rate scale must lie within this band
+EARTH_BAND = (0.5, 2.0)
+#: the check applies when the scale's standard error (from the holds' noise) is at most this
+EARTH_MAX_SE = 0.1
+
+
+def check_earth_rate(gyro: np.ndarray, static_rows: dict, schedule,
+                     gyro_unit: Declared | None) -> Finding:
+    """The ``earth-rate`` check: over a schedule's static holds in different attitudes the
+    gyro's mean rate changes as the Earth's rate projected on the IMU axes does.
+
+    Rule. With ``w_p = C_p^T W_ie`` the Earth's rate in the IMU axes of static position
+    ``p`` (the schedule's attitude and site latitude) and ``m_p`` the hold's mean rate,
+    fit ``m_p = b + s w_p`` (a common bias ``b``, one scale ``s``) by least squares: the
+    bias cancels, and ``s`` is 1 for a gyro in the declared unit (rad/s read as deg/s gives
+    1/57.3). Its standard error is taken from the holds' noise (per-sample σ over the root
+    of the samples: white noise only). The check applies only when that error is at most
+    :data:`EARTH_MAX_SE` (a gyro that sees the Earth's rate: navigation or tactical grade;
+    a consumer MEMS gyro's 60 s hold mean scatters by degrees per hour, comparable with
+    the 15 °/h it would have to resolve, so its unit stays unchecked here) and the schedule
+    says the Earth's rate is known there (``site.earth_rate``: a placeholder latitude is
+    not evidence); then ``s`` must lie within :data:`EARTH_BAND`.
+    """
+    name = "earth-rate"
+    if gyro_unit is None:
+        return Finding(name, "not applicable", {"reason": "raw gyro outputs (no unit to check)"})
+    if schedule is None or not schedule.spec.site.earth_rate:
+        return Finding(name, "not applicable", {
+            "reason": "no schedule, or its site leaves the Earth's rate out (site.earth_rate)"})
+    pos = [p for p in schedule.positions if p.kind == "static" and p.name in static_rows
+           and len(static_rows[p.name]) >= 2]
+    if len(pos) < 2:
+        return Finding(name, "not applicable", {"reason": "fewer than 2 static holds"})
+    w = np.stack([p.c0.T @ schedule.w_ie_ref for p in pos])            # (P, 3)
+    m = np.stack([gyro[static_rows[p.name]].mean(axis=0) for p in pos])
+    var = np.stack([gyro[static_rows[p.name]].var(axis=0) / len(static_rows[p.name])
+                    for p in pos])
+    wc = w - w.mean(axis=0)
+    den = float((wc ** 2).sum())
+    if den <= 0:
+        return Finding(name, "not applicable",
+                       {"reason": "the holds see the same Earth's rate (no change of attitude)"})
+    s = float((wc * (m - m.mean(axis=0))).sum() / den)
+    se = float(np.sqrt((wc ** 2 * var).sum()) / den)
+    record = {"measured": s, "unit": "-", "standard_error": se, "band": list(EARTH_BAND),
+              "holds": len(pos),
+              "what": "scale of the Earth's rate in the holds' mean gyro rates (bias removed)"}
+    if se > EARTH_MAX_SE:
+        return Finding(name, "not applicable", {**record, "reason": (
+            f"the holds' noise leaves the Earth-rate scale uncertain by {se:.3g} (at most "
+            f"{EARTH_MAX_SE:g} needed): this gyro's unit is not checked against the Earth's "
+            "rate")})
+    lo, hi = EARTH_BAND
+    if lo <= s <= hi:
+        return Finding(name, "passed", record)
+    scaled = {u: s * f / gyro_unit.factors[gyro_unit.unit]
+              for u, f in gyro_unit.factors.items() if u != gyro_unit.unit}
+    kind = gyro_unit.kinds.get(gyro_unit.unit)
+    # of the units that fit, one of the declared kind (rate or increment), nearest 1
+    fits = sorted((u for u, v in scaled.items() if lo <= v <= hi),
+                  key=lambda u: (gyro_unit.kinds.get(u) != kind, abs(math.log(scaled[u]))))
+    fit = (f"; {gyro_unit.key} {fits[0]!r} would give {scaled[fits[0]]:.3g}" if fits
+           else "; no other gyro unit fits: check the columns and the schedule's site")
+    lat = math.degrees(schedule.spec.site.latitude)
+    msg = (f"the mean gyro rates of {len(pos)} static holds change {s:.3g} times as much as "
+           f"the Earth's rate projected on the IMU axes (± {se:.2g}; latitude {lat:.4g} deg and "
+           f"the holds' attitudes from the schedule) with {gyro_unit.says()}, outside "
+           f"{lo:g} ... {hi:g}{fit}")
+    return Finding(name, "failed", record, msg)
