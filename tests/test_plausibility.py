@@ -96,7 +96,8 @@ def test_good_real_session_imports_and_calibrates_with_figures(tmp_path, out_dir
     checks = read_table(session).meta["plausibility"]
     assert {k: v["status"] for k, v in checks.items()} == {
         "sample-rate": "passed", "accel-units": "passed", "gyro-units": "passed",
-        "rotation-direction": "passed", "gravity-turns": "passed"}
+        "rotation-direction": "passed", "gravity-turns": "passed",
+        "earth-rate": "not applicable"}
     assert checks["sample-rate"]["measured"] == pytest.approx(FS)
     static_f = np.median(np.linalg.norm(RAW[STATIC, 4:7], axis=1))
     assert checks["accel-units"]["measured"] == pytest.approx(static_f)       # 9.697 m/s^2
@@ -112,7 +113,8 @@ def test_good_real_session_imports_and_calibrates_with_figures(tmp_path, out_dir
     res = run("calibrate", session, "-o", cal)
     assert res.exit_code == 0, res.output
     body = yaml.safe_load(cal.read_text())["plausibility"]
-    assert all(v["status"] == "passed" for v in body.values()) and "scale-factor" in body
+    assert all(v["status"] == "passed" for k, v in body.items() if k != "earth-rate")
+    assert body["earth-rate"]["status"] == "not applicable" and "scale-factor" in body
     diag = body["scale-factor"]["diagonal"]
     assert np.allclose(diag["gyro"], 1.0, atol=0.04) and np.allclose(diag["accel"], 1.0, atol=0.03)
     assert body["scale-factor"]["measured"] == pytest.approx(

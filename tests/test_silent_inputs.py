@@ -205,3 +205,58 @@ def test_rad_s_gyro_declared_deg_s_on_a_six_position_session(tmp_path):
     # right unit is not judged by it (not applicable), and its estimate is near 1
     assert er["status"] in ("passed", "not applicable")
     assert er["measured"] == pytest.approx(1.0, abs=0.4)
+
+
+# -- 5: an alignment made from another record ---------------------------------------------------
+
+@pytest.fixture(scope="module")
+def stand(tmp_path_factory):
+    """Fixed-base records of the chapter-5 IMU (400 Hz): A, the same pose again (another
+    seed), another pose, another sample rate; and A's alignment."""
+    d = tmp_path_factory.mktemp("stand")
+    cfg = REPO / "configs" / "thesis" / "ch5_fixed_base.yaml"
+    seg = "segments=[{kind: static, duration_s: 70}]"
+    for name, seed, extra in (("A", 1, ()), ("again", 4, ()),
+                              ("pose", 2, ("--set", "initial_euler_deg=[120, 2.0, 1.0]")),
+                              ("rate", 3, ("--set", "sample_rate_hz=200"))):
+        ok("simulate", "stand", "-c", cfg, "--seed", seed, "--set", seg, *extra, "-o",
+           d / f"{name}.parquet", "-q")
+    ok("align", d / "A.parquet", "--window", "0:60", "-o", d / "al.yaml", "-q")
+    return d
+
+
+def test_alignment_of_another_pose_refused(stand, tmp_path):
+    out = tmp_path / "att.parquet"
+    line = refused(run("integrate", stand / "pose.parquet", "--alignment", stand / "al.yaml",
+                       "-o", out), out, 1,
+                   f"(made from {stand / 'A.parquet'}): over its window",
+                   "this record's mean specific force points",
+                   "the alignment was made from another record")
+    # the truth: the poses differ in tilt by the angle between their gravity directions
+    from sinscli.attitude import dcm_from_euler
+
+    def down(e):
+        return dcm_from_euler(np.radians(e), "enu-rfu").T @ np.array([0, 0, 1.0])
+    truth = np.degrees(np.arccos(down([30, 0.5, -0.3]) @ down([120, 2.0, 1.0])))
+    got = float(line.split("points ")[1].split("°")[0])
+    assert got == pytest.approx(truth, abs=0.05)
+
+
+def test_alignment_of_another_sample_rate_refused(stand, tmp_path):
+    out = tmp_path / "att.parquet"
+    refused(run("integrate", stand / "rate.parquet", "--alignment", stand / "al.yaml", "-o",
+                out), out, 1, "was made at a sample interval of 0.0025 s (400 Hz",
+            "this record's is 0.005 s (200 Hz)", "align this record")
+
+
+def test_alignment_of_the_same_pose_and_of_itself_accepted(stand, tmp_path):
+    """Another run of the same IMU in the same pose levels the same: accepted (an
+    alignment is judged on the data, not on the file it names)."""
+    for rec in ("A", "again"):
+        out = tmp_path / f"{rec}.parquet"
+        res = ok("integrate", stand / f"{rec}.parquet", "--alignment", stand / "al.yaml",
+                 "-o", out, "-q")
+        check = read_table(out).meta["alignment_check"]
+        assert check["tilt_deg"] < 0.01
+        if rec == "A":
+            assert check["tilt_deg"] < 1e-9 and "warning" not in res.output

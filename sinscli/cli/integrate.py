@@ -140,7 +140,10 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
                 record, spec, tmp, tick, {"command": "integrate", "source": str(record),
                                           "earth_rate": earth_rate})
     for line in lines:
-        summary(quiet, line, err=True)
+        if line.startswith("warning:"):            # a warning is shown even with --quiet
+            click.echo(line, err=True)
+        else:
+            summary(quiet, line, err=True)
     summary(quiet, f"wrote {output} ({written} attitudes, method {meta['method']})", err=True)
 
 

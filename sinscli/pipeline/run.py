@@ -138,6 +138,13 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
     plan = Plan(source, m, h, kind, a, b, conv, doc, truth, ref, spec.rate_to_increment,
                 batch_rows)
     plan.window_data = window_reader(source, doc, h)
+    if alignment is not None:
+        from sinscli.pipeline.steps import alignment_name, alignment_provenance
+
+        check = alignment_provenance(alignment, alignment_name(spec), plan.window_data, h)
+        out_meta["alignment_check"] = check
+        if "warning" in check:
+            lines.append(check["warning"])
     bias, bias_info = gyro_bias(spec, alignment, plan.window_data, h)
     if bias_info is not None:
         bias_info.pop("needs_attitude")

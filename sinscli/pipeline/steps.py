@@ -121,3 +121,69 @@ def converts(spec, m, kind: str) -> bool:
         raise SinsError(f"the data are {kind}s and method {m.name!r} takes {m.input}s: "
                         "nothing to convert", option="rate_to_increment")
     return False
+
+
+#: the record's mean specific force over the alignment's window may point at most this far
+#: from the alignment's own (deg) before the alignment is refused as another record's: the
+#: level the alignment found is off by that angle (its own expected tilt error counts too)
+ALIGNMENT_TILT_REFUSE_DEG = 0.5
+#: sample intervals agree to this relative tolerance (the alignment's is duration / samples)
+ALIGNMENT_DT_TOLERANCE = 1e-3
+
+
+def alignment_provenance(alignment, name: str, window_data: Callable, h: float) -> dict:
+    """Was ``alignment`` made from this record? It must be, an alignment is one record's
+    attitude at one time; judged on the data, not on the file name (a record may be moved
+    or renamed, and a calibrated copy is the same record):
+
+    - its sample interval (window duration / samples) must be the record's ``h`` within
+      :data:`ALIGNMENT_DT_TOLERANCE` (another sample rate: another record);
+    - the record's mean specific force over the alignment's window (calibrated as the
+      integration calibrates it) must point within ``max(ALIGNMENT_TILT_REFUSE_DEG,
+      5 x the alignment's expected roll/pitch 1σ)`` of the alignment's ``accel_mean``:
+      farther, the level it gives is that far off for this record;
+    - the mean gyro rate there is compared with the alignment's ``gyro_mean`` against the
+      window's noise (σ of the mean, 5σ): a larger difference is reported as a warning
+      (another run of the same sensor at rest gives the same level but another bias —
+      ``--alignment-bias`` would remove the wrong one), not refused.
+
+    Returns the figures (metadata ``alignment_check``) with ``warning`` when there is one.
+    Raises SinsError naming the alignment, what it was made from and what was measured.
+    """
+    w = alignment.window
+    made = f"{name} (made from {alignment.source or 'an unnamed record'})"
+    dt_al = w.duration_s / w.samples if w.samples else float("nan")
+    if not abs(dt_al / h - 1.0) <= ALIGNMENT_DT_TOLERANCE:
+        raise SinsError(f"{made} was made at a sample interval of {dt_al:.6g} s "
+                        f"({1 / dt_al:.6g} Hz: {w.samples} samples in {w.duration_s:g} s), "
+                        f"this record's is {h:.6g} s ({1 / h:.6g} Hz): an alignment belongs to "
+                        "the record it was made from; align this record")
+    rate, accel, _, s = window_data("alignment", (w.t_start_s, w.t_end_s))
+    out = {"sample_interval_s": dt_al, "rows": [s.start, s.stop]}
+    if accel is not None and len(accel):
+        fa, fr = np.asarray(alignment.accel_mean, float), accel.mean(axis=0)
+        ang = float(np.degrees(np.arctan2(np.linalg.norm(np.cross(fa, fr)), fa @ fr)))
+        sig = [v for k, v in alignment.expected_accuracy.items()
+               if k in ("roll", "pitch") and v is not None]
+        limit = max(ALIGNMENT_TILT_REFUSE_DEG, 5 * float(np.degrees(max(sig))) if sig else 0.0)
+        out.update(tilt_deg=ang, tilt_limit_deg=limit)
+        if ang > limit:
+            raise SinsError(
+                f"{made}: over its window {w.t_start_s:g}–{w.t_end_s:g} s this record's mean "
+                f"specific force points {ang:.3g}° from the alignment's ({limit:.3g}° at most): "
+                "the alignment was made from another record (or before a calibration this "
+                "integration applies); align this record")
+    if len(rate) > 1:
+        gm = np.asarray(alignment.gyro_mean, float)
+        diff = rate.mean(axis=0) - gm
+        sigma = np.maximum(rate.std(axis=0, ddof=1) / np.sqrt(len(rate)), 1e-15)
+        z = float(np.max(np.abs(diff) / sigma))
+        out.update(gyro_mean_difference_rad_s=diff.tolist(), gyro_mean_sigmas=z)
+        if z > 5:
+            out["warning"] = (
+                f"warning: {made}: over its window this record's mean gyro rate differs from "
+                f"the alignment's by {np.linalg.norm(diff) * 180 / np.pi * 3600:.3g} °/h "
+                f"({z:.3g} σ of the window's mean): made from another record (of the same "
+                "pose), or before a calibration this integration applies? its gyro bias is "
+                "not this record's")
+    return out
