@@ -260,3 +260,52 @@ def test_alignment_of_the_same_pose_and_of_itself_accepted(stand, tmp_path):
         assert check["tilt_deg"] < 0.01
         if rec == "A":
             assert check["tilt_deg"] < 1e-9 and "warning" not in res.output
+
+
+# -- 5: a calibration given to align / integrate ------------------------------------------------
+
+@pytest.fixture(scope="module")
+def six(tmp_path_factory):
+    """Six-position sessions of one simulated sensor at 100 Hz and 10 Hz, their
+    calibrations, and the 100 Hz session calibrated."""
+    d = tmp_path_factory.mktemp("six")
+    for rate in (100, 10):
+        ok("simulate", "calibration", "-c", CAL / "six_position.yaml", "--seed", 2, "--set",
+           f"sample_rate_hz={rate}", "-o", d / f"s{rate}.parquet", "-q")
+        ok("calibrate", d / f"s{rate}.parquet", "-o", d / f"c{rate}.yaml", "-q")
+    ok("calibrate", "apply", d / "c100.yaml", d / "s100.parquet", "-o", d / "cal100.parquet",
+       "-q")
+    return d
+
+
+def test_align_calibration_on_an_uncalibrated_record_refused(six, tmp_path):
+    """align counts the calibration's standard errors as the biases left, but applies
+    nothing: on the raw record the accuracy it wrote was the calibrated one's."""
+    out = tmp_path / "al.yaml"
+    refused(run("align", six / "s100.parquet", "--window", "250:290", "--latitude-deg", 50.45,
+                "--calibration", six / "c100.yaml", "-o", out), out, 1,
+            f"--calibration: {six / 's100.parquet'} is not calibrated",
+            "apply it first (sinscli calibrate apply")
+
+
+def test_align_calibration_other_than_the_records_refused(six, tmp_path):
+    out = tmp_path / "al.yaml"
+    refused(run("align", six / "cal100.parquet", "--window", "250:290", "--latitude-deg",
+                50.45, "--calibration", six / "c10.yaml", "-o", out), out, 1,
+            f"was calibrated by {six / 'c100.yaml'}, not by {six / 'c10.yaml'}")
+    ok("align", six / "cal100.parquet", "--window", "250:290", "--latitude-deg", 50.45,
+       "--calibration", six / "c100.yaml", "-o", out, "-q")
+
+
+def test_integrate_calibration_of_a_session_at_another_rate_warns(six, tmp_path):
+    """A calibration applies to other records of the same sensor (not refused), but one
+    made at another sample rate is said."""
+    out = tmp_path / "att.parquet"
+    res = ok("integrate", six / "s100.parquet", "--window", "250:290", "--rate-to-increment",
+             "cubic", "--calibration", six / "c10.yaml", "-o", out, "-q")
+    assert (f"warning: {six / 'c10.yaml'} was made from session {six / 's10.parquet'} sampled "
+            "at 10 Hz, applied to a record at 100 Hz") in res.output
+    assert "warning" in read_table(out).meta["calibration"]
+    res = ok("integrate", six / "s100.parquet", "--window", "250:290", "--rate-to-increment",
+             "cubic", "--calibration", six / "c100.yaml", "-o", tmp_path / "b.parquet", "-q")
+    assert "warning" not in res.output

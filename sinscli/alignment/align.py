@@ -313,6 +313,7 @@ def align_table(table, cfg: AlignmentConfig, where: str = "record") -> Alignment
         source = "measured"
     elif gyro_spec is None or accel_spec is None:
         source = "config (one triad; the other's noise measured)"
+    calibration_provenance(cfg, meta, where)
     residuals = residual_biases(cfg, meta, where)
     return align(gyro, accel, data[T].to_numpy(dtype=float), dt, float(latitude),
                  height_m=height, frame=meta.get("frame") or "enu-rfu", window=cfg.window,
@@ -320,6 +321,46 @@ def align_table(table, cfg: AlignmentConfig, where: str = "record") -> Alignment
                  given_heading=cfg.given_heading, gyro_errors=gyro_spec,
                  accel_errors=accel_spec, sensor_errors=source, source=where,
                  residuals=residuals, where=where)
+
+
+def calibration_provenance(cfg: AlignmentConfig, meta: dict, where: str) -> None:
+    """A calibration given to ``align`` (``cfg.calibration``) must be the one the record
+    was corrected with: its standard errors are counted as the biases left on the record,
+    and ``align`` does not apply it. Refused: a record that is not calibrated (metadata
+    ``calibrated``), and one calibrated by a calibration whose file is readable and whose
+    coefficients differ. Accepted: the same coefficients under another path, and a record
+    whose calibration file is no longer readable (nothing to compare with)."""
+    from sinscli.errors import SinsError
+    from sinscli.io import read_yaml_artefact
+
+    given = cfg.calibration
+    if given is None:
+        return
+    if meta.get("calibrated") is not True:
+        raise AlignmentError(
+            f"{where} is not calibrated (metadata 'calibrated' is not true), but align counts "
+            f"{given}'s standard errors as the biases the record keeps, and does not apply it: "
+            f"apply it first (sinscli calibrate apply {given} {where} -o calibrated.parquet) "
+            "and align that, or give no calibration", option="calibration")
+    done = (meta.get("calibration") or {}).get("file")
+    if not isinstance(done, str) or not Path(done).is_file():
+        return
+    if Path(done).resolve() == Path(given).resolve():
+        return
+    try:
+        a, b = read_yaml_artefact(done, "calibration"), read_yaml_artefact(given, "calibration")
+    except SinsError:
+        return
+    for triad in ("accel", "gyro"):
+        ta, tb = a.get(triad) or {}, b.get(triad) or {}
+        for key in ("bias", "matrix"):
+            va, vb = ta.get(key), tb.get(key)
+            if (va is None) != (vb is None) or (va is not None and not np.allclose(
+                    np.asarray(va, float), np.asarray(vb, float), rtol=1e-9, atol=0.0)):
+                raise AlignmentError(
+                    f"{where} was calibrated by {done}, not by {given} ({triad} {key} "
+                    "differ): give the calibration the record was corrected with",
+                    option="calibration")
 
 
 def residual_biases(cfg: AlignmentConfig, meta: dict, where: str) -> dict:

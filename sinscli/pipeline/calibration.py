@@ -68,6 +68,33 @@ def _session_layout(doc: dict, path: Path) -> tuple[dict | None, str]:
     return None, f"session {session} (named by {path}) not found"
 
 
+def session_rate_warning(doc: dict, path, h: float) -> str | None:
+    """A warning when the calibration's session (found as :func:`_session_layout` finds
+    it) was sampled at another rate than the record: a calibration applies to other
+    records of the same sensor, but at another output rate its biases may differ (the
+    sensor's filters), and another rate may mean another sensor. None when the rates agree
+    or the session is not found."""
+    from sinscli.io import read_table
+
+    session = doc.get("session")
+    if not session or not isinstance(path, Path):
+        return None
+    s = Path(str(session))
+    for cand in (s, path.parent / s, path.parent / s.name):
+        if cand.is_file():
+            try:
+                hs = float(read_table(cand).meta["sample_interval_s"])
+            except (ArtefactError, KeyError, TypeError, ValueError):
+                return None
+            if abs(hs / h - 1.0) > 1e-3:
+                return (f"warning: {path} was made from session {cand} sampled at "
+                        f"{1 / hs:.6g} Hz, applied to a record at {1 / h:.6g} Hz: the same "
+                        "sensor at another output rate may have other biases, and another "
+                        "rate may be another sensor")
+            return None
+    return None
+
+
 #: what a calibration given as a document, not a file, is called in messages and metadata
 IN_MEMORY = "calibration (in memory)"
 

@@ -105,6 +105,10 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
             kind = "rate" if kind == "raw" else kind
         out_meta["calibration"] = info
         lines.append(cal.applied_line(cal_name, info))
+        rate_warning = cal.session_rate_warning(doc, cal_name, h)
+        if rate_warning:
+            info["warning"] = rate_warning
+            lines.append(rate_warning)
     cal.refuse_raw(kind)
     increments = kind == "increment"
     converts(spec, m, kind)
