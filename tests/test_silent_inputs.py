@@ -309,3 +309,29 @@ def test_integrate_calibration_of_a_session_at_another_rate_warns(six, tmp_path)
     res = ok("integrate", six / "s100.parquet", "--window", "250:290", "--rate-to-increment",
              "cubic", "--calibration", six / "c100.yaml", "-o", tmp_path / "b.parquet", "-q")
     assert "warning" not in res.output
+
+
+# -- 6: a latitude contradicting the record's metadata --------------------------------------------
+
+@pytest.mark.parametrize("lat", ["-50.45", "0.8805"])        # a sign slip; radians given as deg
+def test_latitude_contradicting_the_record_refused(stand, tmp_path, lat):
+    """The simulated stand record says 50.45° (its config's site)."""
+    out = tmp_path / "al.yaml"
+    refused(run("align", stand / "A.parquet", "--window", "0:60", "--latitude-deg", lat,
+                "-o", out), out, 1, f"--latitude-deg {float(lat):g}: ",
+            f"contradicts {stand / 'A.parquet'}: its metadata 'latitude_rad' is 50.45°",
+            "at most 1° accepted")
+    out = tmp_path / "att.parquet"
+    refused(run("integrate", stand / "A.parquet", "--earth-rate", "--latitude-deg", lat,
+                "--initial", "truth", "-o", out), out, 1,
+            "its metadata 'latitude_rad' is 50.45°")
+    # not refused: a latitude within 1° of the record's, and any latitude against a
+    # placeholder
+    ok("align", stand / "A.parquet", "--window", "0:60", "--latitude-deg", "50.9", "-o",
+       tmp_path / "al.yaml", "-q")
+    # the real Ferraris session's site latitude is a placeholder (earth_rate: false)
+    real = REPO / "configs" / "real"
+    rec = tmp_path / "fer.parquet"
+    ok("import", real / "example_ferraris_session.csv", "--map", real / "ferraris_mapping.yaml",
+       "-o", rec, "-q")
+    ok("align", rec, "--latitude-deg", "10", "-o", tmp_path / "f.yaml", "-q")

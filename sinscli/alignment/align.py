@@ -300,6 +300,8 @@ def align_table(table, cfg: AlignmentConfig, where: str = "record") -> Alignment
     if latitude is None:
         raise AlignmentError("no latitude given (or key 'latitude_deg'), and the record's "
                              "metadata has no 'latitude_rad'", option="latitude_deg", file=where)
+    if cfg.latitude is not None:
+        check_latitude(cfg.latitude, meta, where)
     height = next((float(v) for v in (cfg.height_m, meta.get("height_m"), site.get("height_m"))
                    if v is not None), 0.0)
     gyro_spec, accel_spec, source = cfg.gyro, cfg.accel, "config"
@@ -321,6 +323,44 @@ def align_table(table, cfg: AlignmentConfig, where: str = "record") -> Alignment
                  given_heading=cfg.given_heading, gyro_errors=gyro_spec,
                  accel_errors=accel_spec, sensor_errors=source, source=where,
                  residuals=residuals, where=where)
+
+
+#: a latitude given to ``align`` or ``integrate`` may differ from the record's metadata by
+#: this much, deg: more is another site (or a sign or unit slip: -50 for 50, 0.88 rad given
+#: as deg); less does not matter to the attitude (1° moves the vertical Earth rate by
+#: Ω cos L δL ≈ 0.17 °/h at 50°, and normal gravity by under 1e-4 relative)
+LATITUDE_TOLERANCE_DEG = 1.0
+
+
+def record_latitude(meta: dict):
+    """The latitude a record's metadata gives: ``(rad, where, placeholder)``, or None.
+    ``latitude_rad`` (a simulated stand record), else a calibration session's schedule
+    site; ``placeholder`` when that site leaves the Earth's rate out (``earth_rate:
+    false``: its latitude is used for nothing, e.g. the real Ferraris session's)."""
+    if meta.get("latitude_rad") is not None:
+        return float(meta["latitude_rad"]), "its metadata 'latitude_rad'", False
+    site = (((meta.get("calibration_session") or {}).get("schedule") or {}).get("site") or {})
+    if site.get("latitude") is not None:
+        return (float(site["latitude"]), "its calibration session's site (metadata "
+                "calibration_session.schedule.site)", site.get("earth_rate") is False)
+    return None
+
+
+def check_latitude(given: float, meta: dict, where: str, option: str = "latitude_deg"):
+    """Refuse a given latitude (rad) that contradicts the record's metadata by more than
+    :data:`LATITUDE_TOLERANCE_DEG` (a placeholder latitude is not evidence: accepted)."""
+    from sinscli.errors import SinsError
+
+    known = record_latitude(meta)
+    if known is None or known[2]:
+        return
+    lat, what, _ = known
+    diff = abs(np.degrees(given - lat))
+    if diff > LATITUDE_TOLERANCE_DEG:
+        raise SinsError(f"{np.degrees(given):.6g}° contradicts {where}: {what} is "
+                        f"{np.degrees(lat):.6g}° ({diff:.3g}° apart, at most "
+                        f"{LATITUDE_TOLERANCE_DEG:g}° accepted): give the record's latitude, or "
+                        "none to use it", option=option, value=f"{np.degrees(given):g}")
 
 
 def calibration_provenance(cfg: AlignmentConfig, meta: dict, where: str) -> None:

@@ -138,6 +138,10 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
 
     c0, source_label, alignment = initial_attitude(spec, conv, mount, t_start, h, truth_start, a)
     lat, frame_rate = frame_of(spec, alignment, conv)
+    if spec.latitude_deg is not None:
+        from sinscli.alignment.align import check_latitude
+
+        check_latitude(np.radians(spec.latitude_deg), meta, str(path))
     out_meta["latitude_deg"] = lat
     plan = Plan(source, m, h, kind, a, b, conv, doc, truth, ref, spec.rate_to_increment,
                 batch_rows)
