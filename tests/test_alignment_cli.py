@@ -75,6 +75,12 @@ def test_detected_given_heading_and_unknown(cli, record, tmp_path):
 ])
 def test_refusals_are_one_line(cli, record, tmp_path, args, message):
     out = tmp_path / "x.yaml"
+    if message == "pole":       # a record made at 89° (another latitude than the record's
+        record = tmp_path / "pole.parquet"           # metadata is refused as such)
+        assert cli("simulate", "stand", "-c", "configs/thesis/ch5_rotation_z.yaml", "--seed",
+                   "1", "--set", "sample_rate_hz=200", "--set", "site.latitude_deg=89",
+                   "--set", "segments=[{kind: static, duration_s: 30}]", "-o", record,
+                   "-q").exit_code == 0
     r = cli("align", record, *args, "-o", out)
     assert r.exit_code == 1, r.output
     assert message in r.output and len(r.output.strip().splitlines()) == 1

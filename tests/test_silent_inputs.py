@@ -335,3 +335,39 @@ def test_latitude_contradicting_the_record_refused(stand, tmp_path, lat):
     ok("import", real / "example_ferraris_session.csv", "--map", real / "ferraris_mapping.yaml",
        "-o", rec, "-q")
     ok("align", rec, "--latitude-deg", "10", "-o", tmp_path / "f.yaml", "-q")
+
+
+# -- 7: an alignment window too short to estimate anything ------------------------------------------
+
+@pytest.mark.parametrize("window, n", [("0:0.01", 4), ("0:0.5", 200)])
+def test_alignment_window_too_short_refused(stand, tmp_path, window, n):
+    """400 Hz, detector windows of 0.5 s = 200 samples: at least 2 of them (400, 1 s)."""
+    out = tmp_path / "al.yaml"
+    refused(run("align", stand / "A.parquet", "--window", window, "-o", out), out, 1,
+            f"window {window} s holds {n} samples", "at least 400 (1 s) are needed to align",
+            "2 of the static detector's windows of 200 samples (key 'detector.window_s' 0.5 s "
+            "at 400 Hz)")
+    ok("align", stand / "A.parquet", "--window", "0:1", "-o", out, "-q")
+
+
+def test_gyrocompassing_names_the_window_it_needs(tmp_path):
+    """The chapter-5 IMU with a gyro 17x noisier (ARW 0.05 °/√h) at 50.45°: SNR grows as
+    √T, so a window where Ω cos L is under 10 noise σ of its mean says how long one must
+    be (the closed form), and a window that long gyrocompasses."""
+    rec = tmp_path / "noisy.parquet"
+    ok("simulate", "stand", "-c", REPO / "configs" / "thesis" / "ch5_fixed_base.yaml", "--seed",
+       1, "--set", "segments=[{kind: static, duration_s: 40}]", "--set",
+       "gyro.noise_density_deg_rth=0.05", "-o", rec, "-q")
+    out = tmp_path / "al.yaml"
+    ok("align", rec, "--window", "0:4", "-o", out, "-q")
+    doc = yaml.safe_load(out.read_text())
+    snr = doc["gyrocompass"]["checks"]["snr"]
+    assert not snr["ok"] and doc["heading"] == "unknown"
+    assert "gyrocompassing needs a window of at least" in doc["heading_reason"]
+    # the closed form: σ of the mean east rate = ARW / √T, so T_min = (10 ARW / Ω cos L)²
+    arw = np.radians(0.05) / 60.0                                        # rad/√s
+    horiz = 7.292115e-5 * np.cos(np.radians(50.45))
+    t_min = snr["min_window_s"]
+    assert t_min == pytest.approx((10 * arw / horiz) ** 2, rel=0.35)
+    ok("align", rec, "--window", f"0:{1.3 * t_min:.3f}", "-o", out, "-q", "--force")
+    assert yaml.safe_load(out.read_text())["gyrocompass"]["checks"]["snr"]["ok"]

@@ -33,6 +33,11 @@ from sinscli.earth import EARTH_RATE_RAD_S
 _DEG_H = 180.0 / np.pi * 3600.0
 
 
+#: a window must hold at least this many of the static detector's windows (one to judge
+#: it static; with blocks of a quarter window, 8 block means to measure its noise)
+MIN_WINDOWS = 2
+
+
 def _measured_sigma(x: np.ndarray, nb: int) -> np.ndarray:
     """σ of the mean of ``x`` (N, 3) from the scatter of its block means."""
     k = len(x) // nb
@@ -173,10 +178,20 @@ def align(gyro, accel, t, sample_interval_s: float, latitude: float, *, height_m
         raise AlignmentError(f"{label} spans a gap in the time stamps: none from "
                              f"{tw[k]:.6g} to {tw[k + 1]:.6g} s (the IMU may have moved "
                              "there); align on one side of it")
+    n = len(tw)
+    if check:
+        w = det.static_detector().window_samples(fs)
+        need = MIN_WINDOWS * w
+        if n < need:
+            raise AlignmentError(
+                f"{label} holds {n} samples ({n * dt:.3g} s): at least {need} ({need * dt:.3g} s) "
+                f"are needed to align, {MIN_WINDOWS} of the static detector's windows of {w} "
+                f"samples (key 'detector.window_s' {det.window_s:g} s at {fs:.6g} Hz): one to "
+                f"judge the window static, and the scatter of {need // max(w // 4, 1)} block means "
+                "to measure the noise the expected accuracy counts")
     figures = window_figures(gw, aw, tw, fs, det, g, floor)
     if check:
         check_static(figures, det, label)
-    n = len(tw)
     duration = n * dt
     wm, fm = gw.mean(axis=0), aw.mean(axis=0)
     nb = max(1, floor.window // 4)
@@ -206,6 +221,14 @@ def align(gyro, accel, t, sample_interval_s: float, latitude: float, *, height_m
     else:
         checks, c, _, why = gyrocompass_checks(fm, wm, latitude, g, accel_err, gyro_err,
                                                gyro_errors is not None, gcfg, frame)
+        snr = checks.get("snr") or {}
+        if why is not None and snr and not snr["ok"] and snr["value"] > 0:
+            # white noise: the σ of the mean falls as 1/√T, so SNR ∝ √T
+            t_min = duration * (gcfg.min_snr / snr["value"]) ** 2
+            snr["min_window_s"] = float(t_min)
+            why += (f"; at this noise gyrocompassing needs a window of at least {t_min:.3g} s: "
+                    f"T ≥ T (min_snr / SNR)² = (min_snr σ_ω / (Ω cos L))² / fs, σ_ω the "
+                    "per-sample east gyro noise")
         if why is None:
             status, reason = "gyrocompass", "gyrocompassing well conditioned (checks passed)"
         elif heading == "gyrocompass":
