@@ -371,3 +371,24 @@ def test_gyrocompassing_names_the_window_it_needs(tmp_path):
     assert t_min == pytest.approx((10 * arw / horiz) ** 2, rel=0.35)
     ok("align", rec, "--window", f"0:{1.3 * t_min:.3f}", "-o", out, "-q", "--force")
     assert yaml.safe_load(out.read_text())["gyrocompass"]["checks"]["snr"]["ok"]
+
+
+# -- 8: contradictory heading options ---------------------------------------------------------------
+
+@pytest.mark.parametrize("mode, asks", [("unknown", "leave it unknown"),
+                                        ("gyrocompass", "gyrocompass it")])
+def test_heading_given_and_asked_otherwise_is_a_usage_error(stand, tmp_path, mode, asks):
+    """Before, the given heading silently won over --heading unknown / gyrocompass."""
+    out = tmp_path / "al.yaml"
+    res = run("align", stand / "A.parquet", "--window", "0:60", "--heading-deg", "30",
+              "--heading", mode, "-o", out)
+    assert res.exit_code == 2, res.output
+    assert (f"Error: --heading-deg 30 gives the heading, --heading {mode} asks to {asks}: "
+            "give one of them") in res.output
+    assert not out.exists()
+    # the same contradiction between a config key and an option
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(f"heading: {mode}\n")
+    refused(run("align", stand / "A.parquet", "-c", cfg, "--window", "0:60", "--heading-deg",
+                "30", "-o", out), out, 1, "key 'given_heading_deg' (or --heading-deg) gives the "
+            f"heading, key 'heading' (or --heading) '{mode}' asks to {asks}")

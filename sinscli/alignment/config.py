@@ -120,6 +120,11 @@ class AlignmentConfig:
                                 "is given")
 
     def __post_init__(self):
+        if self.given_heading is not None and self.heading in ("gyrocompass", "unknown"):
+            raise ConfigError(f"key 'given_heading_deg' (or --heading-deg) gives the heading, "
+                              f"key 'heading' (or --heading) {self.heading!r} asks to "
+                              + ("gyrocompass it" if self.heading == "gyrocompass"
+                                 else "leave it unknown") + ": give one of them")
         if self.window is not None:
             if len(self.window) != 2 or not self.window[1] > self.window[0]:
                 raise ConfigError(f"key 'window' must be [t_start_s, t_end_s] with t_end_s > "

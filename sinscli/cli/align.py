@@ -80,6 +80,10 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
         return _study(config, overrides, seed, output, force, quiet)
     if record is None:
         raise click.UsageError("Missing argument 'RECORD' (an IMU Parquet), or give --study.")
+    if heading_deg is not None and heading_mode in ("gyrocompass", "unknown"):
+        asks = "gyrocompass it" if heading_mode == "gyrocompass" else "leave it unknown"
+        raise click.UsageError(f"--heading-deg {heading_deg:g} gives the heading, --heading "
+                               f"{heading_mode} asks to {asks}: give one of them")
     if seed is not None:
         raise click.UsageError("--seed applies to --study only (align draws no random numbers)")
     from sinscli.alignment import AlignmentConfig
