@@ -9,7 +9,9 @@ fit. The checks, in the order they run:
 ``sample-rate``
     the sample rate must lie in :data:`RATE_BAND_HZ` (1 Hz ... 100 kHz): slower is no IMU
     output, faster is beyond any IMU's output rate. A time unit off by one step (ms read
-    as s) moves the rate by 10^3 and out of the band.
+    as s) moves the rate by 10^3, out of the band unless the rate was within 10^3 of an
+    end (a 2 kHz record's ms stamps read as s give 2 Hz; a 10 Hz record's s stamps read as
+    ms, 10 kHz): those are left to ``gravity-turns``.
 ``accel-units``
     the median |f| over the static holds (over all samples when no hold is labelled: at
     rest or moving, |f| stays near g most of the time) must lie within
@@ -30,12 +32,25 @@ fit. The checks, in the order they run:
     against its commanded component in most of the sections where that component is
     significant (a reversed axis sign).
 
+``gravity-turns``
+    between consecutive static holds tilted by at least 30° the gyro, its rest rate
+    removed and integrated with the declared sample interval, must turn gravity as the
+    accelerometers saw it turn (median miss at most half the tilt): a wrong time unit
+    that still lands inside the rate band (ms stamps of 2 kHz read as s: 2 Hz), rad/s
+    read as deg/s, increments read as rates, swapped gyro axes
+    (:mod:`~sinscli.plausibility.kinematics`).
+``earth-rate``
+    over a schedule's static holds in different attitudes the mean gyro rate, bias
+    removed, must change as the Earth's rate projected on the IMU axes does (scale 0.5 ...
+    2), when the holds' noise resolves it (standard error at most 0.1).
+
 A check that cannot apply (no accelerometer, raw units, no moving section) says
 ``not applicable`` with the reason. Every check records its measured figures; an explicit
 override (``--no-check NAME``) lets a failed check through and is recorded as
 ``overridden`` with the refusal it would have given (:func:`base.enforce`).
 
 Modules: :mod:`~sinscli.plausibility.base` (bands, declared units, findings, overrides),
-:mod:`~sinscli.plausibility.checks` (the four checks on SI arrays),
+:mod:`~sinscli.plausibility.checks` (the first four checks on SI arrays),
+:mod:`~sinscli.plausibility.kinematics` (the turns between holds, the Earth's rate),
 :mod:`~sinscli.plausibility.recording` (all of them on one recording and its schedule).
 """
