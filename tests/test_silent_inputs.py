@@ -392,3 +392,28 @@ def test_heading_given_and_asked_otherwise_is_a_usage_error(stand, tmp_path, mod
     refused(run("align", stand / "A.parquet", "-c", cfg, "--window", "0:60", "--heading-deg",
                 "30", "-o", out), out, 1, "key 'given_heading_deg' (or --heading-deg) gives the "
             f"heading, key 'heading' (or --heading) '{mode}' asks to {asks}")
+
+
+# -- 3 (already handled on main, no test of it before): the accelerometer gives increments
+# away at once, |f| at rest = g dt instead of g (and rates read as increments, g / dt)
+
+@pytest.mark.parametrize("accel_unit, values, fits, factor", [
+    ("m/s^2", "increments", "m/s", "0.0005"), ("m/s", "rates", "m/s^2", "2000")])
+def test_accel_increments_and_rates_mistaken(rec, tmp_path, accel_unit, values, fits, factor):
+    dt = 1.0 / 2000
+    csv = rec[2000]
+    gyro_unit = "rad/s" if values == "rates" else "rad"
+    if values == "increments":
+        def edit(d):
+            for c in COLS[1:]:
+                d[c] = d[c] * dt
+        csv = spoilt(rec, "inc_a.csv", edit)
+    out = tmp_path / "x.parquet"
+    line = refused(run("import", csv, "--map", mapping(tmp_path / "m.yaml", gyro_unit=gyro_unit,
+                                                       accel_unit=accel_unit), "-o", out),
+                   out, 1, f"with accel_unit {accel_unit!r}", f"accel_unit {fits!r} would give",
+                   f"(a factor {factor})", "(override: --no-check accel-units)")
+    measured = float(line.split("median |f| over all samples (no static hold labelled) is ")[1]
+                     .split(" ")[0])
+    g = 9.965                     # the simulated session's median |f| (gravity + its errors)
+    assert measured == pytest.approx(g * dt if values == "increments" else g / dt, rel=0.01)
