@@ -139,7 +139,7 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
     c0, source_label, alignment = initial_attitude(spec, conv, mount, t_start, h, truth_start, a)
     lat, frame_rate = frame_of(spec, alignment, conv)
     if spec.latitude_deg is not None:
-        from sinscli.alignment.align import check_latitude
+        from sinscli.alignment.provenance import check_latitude
 
         check_latitude(np.radians(spec.latitude_deg), meta, str(path))
     out_meta["latitude_deg"] = lat
