@@ -96,7 +96,7 @@ def test_good_real_session_imports_and_calibrates_with_figures(tmp_path, out_dir
     checks = read_table(session).meta["plausibility"]
     assert {k: v["status"] for k, v in checks.items()} == {
         "sample-rate": "passed", "accel-units": "passed", "gyro-units": "passed",
-        "rotation-direction": "passed", "gravity-turns": "passed",
+        "rotation-direction": "passed", "hold-durations": "passed", "gravity-turns": "passed",
         "earth-rate": "not applicable"}
     assert checks["sample-rate"]["measured"] == pytest.approx(FS)
     static_f = np.median(np.linalg.norm(RAW[STATIC, 4:7], axis=1))

@@ -200,6 +200,7 @@ def test_rad_s_gyro_declared_deg_s_on_a_six_position_session(tmp_path):
     scale = float(line.split(" change ")[1].split(" times")[0])
     assert scale == pytest.approx(np.pi / 180, rel=0.3)
     ok("import", csv, "--map", m("rad/s"), "-o", out)
+    assert read_table(out).meta["plausibility"]["hold-durations"]["status"] == "passed"
     er = read_table(out).meta["plausibility"]["earth-rate"]
     # the simulated consumer gyro's noise leaves the scale uncertain by about 0.1: the
     # right unit is not judged by it (not applicable), and its estimate is near 1
@@ -417,3 +418,24 @@ def test_accel_increments_and_rates_mistaken(rec, tmp_path, accel_unit, values, 
                      .split(" ")[0])
     g = 9.965                     # the simulated session's median |f| (gravity + its errors)
     assert measured == pytest.approx(g * dt if values == "increments" else g / dt, rel=0.01)
+
+
+def test_sample_rate_off_by_ten_on_a_six_position_session(tmp_path):
+    """100 Hz data declared 1 kHz (inside the rate band; no motion recorded, a consumer
+    gyro that cannot see the Earth's rate): the holds last 6 s where the schedule holds
+    them 60 s."""
+    pq, csv = tmp_path / "six.parquet", tmp_path / "six.csv"
+    ok("simulate", "calibration", "-c", CAL / "six_position.yaml", "--seed", 2, "--set",
+       "sample_rate_hz=100", "-o", pq, "-q")
+    ok("export", pq, "--columns", "gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z,section",
+       "-o", csv, "-q")
+    m = tmp_path / "m.yaml"
+    m.write_text(yaml.safe_dump({
+        "columns": {"gyro": COLS[1:4], "accel": COLS[4:7], "section": "section"},
+        "sample_rate_hz": 1000, "gyro_unit": "rad/s", "accel_unit": "m/s^2",
+        "schedule": str(CAL / "six_position.yaml")}))
+    out = tmp_path / "x.parquet"
+    refused(run("import", csv, "--map", m, "-o", out), out, 1,
+            "the schedule's sections last 0.1 times their scheduled durations",
+            "6000 samples = 6 s at 1000 Hz from the sample_rate_hz", "holds it 60 s",
+            "a sample rate of 100 Hz would fit", "(override: --no-check hold-durations)")

@@ -14,6 +14,8 @@ _WHAT = {
     "gyro-units": f"integrated turns within {TURN_BAND[0]:g} ... {TURN_BAND[1]:g} times the "
                   "schedule's (or a static reading under 20 deg/s, or rates under 4000 deg/s)",
     "rotation-direction": "every turn in the schedule's direction, on every axis",
+    "hold-durations": "a schedule's labelled sections last 1/3 ... 3 times their scheduled "
+                      "durations (median)",
     "gravity-turns": "the gyro, integrated over the time stamps, turns gravity between static "
                      "holds as the accelerometers saw it turn (median miss at most half the tilt)",
     "earth-rate": "the static holds' mean gyro rates change as the Earth's rate in their "

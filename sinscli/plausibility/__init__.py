@@ -32,6 +32,9 @@ fit. The checks, in the order they run:
     against its commanded component in most of the sections where that component is
     significant (a reversed axis sign).
 
+``hold-durations``
+    with a schedule: its labelled sections must last 1/3 ... 3 times their scheduled
+    durations (median): a rate off by 10 or a time unit off by 1000 with no motion recorded.
 ``gravity-turns``
     between consecutive static holds tilted by at least 30° the gyro, its rest rate
     removed and integrated with the declared sample interval, must turn gravity as the

@@ -24,8 +24,8 @@ MIN_TURN_RAD = math.radians(90.0)
 #: an axis takes part in the direction check where its commanded share is at least this
 AXIS_SHARE = 0.25
 #: the order the checks run in, and their ``--no-check`` names
-CHECKS = ("sample-rate", "accel-units", "gyro-units", "rotation-direction", "gravity-turns",
-          "earth-rate")
+CHECKS = ("sample-rate", "accel-units", "gyro-units", "rotation-direction", "hold-durations",
+          "gravity-turns", "earth-rate")
 
 
 class ImplausibleError(SinsError):
@@ -147,6 +147,8 @@ def summary(records: dict) -> str:
             parts.append(f"{r['measured']:.4g} Hz{tag}")
         elif name == "rotation-direction":
             parts.append(f"directions {'agree' if tag == '' else 'reversed'}{tag}")
+        elif name == "hold-durations":
+            parts.append(f"sections {r['measured']:.3g}x the schedule's durations{tag}")
         elif name == "gravity-turns":
             parts.append(f"turns between holds missed by {r['measured']:.2g} of the tilt "
                          f"({r['pairs']} pairs){tag}")

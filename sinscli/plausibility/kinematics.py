@@ -302,3 +302,50 @@ def check_earth_rate(gyro: np.ndarray, static_rows: dict, schedule,
            f"the holds' attitudes from the schedule) with {gyro_unit.says()}, outside "
            f"{lo:g} ... {hi:g}{fit}")
     return Finding(name, "failed", record, msg)
+
+
+# -- the schedule's durations ---------------------------------------------------------------
+
+#: median (recorded duration / the schedule's) of the sections accepted: hand-held holds
+#: last 0.67 ... 1.2 times their nominal 6 s in the real Ferraris session; a sample rate
+#: or time unit off by 10 or 1000 moves them out
+DURATION_BAND = (1.0 / 3.0, 3.0)
+
+
+def check_durations(rows: dict, schedule, dt: float, rate_key: str,
+                    time: Declared | None) -> Finding:
+    """The ``hold-durations`` check: a schedule's sections, as labelled in the recording,
+    must last about as long as the schedule says. The figure is the median over the
+    located positions with a ``duration_s`` of ``rows x dt / duration_s``; it must lie in
+    :data:`DURATION_BAND`. Evidence for the declared rate that needs no motion at all (a
+    six-position session whose moves were not recorded): a rate off by 10 (100 Hz data
+    declared 1 kHz) or a time unit off by 1000 moves every hold by that factor."""
+    name = "hold-durations"
+    if schedule is None:
+        return Finding(name, "not applicable", {"reason": "no schedule"})
+    found = [(p.name, len(rows[p.name]), float(p.duration_s)) for p in schedule.positions
+             if p.name in rows and p.duration_s and p.duration_s > 0]
+    if not found:
+        return Finding(name, "not applicable",
+                       {"reason": "no labelled section with a duration in the schedule"})
+    ratios = np.array([n * dt / d for _, n, d in found])
+    median = float(np.median(ratios))
+    lo, hi = DURATION_BAND
+    record = {"measured": median, "unit": "-", "band": [lo, hi], "sections": len(found),
+              "what": "median over the labelled sections of recorded / scheduled duration"}
+    if lo <= median <= hi:
+        return Finding(name, "passed", record)
+    k = int(np.argsort(ratios)[len(ratios) // 2])
+    sec, n, d = found[k]
+    fit = f"; a sample rate of {median / dt:.4g} Hz would fit"
+    if time is not None:
+        alts = [u for u, f in time.factors.items() if u != time.unit
+                and lo <= median * f / time.factors[time.unit] <= hi]
+        if alts:
+            fit = f"; {time.key} {alts[0]!r} would fit"
+    msg = (f"the schedule's sections last {median:.3g} times their scheduled durations in the "
+           f"recording (median of {len(found)}; section {sec!r}: {n} samples = {n * dt:.4g} s "
+           f"at {1 / dt:.6g} Hz from the {rate_key}"
+           + (f", {time.says()}" if time is not None else "")
+           + f", where the schedule holds it {d:g} s){fit}")
+    return Finding(name, "failed", record, msg)

@@ -8,7 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from sinscli.plausibility.base import Declared, Finding, located
-from sinscli.plausibility.kinematics import check_earth_rate, check_gravity_turns
+from sinscli.plausibility.kinematics import check_durations, check_earth_rate, \
+    check_gravity_turns
 from sinscli.plausibility.checks import check_accel, check_direction, check_gyro, \
     check_sample_rate, motions
 
@@ -88,6 +89,7 @@ def check_recording(rec: Recording) -> list[Finding]:
                     check_accel(rec.accel, static_rows, g, g_what, rec.accel_unit),
                     check_gyro(rec.gyro, moving, static, rec.gyro_unit),
                     direction,
+                    check_durations(rows, sched, rec.dt, rec.rate_key, rec.time),
                     check_gravity_turns(rec.gyro, rec.accel, rec.dt, rec.gyro_unit, rec.time,
                                         rec.rate_key, holds),
                     check_earth_rate(rec.gyro, rows, sched, rec.gyro_unit)], rec.where)
