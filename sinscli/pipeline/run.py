@@ -105,6 +105,10 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
             kind = "rate" if kind == "raw" else kind
         out_meta["calibration"] = info
         lines.append(cal.applied_line(cal_name, info))
+        rate_warning = cal.session_rate_warning(doc, cal_name, h)
+        if rate_warning:
+            info["warning"] = rate_warning
+            lines.append(rate_warning)
     cal.refuse_raw(kind)
     increments = kind == "increment"
     converts(spec, m, kind)
@@ -141,10 +145,21 @@ def resolve(source, spec: PipelineSpec) -> Resolved:
                                     or (meta.get("calibration") if meta.get("calibrated")
                                         else None), path)
     lat, frame_rate = frame_of(spec, alignment, conv)
+    if spec.latitude_deg is not None:
+        from sinscli.alignment.provenance import check_latitude
+
+        check_latitude(np.radians(spec.latitude_deg), meta, str(path))
     out_meta["latitude_deg"] = lat
     plan = Plan(source, m, h, kind, a, b, conv, doc, truth, ref, spec.rate_to_increment,
                 batch_rows)
     plan.window_data = window_reader(source, doc, h)
+    if alignment is not None:
+        from sinscli.pipeline.steps import alignment_name, alignment_provenance
+
+        check = alignment_provenance(alignment, alignment_name(spec), plan.window_data, h)
+        out_meta["alignment_check"] = check
+        if "warning" in check:
+            lines.append(check["warning"])
     bias, bias_info = gyro_bias(spec, alignment, plan.window_data, h)
     if bias_info is not None:
         bias_info.pop("needs_attitude")
