@@ -25,6 +25,15 @@ from sinscli.noise.terms import TERM_NAMES, TERMS
 
 KIND_KEYS = {"gyro": "gyro_kind", "accel": "accel_kind"}
 
+#: Fewest independent clusters (non-overlapping averages of length τ, K = N/m) at the τ where
+#: a term begins to dominate for its value to be reported. The relative 1σ error of an Allan
+#: deviation estimate from K clusters is 1/√(2(K − 1)) (IEEE Std 952-1997, Annex C, C.2;
+#: El-Sheimy, Hou & Niu 2008, eq. 9): K ≥ 9 keeps it at 25 % or less. A term first dominant
+#: at τ with fewer clusters rests only on the last octaves of the record (at the default
+#: fit_max_fraction the fit reaches K = 4, 41 %): it is left out, with the record length it
+#: needs (9 τ), rather than reported as if resolved.
+MIN_CLUSTERS = 9
+
 
 @dataclass(frozen=True)
 class NoiseConfig:
@@ -134,6 +143,23 @@ def allan_pass(rec, channels: dict[str, str], stretches, ms, resolution):
     return avar, counts
 
 
+def _left_out(ident, stretches, h: float) -> dict[str, dict]:
+    """Resolved terms the record is too short for (:data:`MIN_CLUSTERS`): term -> the τ
+    where it begins to dominate (or its share peaks), the clusters the stretches hold
+    there and the record length it needs."""
+    out = {}
+    for name, est in ident.terms.items():
+        if not est.resolved:
+            continue
+        tau0 = est.tau_range[0]
+        m = max(int(round(tau0 / h)), 1)
+        clusters = int(sum(s.rows // m for s in stretches))
+        if clusters < MIN_CLUSTERS:
+            out[name] = {"tau_s": tau0, "clusters": clusters,
+                         "record_needed_s": MIN_CLUSTERS * tau0}
+    return out
+
+
 def _round(x: float, digits: int = 4) -> float:
     return float(f"{x:.{digits}g}") if math.isfinite(x) else x
 
@@ -210,7 +236,14 @@ def analyse(path, cfg: NoiseConfig) -> NoiseResult:
                                    ("edf", nu, "-")):
             data[C.column(stem, col)] = values[keep]
             units[C.column(stem, col)] = unit
-        ax = axis_body(sensor, ident, tau, np.sqrt(avar[i]), np.sqrt(lo), np.sqrt(hi), model)
+        left = _left_out(ident, stretches, h)
+        ax = axis_body(sensor, ident, tau, np.sqrt(avar[i]), np.sqrt(lo), np.sqrt(hi), model,
+                       left)
+        notes += [f"{col}: {name} left out: it shows on the curve only from τ = "
+                  f"{_round(info['tau_s'])} s, where the record holds {info['clusters']} "
+                  f"independent clusters (at least {MIN_CLUSTERS} are needed for a 25 % "
+                  f"Allan deviation error); a record of {_round(info['record_needed_s'])} s "
+                  "or more is needed" for name, info in left.items()]
         body_axes.setdefault(sensor, {})[axis] = ax["terms"]
         if ident.p_value < 1e-3:
             notes.append(f"{col}: the fitted terms do not describe the curve (chi2 "

@@ -24,7 +24,7 @@ def _r(x: float, digits: int = 4):
     return float(f"{x:.{digits}g}") if x is not None and math.isfinite(x) else None
 
 
-def axis_body(sensor: str, ident, tau, adev, lo, hi, model) -> dict:
+def axis_body(sensor: str, ident, tau, adev, lo, hi, model, left_out=None) -> dict:
     """YAML entries of one axis and the SI values the config form needs.
 
     Parameters
@@ -33,11 +33,21 @@ def axis_body(sensor: str, ident, tau, adev, lo, hi, model) -> dict:
     ident : :class:`sinscli.noise.terms.Identification`.
     tau, adev, lo, hi : (P,) the curve and its interval (SI).
     model : (P,) fitted σ² at every τ.
+    left_out : term -> {"tau_s", "clusters", "record_needed_s"}: terms the record is too
+        short for (:data:`sinscli.noise.analysis.MIN_CLUSTERS`), written without a value.
     """
     terms: dict = {}
     si: dict = {}
     for name, est in ident.terms.items():
         label, unit, factor = UNITS[sensor][name]
+        if left_out and name in left_out:
+            info = left_out[name]
+            terms[label] = {"resolved": False, "left_out": True, "unit": unit,
+                            "reason": "record too short", "tau_s": _r(info["tau_s"]),
+                            "clusters": int(info["clusters"]),
+                            "record_needed_s": _r(info["record_needed_s"])}
+            si[name] = {"value": 0.0, "resolved": False}
+            continue
         entry = {"value": _r(est.value * factor), "unit": unit, "resolved": est.resolved}
         if est.resolved:
             entry["std"] = _r(est.std * factor, 2)

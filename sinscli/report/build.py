@@ -104,9 +104,9 @@ def run_item(item: Item, run_dir: Path, out_dir: Path) -> ItemResult:
                 return ItemResult(item, MISSING, f"needs {exc}", sources=paths)
             absent[key] = str(exc)
         except ArtefactError as exc:
-            if inp.required:
-                return ItemResult(item, DAMAGED, str(exc), sources=paths)
-            absent[key] = str(exc)
+            # a file there but unreadable is damage, whether the input is optional or not
+            what = "" if inp.required else f"optional input {key} is damaged: "
+            return ItemResult(item, DAMAGED, what + str(exc), sources=paths)
     src = Sources(run_dir, item, paths, absent)
     fig = None
     try:

@@ -48,6 +48,9 @@ class Input:
     required : if False the item still runs without it (``Sources.has`` tells).
     accept : for YAML globs, a test of the parsed document (e.g. "holds gyro results"),
         so that one pattern can pick the right one of several artefacts of one kind.
+    method : the integration method the item shows (name or alias): a table whose
+        metadata ``method`` names another one is refused (damaged), so that a figure
+        titled for one method never plots another's result.
     """
 
     pattern: str
@@ -55,15 +58,18 @@ class Input:
     format: str = "parquet"          # "parquet" or "yaml"
     required: bool = True
     accept: Callable[[dict], bool] | None = field(default=None, compare=False)
+    method: str | None = None
 
     @property
     def is_glob(self) -> bool:
         return glob.has_magic(self.pattern)
 
 
-def parquet(pattern: str, schema: str, required: bool = True) -> Input:
-    """A Parquet input of schema ``schema`` (e.g. ``"coning_sweep"``, ``"attitude"``)."""
-    return Input(pattern, schema, "parquet", required)
+def parquet(pattern: str, schema: str, required: bool = True,
+            method: str | None = None) -> Input:
+    """A Parquet input of schema ``schema`` (e.g. ``"coning_sweep"``, ``"attitude"``);
+    ``method``: the integration method its metadata must name."""
+    return Input(pattern, schema, "parquet", required, method=method)
 
 
 def yaml_artefact(pattern: str, kind: str, required: bool = True,
@@ -157,6 +163,16 @@ def discover_items(package: str = ITEMS_PACKAGE) -> dict[str, Item]:
     return REGISTRY
 
 
+def _check_method(path: Path, meta: dict, expected: str, item: str) -> None:
+    from sinscli.report.format import canonical
+
+    got = meta.get("method")
+    if got is None or canonical(str(got)) != canonical(expected):
+        raise ArtefactError(f"{path}: made by method {got if got is not None else 'none'} "
+                            f"(metadata 'method'), but report item {item} shows {expected}: "
+                            f"integrate it with -m {expected}")
+
+
 # --- resolving inputs ------------------------------------------------------------------
 
 class Missing(Exception):
@@ -237,7 +253,10 @@ class Sources:
             from sinscli.io import read_table
 
             inp = self.item.inputs[name]
-            self._cache[name] = read_table(self.path(name), inp.kind)
+            table = read_table(self.path(name), inp.kind)
+            if inp.method is not None:
+                _check_method(self.path(name), table.meta, inp.method, self.item.name)
+            self._cache[name] = table
         return self._cache[name]
 
     def yaml(self, name: str) -> dict:
@@ -250,8 +269,9 @@ class Sources:
 
     def read_all(self) -> None:
         """Read every available input (so a damaged file is found before plotting). A
-        damaged optional input is dropped (``has`` becomes False) with the reason kept in
-        ``absent``; a damaged required one raises ArtefactError."""
+        damaged input raises ArtefactError, optional or not: a file that is there but cannot
+        be read (cut short, garbled, of another kind or method) is never passed over
+        silently — only an absent optional input is (``has`` False)."""
         for name, inp in self.item.inputs.items():
             if name in self.paths:
                 try:
@@ -259,8 +279,8 @@ class Sources:
                 except ArtefactError as exc:
                     if inp.required:
                         raise
-                    self.absent[name] = str(exc).splitlines()[0]
-                    del self.paths[name]
+                    raise ArtefactError(f"optional input {name} is damaged: "
+                                        f"{str(exc).splitlines()[0]}") from None
 
     def config(self, name: str) -> dict | None:
         """The config that produced an input: its metadata 'config' or, for an attitude

@@ -26,10 +26,10 @@ def _period(meta: dict):
 @figure("fig9_compensation", order=52,
         title="Thesis Fig. 9 — coning drift of SAKS3h4 without and with compensation",
         claim=thesis.FIG9_CLAIM,
-        plain=parquet("fig9/attitude.parquet", "attitude"),
-        compensated=parquet("fig9/attitude_compensated.parquet", "attitude"),
+        plain=parquet("fig9/attitude.parquet", "attitude", method="SAKS3h4"),
+        compensated=parquet("fig9/attitude_compensated.parquet", "attitude", method="SAKS3h4"),
         model13=parquet("fig9/attitude_compensated_model13.parquet", "attitude",
-                        required=False))
+                        required=False, method="SAKS3h4"))
 def fig9_compensation(src: Sources) -> Output:
     a, c = src.table("plain"), src.table("compensated")
     for name, tab in (("plain", a), ("compensated", c)):

@@ -1,0 +1,139 @@
+"""Nothing passes silently, nothing is refused unclearly: inputs that used to give a wrong
+result with exit 0, or an error a user could not act on. Each test reproduces the case as a
+new user meets it (through the command line) and checks the exit code and the message."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sinscli.io import read_yaml_artefact
+from sinscli.noise.synth import NoiseModel, record
+from tests.test_noise_cli import _imu
+
+REPO = Path(__file__).resolve().parents[1]
+FIG4 = REPO / "configs" / "thesis" / "fig4.yaml"
+
+
+def _one_line(res):
+    lines = [ln for ln in res.output.splitlines() if ln.strip()]
+    assert "Traceback" not in res.output
+    return lines
+
+
+# ------------------------------------------------------------------ A1 noise: short record
+def test_noise_leaves_out_terms_the_record_is_too_short_for(run, tmp_path):
+    """A 4 s record: rate ramp / rate random walk would rest on the last octaves only (4
+    independent clusters of τ ≈ 0.9 s): they are left out, with the record they need."""
+    h = 0.01
+    rng = np.random.default_rng(1)
+    g = np.stack([record(NoiseModel(white=1e-4, rrw=1e-4), h, 400, rng) for _ in range(3)],
+                 axis=1)
+    rec = _imu(tmp_path / "short.parquet", g / h, h, "rate")
+    out = tmp_path / "n.yaml"
+    res = run("noise", rec, "-o", out)
+    assert res.exit_code == 0, res.output
+    doc = read_yaml_artefact(out, "noise_terms")
+    left = [(axis, label, term) for axis, terms in doc["gyro"].items()
+            for label, term in terms.items() if isinstance(term, dict) and term.get("left_out")]
+    assert left, doc["gyro"]
+    from sinscli.noise.analysis import MIN_CLUSTERS
+
+    for axis, label, term in left:
+        assert term["resolved"] is False and "value" not in term
+        assert term["clusters"] < MIN_CLUSTERS
+        assert term["record_needed_s"] == pytest.approx(MIN_CLUSTERS * term["tau_s"], rel=1e-3)
+        assert term["record_needed_s"] > doc["window"]["duration_s"]
+        assert any(f"gyro_{axis}: " in n and "left out" in n and "record of" in n
+                   for n in doc["notes"])
+    # every value still claimed rests on τ with enough clusters
+    for terms in doc["gyro"].values():
+        for label, term in terms.items():
+            if isinstance(term, dict) and term.get("resolved"):
+                assert 400 * h / term["tau_range_s"][0] >= MIN_CLUSTERS, (label, term)
+    assert "left out" in res.output
+
+
+# ------------------------------------------------------------------ A2 report inputs
+@pytest.fixture(scope="module")
+def fig4_run(tmp_path_factory):
+    """A run folder with a short Fig. 4 record integrated by RK4 (as the Makefile does) and
+    by another method."""
+    from click.testing import CliRunner
+
+    from sinscli.cli.main import cli
+
+    d = tmp_path_factory.mktemp("fig4run")
+    runner = CliRunner()
+
+    def ok(*args):
+        res = runner.invoke(cli, [str(a) for a in args], catch_exceptions=False)
+        assert res.exit_code == 0, res.output
+
+    ok("simulate", "motion", "-c", FIG4, "--set", "duration=20", "-o", d / "imu.parquet", "-q")
+    ok("integrate", d / "imu.parquet", "-m", "poisson-rk4", "--initial", "truth",
+       "-o", d / "rk4.parquet", "-q")
+    ok("integrate", d / "imu.parquet", "-m", "poisson-rk4-hold", "--initial", "truth",
+       "-o", d / "hold.parquet", "-q")
+    return d
+
+
+def _run_dir(tmp_path, fig4_run, attitude="rk4.parquet", sweep: bytes | None = None):
+    run_dir = tmp_path / "runs"
+    (run_dir / "fig4").mkdir(parents=True)
+    (run_dir / "fig4" / "attitude.parquet").write_bytes((fig4_run / attitude).read_bytes())
+    if sweep is not None:
+        (run_dir / "fig5").mkdir()
+        (run_dir / "fig5" / "sweep.parquet").write_bytes(sweep)
+    return run_dir
+
+
+def test_report_builds_fig4_from_its_own_method(run, tmp_path, fig4_run):
+    run_dir = _run_dir(tmp_path, fig4_run)
+    res = run("report", run_dir, "-o", tmp_path / "rep", "--item", "fig4_yaw_error", "-q")
+    assert res.exit_code == 0, res.output
+
+
+def test_report_refuses_an_artefact_of_another_method(run, tmp_path, fig4_run):
+    """fig4/attitude.parquet made by poisson-rk4-hold is not Fig. 4 (RK4, mid-step rate)."""
+    run_dir = _run_dir(tmp_path, fig4_run, attitude="hold.parquet")
+    res = run("report", run_dir, "-o", tmp_path / "rep", "--item", "fig4_yaw_error", "-q")
+    assert res.exit_code == 1, res.output
+    text = res.output
+    assert "fig4_yaw_error (damaged)" in text
+    assert "fig4/attitude.parquet: made by method poisson-rk4-hold" in text
+    assert "-m poisson-rk4" in text and "Traceback" not in text
+
+
+@pytest.mark.parametrize("damage", ["cut", "garbled"])
+def test_report_names_a_damaged_optional_input(run, tmp_path, fig4_run, damage):
+    """fig5/sweep.parquet is optional for Fig. 4; there but unreadable, it is not skipped."""
+    good = (fig4_run / "rk4.parquet").read_bytes()
+    bad = good[: len(good) // 2] if damage == "cut" else b"PAR1" + b"\x00garbage" * 50
+    run_dir = _run_dir(tmp_path, fig4_run, sweep=bad)
+    res = run("report", run_dir, "-o", tmp_path / "rep", "--item", "fig4_yaw_error", "-q")
+    assert res.exit_code == 1, res.output
+    assert "fig4_yaw_error (damaged)" in res.output
+    assert "optional input sweep is damaged" in res.output
+    assert "fig5/sweep.parquet" in res.output
+
+
+def test_report_names_a_damaged_optional_yaml(run, tmp_path):
+    """fig5/sweep.fits.yaml is optional for Fig. 5: cut in the middle, it is named."""
+    from click.testing import CliRunner
+
+    from sinscli.cli.main import cli
+
+    run_dir = tmp_path / "runs"
+    (run_dir / "fig5").mkdir(parents=True)
+    res = CliRunner().invoke(cli, ["sweep-coning", "-c", str(REPO / "configs/thesis/fig5.yaml"),
+                                   "--method", "SAKS3h4", "--set", "mu.points=3",
+                                   "-o", str(run_dir / "fig5" / "sweep.parquet"), "-q"])
+    assert res.exit_code == 0, res.output
+    fits = run_dir / "fig5" / "sweep.fits.yaml"
+    fits.write_text(fits.read_text()[:200] + "\n  - [unclosed\n")
+    res = run("report", run_dir, "-o", tmp_path / "rep", "--item", "fig5_delta_vs_mu", "-q")
+    assert res.exit_code == 1, res.output
+    assert "fig5_delta_vs_mu (damaged)" in res.output and "sweep.fits.yaml" in res.output
