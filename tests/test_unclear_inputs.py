@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from sinscli.io import read_yaml_artefact
 from sinscli.noise.synth import NoiseModel, record
@@ -137,3 +138,50 @@ def test_report_names_a_damaged_optional_yaml(run, tmp_path):
     res = run("report", run_dir, "-o", tmp_path / "rep", "--item", "fig5_delta_vs_mu", "-q")
     assert res.exit_code == 1, res.output
     assert "fig5_delta_vs_mu (damaged)" in res.output and "sweep.fits.yaml" in res.output
+
+
+# ------------------------------------------------------------------ B3 jitter, not gaps
+def _csv(folder: Path, t_ms, extra_mapping=None, name="rec.csv"):
+    rows = ["time_ms,gx,gy,gz,ax,ay,az"]
+    rows += [f"{v:.3f},0.01,0,0,0,0,1.0" for v in t_ms]
+    (folder / name).write_text("\n".join(rows) + "\n")
+    mapping = {"columns": {"gyro": ["gx", "gy", "gz"], "accel": ["ax", "ay", "az"],
+                           "time": "time_ms"},
+               "gyro_unit": "deg/s", "accel_unit": "g", "time_unit": "ms"}
+    mapping.update(extra_mapping or {})
+    (folder / "map.yaml").write_text(yaml.safe_dump(mapping))
+    return folder / name, folder / "map.yaml"
+
+
+def test_heavy_jitter_is_called_jitter_with_the_tolerance_to_raise(run, tmp_path):
+    t = 20.0 * np.arange(400) + np.random.default_rng(0).uniform(-7, 7, 400)   # ±0.35 h
+    csv, mp = _csv(tmp_path, t)
+    res = run("import", csv, "--map", mp, "-o", tmp_path / "o.parquet")
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert "jitters, it does not gap" in line and "gap(s)" not in line
+    assert "lose no sample" in line and "x the interval" in line
+    assert "time_base.jitter_tolerance: 0.38" in line
+    assert not (tmp_path / "o.parquet").exists()
+    # the tolerance it names accepts the recording
+    _csv(tmp_path, t, {"time_base": {"jitter_tolerance": 0.38}})
+    assert run("import", csv, "--map", mp, "-o", tmp_path / "o.parquet", "-q").exit_code == 0
+
+
+def test_jitter_over_half_an_interval_says_no_tolerance_can_take_it(run, tmp_path):
+    t = 20.0 * np.arange(400) + np.random.default_rng(0).uniform(-12, 12, 400)
+    t = np.sort(t)
+    csv, mp = _csv(tmp_path, t)
+    res = run("import", csv, "--map", mp, "-o", tmp_path / "o.parquet")
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert "jitters, it does not gap" in line and "more than half an interval" in line
+    assert "sample_rate_hz" in line
+
+
+def test_a_real_gap_with_jitter_is_still_a_gap(run, tmp_path):
+    t = 20.0 * np.arange(400) + np.random.default_rng(0).uniform(-3, 3, 400)
+    t[200:] += 100.0                                   # 5 samples lost
+    csv, mp = _csv(tmp_path, t)
+    res = run("import", csv, "--map", mp, "-o", tmp_path / "o.parquet")
+    assert res.exit_code == 1 and "1 gap(s)" in res.output and "jitters" not in res.output

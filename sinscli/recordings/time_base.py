@@ -41,6 +41,7 @@ Time axis
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable
 
@@ -204,6 +205,63 @@ def _ms(v: float) -> str:
     return f"{v * 1e3:.4g} ms" if abs(v) < 1.0 else f"{v:.6g} s"
 
 
+#: samples each side of a long step whose median residual tells a gap from jitter
+_SIDE = 32
+
+
+def jitter_not_gaps(tb: TimeBase, t: np.ndarray) -> tuple[float, float, float] | None:
+    """When every "gap" of ``tb`` is jitter — no sample missing: the stamps after each long
+    step come back onto the one uniform grid fitted to all stamps (the median residual of
+    the :data:`_SIDE` samples after the step is within half an interval of that of the
+    samples before it; a lost sample would shift it by a whole interval; steps within
+    ``_SIDE / 4`` samples of an end are not judged) — that grid's (h, largest |residual|, residual rms), s; else None.
+    """
+    if len(tb.starts) < 2 or len(t) < 3:
+        return None
+    h, r = _fit(t, np.array([], dtype=np.int64))
+    if h is None or h <= 0:
+        return None
+    judged = 0
+    for a in tb.starts[1:]:
+        before = r[max(int(a) - _SIDE, 0):int(a)]
+        after = r[int(a):int(a) + _SIDE]
+        if min(len(before), len(after)) < _SIDE // 4:
+            continue                   # too near an end to tell
+        judged += 1
+        if abs(float(np.median(after)) - float(np.median(before))) >= 0.5 * h:
+            return None
+    if not judged:
+        return None
+    return h, float(np.max(np.abs(r))), float(np.sqrt(np.mean(r * r)))
+
+
+def _refuse_jitter_taken_for_gaps(tb: TimeBase, t: np.ndarray, found: list, mapping: str):
+    """Long steps that lose no sample are jitter: say so, with the jitter measured and the
+    tolerance that would accept it (or why none can)."""
+    jitter = jitter_not_gaps(tb, t)
+    if jitter is None:
+        return
+    h, worst, rms = jitter
+    frac = worst / h
+    longest = max(g["length_s"] for g in found)
+    head = (f"{tb.source} jitters, it does not gap: {len(found)} step(s) over the "
+            f"{_ms(tb.gap_threshold)} gap threshold (the longest {_ms(longest)}, the first "
+            f"after {found[0]['after_row']}) lose no sample: the stamps after each come back "
+            f"onto one uniform grid of {_ms(h)} ({1.0 / h:.6g} Hz); they are up to "
+            f"{_ms(worst)} off it ({frac:.3g} x the interval; rms {_ms(rms)}), beyond "
+            f"time_base.jitter_tolerance {tb.tolerance:g}")
+    if frac < 0.5:
+        need = math.ceil(frac * 100.0 + 1e-9) / 100.0
+        need = min(max(need, tb.tolerance), 0.49)
+        if need * h >= worst:
+            raise ArtefactError(f"{head}; accept it with mapping {mapping} "
+                                f"time_base.jitter_tolerance: {need:g} (below 0.5)")
+    raise ArtefactError(f"{head}: more than half an interval, so no tolerance (it must stay "
+                        f"below 0.5) places the samples on a uniform grid; if the stamps "
+                        f"are arrival times, give the rate instead (mapping {mapping} "
+                        "sample_rate_hz, without columns.time)")
+
+
 def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, split: bool,
             mapping: str) -> None:
     """Refuse gaps (unless ``split``) and jitter beyond the tolerance, in one line.
@@ -217,6 +275,7 @@ def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, s
     """
     found = gaps(tb, t, row, t0)
     if found and not split:
+        _refuse_jitter_taken_for_gaps(tb, t, found, mapping)
         g = found[0]
         clock = f" ({g['source_t_s']:.9g} s on the recording's clock)" if t0 != 0.0 else ""
         raise ArtefactError(
