@@ -202,10 +202,17 @@ def load_config(path: Path | str | None, cls, overrides: dict | None = None):
     """Read YAML ``path`` (or nothing), apply ``overrides``, build ``cls``."""
     from sinscli.io.yaml_io import read_yaml
 
-    raw = read_yaml(path) if path is not None else {}
-    raw = merge_overrides(raw, overrides or {})
+    doc = read_yaml(path) if path is not None else {}
+    raw = merge_overrides(doc, overrides or {})
     where = str(path) if path is not None else "options"
-    return build(cls, raw, where)
+    try:
+        return build(cls, raw, where)
+    except ConfigError:
+        from sinscli.io.yaml_kinds import CLASS_KINDS, refuse_wrong_kind
+
+        if path is not None and cls.__name__ in CLASS_KINDS:
+            refuse_wrong_kind(path, doc, CLASS_KINDS[cls.__name__])   # another kind of file
+        raise
 
 
 def to_dict(obj) -> dict:

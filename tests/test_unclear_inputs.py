@@ -185,3 +185,77 @@ def test_a_real_gap_with_jitter_is_still_a_gap(run, tmp_path):
     csv, mp = _csv(tmp_path, t)
     res = run("import", csv, "--map", mp, "-o", tmp_path / "o.parquet")
     assert res.exit_code == 1 and "1 gap(s)" in res.output and "jitters" not in res.output
+
+
+# ------------------------------------------------------------------ B4 YAML of the wrong kind
+@pytest.fixture(scope="module")
+def kinds(tmp_path_factory):
+    """A calibration, an alignment and a record to hand to the wrong options."""
+    from click.testing import CliRunner
+
+    from sinscli.cli.main import cli
+
+    d = tmp_path_factory.mktemp("kinds")
+    runner = CliRunner()
+
+    def ok(*args):
+        res = runner.invoke(cli, [str(a) for a in args], catch_exceptions=False)
+        assert res.exit_code == 0, res.output
+
+    ok("simulate", "calibration", "-c", REPO / "configs/calibration/six_position.yaml",
+       "--set", "sample_rate_hz=5", "--seed", 1, "-o", d / "session.parquet", "-q")
+    ok("calibrate", d / "session.parquet", "-o", d / "cal.yaml", "-q")
+    ok("simulate", "motion", "--set", "duration=1", "-o", d / "imu.parquet", "-q")
+    (d / "al.yaml").write_text(yaml.safe_dump({"kind": "alignment", "version": 1}))
+    return d
+
+
+C = "{repo}/configs"
+WRONG_KIND = [
+    # (argv, what the file is, what was expected)
+    (("import", "{d}/imu.parquet", "--map", "{d}/cal.yaml"), "this is a calibration file",
+     "expected an import mapping"),
+    (("import", "{d}/imu.parquet", "--map", C + "/thesis/fig4.yaml"), "this is a motion config",
+     "expected an import mapping"),
+    (("integrate", "{d}/imu.parquet", "--alignment", "{d}/cal.yaml"),
+     "this is a calibration file", "expected an alignment file"),
+    (("integrate", "{d}/imu.parquet", "--alignment", C + "/real/vqf_mapping.yaml"),
+     "this is an import mapping", "expected an alignment file"),
+    (("integrate", "{d}/imu.parquet", "--calibration", "{d}/al.yaml"),
+     "this is an alignment file", "expected a calibration file"),
+    (("integrate", "{d}/imu.parquet", "--calibration", C + "/thesis/fig5.yaml"),
+     "this is a coning-sweep config", "expected a calibration file"),
+    (("simulate", "calibration", "-c", "{d}/cal.yaml"), "this is a calibration file",
+     "expected a calibration schedule"),
+    (("simulate", "motion", "-c", C + "/real/ferraris_mapping.yaml"),
+     "this is an import mapping", "expected a motion config"),
+    (("simulate", "stand", "-c", C + "/thesis/fig5.yaml"), "this is a coning-sweep config",
+     "expected a stand-session config"),
+    (("sweep-coning", "-c", C + "/calibration/six_position.yaml"),
+     "this is a calibration schedule", "expected a coning-sweep config"),
+    (("noise", "{d}/imu.parquet", "-c", C + "/advise/example.yaml"),
+     "this is an advise environment", "expected a noise config"),
+    (("align", "{d}/imu.parquet", "-c", C + "/noise/allan.yaml", "--latitude-deg", "50"),
+     "this is a noise config", "expected an alignment config"),
+    (("align", "--study", "-c", C + "/alignment/mems.yaml"), "this is an alignment config",
+     "expected an alignment study config"),
+    (("calibrate", "--study", "-c", C + "/thesis/fig4.yaml"), "this is a motion config",
+     "expected a calibration study config"),
+    (("advise", "-e", "{d}/cal.yaml"), "this is a calibration file",
+     "expected an advise environment"),
+    (("advise", "-e", C + "/thesis/fig4.yaml"), "this is a motion config",
+     "expected an advise environment"),
+]
+
+
+@pytest.mark.parametrize("argv,found,expected", WRONG_KIND,
+                         ids=[f"{a[0]}-{i}" for i, (a, _, _) in enumerate(WRONG_KIND)])
+def test_a_yaml_of_the_wrong_kind_is_named_as_such(run, kinds, tmp_path, argv, found,
+                                                   expected):
+    out = tmp_path / ("o.yaml" if argv[0] in ("noise", "align", "advise") else "o.parquet")
+    args = [a.format(d=kinds, repo=REPO) for a in argv]
+    res = run(*args, "-o", out)
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert found in line and expected in line, line
+    assert not out.exists()

@@ -213,5 +213,12 @@ def load_environment(path) -> Environment:
     """Read and validate an environment YAML; ConfigError naming the file and key."""
     from sinscli.io.yaml_io import read_yaml
 
+    from sinscli.io.yaml_kinds import refuse_wrong_kind
+
     path = Path(path)
-    return environment_from_dict(read_yaml(path), str(path), path.parent)
+    raw = read_yaml(path)
+    try:
+        return environment_from_dict(raw, str(path), path.parent)
+    except ConfigError:
+        refuse_wrong_kind(path, raw, "environment")    # another kind of file: say which
+        raise

@@ -200,6 +200,9 @@ def read_yaml_artefact(path: Path | str, kind: str, max_version: int | None = No
     its required keys; the trailing ``end`` marker is not returned."""
     doc = read_yaml(path, error=ArtefactError)
     if doc.get("kind") != kind:
+        from sinscli.io.yaml_kinds import refuse_wrong_kind
+
+        refuse_wrong_kind(path, doc, kind, ArtefactError)     # what the file is instead
         raise ArtefactError(f"{path}: kind is {doc.get('kind')!r}, expected {kind!r}")
     declared = YAML_KINDS.get(kind)
     if max_version is None:

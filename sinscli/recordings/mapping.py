@@ -204,8 +204,14 @@ def load_mapping(path: Path | str) -> Mapping:
     the file and key); a multi-file one (``files``) is read by
     :func:`.multifile_mapping.load_any`."""
     from sinscli.io.yaml_io import read_yaml
+    from sinscli.io.yaml_kinds import refuse_wrong_kind
 
-    return single_mapping(read_yaml(path), str(path))
+    raw = read_yaml(path)
+    try:
+        return single_mapping(raw, str(path))
+    except ConfigError:
+        refuse_wrong_kind(path, raw, "mapping")        # another kind of file: say which
+        raise
 
 
 def single_mapping(raw: dict, where: str) -> Mapping:

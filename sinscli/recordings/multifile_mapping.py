@@ -138,7 +138,14 @@ def load_any(path: Path | str):
     :class:`MultiMapping` when it has ``files``."""
     from sinscli.io.yaml_io import read_yaml
 
+    from sinscli.errors import ConfigError
+    from sinscli.io.yaml_kinds import refuse_wrong_kind
+
     raw = read_yaml(path)
-    if isinstance(raw, dict) and "files" in raw:
-        return build_multi(raw, str(path))
-    return single_mapping(raw, str(path))
+    try:
+        if isinstance(raw, dict) and "files" in raw:
+            return build_multi(raw, str(path))
+        return single_mapping(raw, str(path))
+    except ConfigError:
+        refuse_wrong_kind(path, raw, "mapping")        # another kind of file: say which
+        raise
