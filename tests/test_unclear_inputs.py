@@ -259,3 +259,17 @@ def test_a_yaml_of_the_wrong_kind_is_named_as_such(run, kinds, tmp_path, argv, f
     (line,) = _one_line(res)
     assert found in line and expected in line, line
     assert not out.exists()
+
+
+# ------------------------------------------------------------------ B5 --every past the record
+def test_every_past_the_last_update_is_refused_with_the_updates_there_are(run, tmp_path):
+    rec = tmp_path / "imu.parquet"
+    assert run("simulate", "motion", "--set", "duration=1", "-o", rec, "-q").exit_code == 0
+    out = tmp_path / "att.parquet"
+    res = run("integrate", rec, "--every", "100000", "-o", out)
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert "--every 100000" in line and "33 update(s)" in line and "at most --every 33" in line
+    assert not out.exists()
+    res = run("integrate", rec, "--every", "33", "-o", out, "-q")       # the last one: fine
+    assert res.exit_code == 0, res.output

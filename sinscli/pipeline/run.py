@@ -176,6 +176,7 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
 
     r = resolve(source, spec)
     plan = r.plan
+    _check_every(plan, spec.every, source)
     stages = spec.history_passes()
     if "bias" in stages:
         r.bias = history.window_bias(plan, spec, plan.window_data, r.c_init, r.frame_rate)
@@ -219,6 +220,18 @@ def execute(source, spec: PipelineSpec, make_sink, tick=None):
         r.lines.append(r.meta["reference"]["summary"])
     _finish(r, est, output, sink)
     return r.meta, r.lines, sink, output.written
+
+
+def _check_every(plan, every: int, source) -> None:
+    """``every`` past the last update would write the initial attitude alone: refused,
+    with the updates the span gives."""
+    updates = max((plan.b - 1 - plan.base) // plan.method.span, 0)
+    if every > 1 and every > updates:
+        raise SinsError(f"the span integrated ({plan.b - plan.a} samples) gives "
+                        f"{updates} update(s) of {plan.T:.6g} s after the initial attitude, "
+                        "so only the initial attitude would be written; give at most "
+                        f"<<every>> {max(updates, 1)}", option="every", value=every,
+                        file=getattr(source, "path", None))
 
 
 def _finish(r: Resolved, est, output, sink) -> None:
