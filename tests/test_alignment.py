@@ -257,7 +257,7 @@ def test_no_static_window_and_bad_inputs_are_refused():
                                              "record has a gyro scatter of"):
         align_table(tab, AlignmentConfig(), "coning")
     tab, _ = stand_record(seconds=5.0)
-    with pytest.raises(AlignmentError, match="window 100:200 s holds 0 sample"):
+    with pytest.raises(AlignmentError, match="window 100:200 s lies outside the record"):
         align_table(tab, AlignmentConfig(window=(100, 200)), "x")
     del tab.meta["latitude_rad"]
     with pytest.raises(AlignmentError, match="no latitude given") as err:

@@ -137,7 +137,7 @@ def test_damaged_artefacts_are_refused(cli, record, tmp_path):
         bad = _edit(good, tmp_path / f"{fn.__name__}.yaml", fn)
         with pytest.raises(ArtefactError, match=message):
             read_alignment(bad)
-    with pytest.raises(ArtefactError, match="kind is 'calibration'"):
+    with pytest.raises(ArtefactError, match="this is a calibration file \\(kind: calibration"):
         read_alignment(_edit(good, tmp_path / "k.yaml", lambda d: d.update(kind="calibration")))
     text = good.read_text()
     (tmp_path / "short.yaml").write_text(text[: text.index("heading_reason")])

@@ -273,3 +273,53 @@ def test_every_past_the_last_update_is_refused_with_the_updates_there_are(run, t
     assert not out.exists()
     res = run("integrate", rec, "--every", "33", "-o", out, "-q")       # the last one: fine
     assert res.exit_code == 0, res.output
+
+
+# ------------------------------------------------------------------ B6 time windows
+WINDOW_OPTIONS = [("noise", "{static}", "--window", "-o", "n.yaml"),
+                  ("align", "{session}", "--window", "--latitude-deg", "50", "-o", "a.yaml"),
+                  ("integrate", "{imu}", "--window", "-o", "i.parquet"),
+                  ("integrate", "{imu}", "--bias-window", "--earth-rate", "--latitude-deg",
+                   "50", "-o", "i.parquet"),
+                  ("integrate", "{imu}", "--estimate-mounting", "-o", "i.parquet")]
+
+
+@pytest.fixture(scope="module")
+def window_inputs(kinds, tmp_path_factory):
+    d = tmp_path_factory.mktemp("windows")
+    h = 0.01
+    rng = np.random.default_rng(2)
+    g = np.stack([record(NoiseModel(white=1e-4), h, 2000, rng) for _ in range(3)], axis=1)
+    _imu(d / "static.parquet", g / h, h, "rate")
+    return {"static": d / "static.parquet", "session": kinds / "session.parquet",
+            "imu": kinds / "imu.parquet"}
+
+
+def _window_argv(spec, inputs, out_dir, window):
+    cmd, rec, option, *rest = spec
+    argv = [cmd, rec.format(**inputs), option, window]
+    for a in rest:
+        argv.append(str(out_dir / a) if a.endswith((".yaml", ".parquet")) else a)
+    return argv
+
+
+@pytest.mark.parametrize("spec", WINDOW_OPTIONS, ids=[f"{s[0]}{s[2]}" for s in WINDOW_OPTIONS])
+@pytest.mark.parametrize("window,which", [("nan:5", "T0"), ("0:nan", "T1"), ("-inf:1", "T0")])
+def test_a_window_that_is_not_a_number_says_so(run, window_inputs, tmp_path, spec, window,
+                                               which):
+    res = run(*_window_argv(spec, window_inputs, tmp_path, window))
+    assert res.exit_code == 2, res.output
+    assert f"{spec[2]}': '{window}': {which} is not a finite time" in res.output
+    assert "must be after" not in res.output
+
+
+@pytest.mark.parametrize("spec", WINDOW_OPTIONS[:4], ids=[f"{s[0]}{s[2]}" for s in
+                                                          WINDOW_OPTIONS[:4]])
+@pytest.mark.parametrize("window", ["-10:0.5", "0.5:5000"])
+def test_a_window_partly_outside_the_record_is_refused(run, window_inputs, tmp_path, spec,
+                                                       window):
+    res = run(*_window_argv(spec, window_inputs, tmp_path, window))
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert f"{window} s" in line and "reaches outside the record (time stamps " in line, line
+    assert not any(tmp_path.iterdir())

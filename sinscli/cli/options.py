@@ -12,6 +12,7 @@ gives them one meaning:
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import re
 import sys
@@ -216,6 +217,10 @@ def time_span(ctx, param, value):
         t0, t1 = (float(v) for v in value.split(":"))
     except ValueError:
         raise click.BadParameter(f"{value!r} is not T0:T1 (seconds, e.g. 0:60)") from None
+    if not (math.isfinite(t0) and math.isfinite(t1)):
+        which = " and ".join(n for n, v in (("T0", t0), ("T1", t1)) if not math.isfinite(v))
+        raise click.BadParameter(f"{value!r}: {which} is not a finite time in seconds "
+                                 "(e.g. 0:60)")
     if not t1 > t0:
         raise click.BadParameter(f"{value!r}: T1 must be after T0")
     return [t0, t1]

@@ -47,13 +47,21 @@ def time_window(record, t_start: float, t_end: float) -> list[Stretch]:
     if not t_end > t_start:
         raise SinsError(f"window {t_start:g}:{t_end:g} s is empty (end must exceed start)")
     first = last = t_first = t_last = None
+    lo = hi = None
     for pos, data in record.chunks([]):
         t = data[T]
+        lo = float(t[0]) if lo is None else lo
+        hi = float(t[-1]) if len(t) else hi
         inside = np.flatnonzero((t >= t_start) & (t <= t_end))
         if inside.size:
             if first is None:
                 first, t_first = pos + int(inside[0]), float(t[inside[0]])
             last, t_last = pos + int(inside[-1]), float(t[inside[-1]])
+    tol = 1e-9 * max(1.0, abs(t_start), abs(t_end))
+    if lo is not None and (t_start < lo - tol - record.h or t_end > hi + tol + record.h):
+        how = "reaches outside" if first is not None else "lies outside"
+        raise SinsError(f"{record.path}: window {t_start:g}:{t_end:g} s {how} the record "
+                        f"(time stamps {lo:g} to {hi:g} s); give a window within them")
     if first is None:
         raise SinsError(f"{record.path}: no sample in the window {t_start:g}:{t_end:g} s")
     return [Stretch(first, last + 1, t_first, t_last)]

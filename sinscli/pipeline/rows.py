@@ -46,8 +46,9 @@ def window_span(stream, window, option: str, batch_rows: int = BATCH_ROWS) -> sl
     step = ends[1] - ends[0] if ends and ends[1] is not None else 0.0
     if not ends or t0 < ends[0] - tol - step or t1 > end + tol:
         lo, hi = (ends[0], end) if ends else (np.nan, np.nan)
-        raise SinsError(f"lies outside the record (time stamps {lo:g} to {hi:g} s)",
-                        option=option, value=window, file=stream.path)
+        how = "reaches outside" if first is not None else "lies outside"
+        raise SinsError(f"{how} the record (time stamps {lo:g} to {hi:g} s); give a window "
+                        "within them", option=option, value=window, file=stream.path)
     count = 0 if first is None else last - first + 1
     if count < 2:
         raise SinsError(f"holds {count} sample(s) of the record", option=option,
