@@ -323,3 +323,69 @@ def test_a_window_partly_outside_the_record_is_refused(run, window_inputs, tmp_p
     (line,) = _one_line(res)
     assert f"{window} s" in line and "reaches outside the record (time stamps " in line, line
     assert not any(tmp_path.iterdir())
+
+
+# ------------------------------------------------------------------ B7 a tcp:// that is not Dask
+def _server(kind: str):
+    """A loopback server that accepts and never answers ("silent") or an HTTP server; its
+    port and a stop function."""
+    import socket
+    import threading
+
+    if kind == "http":
+        from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+        class Quiet(BaseHTTPRequestHandler):
+            def log_message(self, *a):
+                pass
+
+        httpd = ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+        threading.Thread(target=httpd.serve_forever, daemon=True).start()
+        return httpd.server_address[1], lambda: (httpd.shutdown(), httpd.server_close())
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    s.listen(8)
+    held, stop = [], threading.Event()
+
+    def accept():
+        s.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                held.append(s.accept()[0])
+            except OSError:
+                pass
+    threading.Thread(target=accept, daemon=True).start()
+
+    def close():
+        stop.set()
+        for c in held:
+            c.close()
+        s.close()
+    return s.getsockname()[1], close
+
+
+@pytest.mark.parametrize("kind,fragment", [
+    ("silent", "it accepts connections but sent nothing within 1 s"),
+    ("http", "an HTTP server answers there"),
+])
+def test_a_tcp_scheduler_that_is_not_dask_times_out_clearly(run, tmp_path, monkeypatch, kind,
+                                                            fragment):
+    import time
+
+    pytest.importorskip("distributed")
+    monkeypatch.setenv("SINSCLI_SCHEDULER_TIMEOUT", "1")
+    port, stop = _server(kind)
+    try:
+        start = time.monotonic()
+        res = run("sweep-coning", "-c", REPO / "configs/thesis/fig5.yaml", "--method",
+                  "SAKS3h4", "--set", "mu.points=3", "--scheduler", f"tcp://127.0.0.1:{port}",
+                  "-o", tmp_path / "s.parquet")
+        took = time.monotonic() - start
+    finally:
+        stop()
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert line.startswith(f"Error: --scheduler tcp://127.0.0.1:{port}: ") and fragment in line
+    assert "not a Dask scheduler" in line
+    assert took < 15, took                  # 1 s to connect + 1 s to greet + 1 s to ask
+    assert not any(tmp_path.iterdir())

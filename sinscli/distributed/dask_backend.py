@@ -17,7 +17,7 @@ import uuid
 from typing import Iterator
 
 from sinscli.distributed.scheduler import DistributedError, Scheduler, connect_timeout, \
-    require_dask
+    probe_tcp, require_dask
 
 @contextlib.contextmanager
 def _quiet_logs():
@@ -85,6 +85,7 @@ def _connect(scheduler: Scheduler, n_tasks: int):
             cluster.close()
             raise
     timeout = connect_timeout()
+    probe_tcp(scheduler.address, timeout)        # not Dask, or silent: refused, never a hang
     try:
         return Client(scheduler.address, timeout=timeout), None
     except (OSError, TimeoutError) as exc:

@@ -81,6 +81,73 @@ def connect_timeout() -> float:
     return value
 
 
+#: what answers at a port, told from its first bytes
+_BANNERS = ((b"HTTP/", "an HTTP server"), (b"SSH-", "an SSH server"), (b"220", "an FTP or mail server"))
+
+
+def probe_tcp(address: str, timeout: float) -> None:
+    """Check that a Dask scheduler answers at ``tcp://HOST:PORT`` before a Dask client
+    waits on it: a Dask server writes its handshake as soon as it accepts a connection
+    (``distributed.comm.core.Listener.on_connection``), so a port that accepts but says
+    nothing within ``timeout`` s (a plain listener, an HTTP server waiting for a request) is
+    not one. Takes at most ``timeout`` s to connect, ``timeout`` s to wait for the handshake
+    and, when nothing came, ``min(2, timeout)`` s more to tell an HTTP server by asking it.
+
+    Raises
+    ------
+    DistributedError
+        Naming the address, what was found there and how long was waited.
+    """
+    import socket
+
+    m = _TCP.fullmatch(address)
+    host, port = m["host"].strip("[]"), int(m["port"])
+
+    def fail(text):
+        return DistributedError(f"{text}; start a Dask scheduler with `dask scheduler` and its "
+                                f"workers with `dask worker {address}` (or raise "
+                                "SINSCLI_SCHEDULER_TIMEOUT if it is only slow)",
+                                option="scheduler", value=address)
+
+    def first_bytes(send: bytes | None, wait: float) -> bytes | None:
+        with socket.create_connection((host, port), timeout=timeout) as s:
+            if send:
+                s.sendall(send)
+            s.settimeout(wait)
+            try:
+                return s.recv(64)
+            except socket.timeout:
+                return None
+
+    try:
+        got = first_bytes(None, timeout)
+    except socket.timeout:
+        raise fail(f"no Dask scheduler answered within {timeout:g} s (nothing accepted a "
+                   "connection)") from None
+    except OSError as exc:
+        raise fail(f"no Dask scheduler answered within {timeout:g} s (cannot connect: "
+                   f"{exc.strerror or type(exc).__name__})") from None
+    if got == b"":
+        raise fail("the server there closed the connection without a word: not a Dask "
+                   "scheduler") from None
+    if got is not None:
+        for head, what in _BANNERS:
+            if got.startswith(head):
+                raise fail(f"{what} answers there, not a Dask scheduler")
+        return
+    ask = min(2.0, timeout)
+    try:
+        reply = first_bytes(b"GET / HTTP/1.0\r\nHost: sinscli\r\n\r\n", ask)
+    except OSError:
+        reply = None
+    if reply and reply.startswith(b"HTTP/"):
+        raise fail(f"an HTTP server answers there (it waits for a request: a Dask scheduler "
+                   f"would have greeted within {timeout:g} s), not a Dask scheduler; a Dask "
+                   "dashboard is not the scheduler's port (8786 by default)")
+    raise fail(f"it accepts connections but sent nothing within {timeout:g} s (a Dask "
+               "scheduler greets at once): not a Dask scheduler, or a hung one")
+
+
 def require_dask(scheduler: Scheduler) -> None:
     """Refuse, before any work, a scheduler when Dask (with ``distributed``) is missing."""
     try:
