@@ -4,6 +4,11 @@ new user meets it (through the command line) and checks the exit code and the me
 
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
+
 from pathlib import Path
 
 import numpy as np
@@ -389,3 +394,61 @@ def test_a_tcp_scheduler_that_is_not_dask_times_out_clearly(run, tmp_path, monke
     assert "not a Dask scheduler" in line
     assert took < 15, took                  # 1 s to connect + 1 s to greet + 1 s to ask
     assert not any(tmp_path.iterdir())
+
+
+# ------------------------------------------------------------------ B8 Ctrl-C while parsing a CSV
+def _reading(pid: int, path: Path) -> bool:
+    """Whether process ``pid`` holds ``path`` open past its first 4 MiB (parsing it)."""
+    fd_dir = Path(f"/proc/{pid}/fd")
+    try:
+        for fd in fd_dir.iterdir():
+            try:
+                if Path(os.readlink(fd)) == path:
+                    pos = int((Path(f"/proc/{pid}/fdinfo") / fd.name).read_text()
+                              .split()[1])
+                    if pos > 4 << 20:          # past the sniffed head: parsing
+                        return True
+            except OSError:
+                continue
+    except OSError:
+        pass
+    return False
+
+
+@pytest.mark.slow
+def test_ctrl_c_while_parsing_a_csv_exits_130_leaving_nothing(tmp_path):
+    """A child started with SIGINT's default action restored (so that the test holds under
+    nohup, which makes the parent ignore it) is sent SIGINT while pandas parses the CSV."""
+    import time
+
+    csv = tmp_path / "big.csv"
+    n = 2_000_000
+    csv.write_text("time_ms,gx,gy,gz,ax,ay,az\n"
+                   + "".join(f"{10 * i},0.01,0,0,0,0,1\n" for i in range(n)))
+    (tmp_path / "map.yaml").write_text(yaml.safe_dump(
+        {"columns": {"gyro": ["gx", "gy", "gz"], "accel": ["ax", "ay", "az"],
+                     "time": "time_ms"},
+         "gyro_unit": "deg/s", "accel_unit": "g", "time_unit": "ms"}))
+    out = tmp_path / "out" / "rec.parquet"
+    out.parent.mkdir()
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    child = subprocess.Popen(
+        [sys.executable, "-m", "sinscli", "import", str(csv), "--map",
+         str(tmp_path / "map.yaml"), "-o", str(out), "--no-check", "all"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 120
+        while not _reading(child.pid, csv) and child.poll() is None:
+            assert time.monotonic() < deadline, "the child never started reading the CSV"
+            time.sleep(0.01)
+        assert child.poll() is None, child.communicate()
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 130, err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert lines == ["Error: interrupted (Ctrl-C); no output was left half-written"], err
+    assert list(out.parent.iterdir()) == []
