@@ -840,6 +840,11 @@ def test_catalogue_is_large_and_unique():
     assert len(ids) == len(set(ids)), sorted(i for i in ids if ids.count(i) > 1)
 
 
+#: text of numpy, pandas or scipy that a message must never show a user
+LEAKS = ("np.float64(", "np.int64(", "np.str_(", "Error tokenizing data", "C error",
+         "array must not contain infs or NaNs")
+
+
 @pytest.mark.parametrize("case", CASES, ids=lambda c: c.id)
 def test_bad_input(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
     case_dir, out = tmp_path / "case", tmp_path / "out"
@@ -860,6 +865,8 @@ def test_bad_input(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
     fragment = case.fragment.format(**subst)
     assert res.exit_code == case.code, res.output
     assert "Traceback" not in res.output
+    # no library's own words: numpy reprs, pandas' tokenizer, scipy's checks
+    assert not any(t in res.output for t in LEAKS), res.output
     if case.code == 0:
         assert fragment in res.stdout, res.output
     else:

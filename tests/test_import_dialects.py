@@ -123,8 +123,8 @@ def test_missing_column_names_what_was_read(tmp_path):
 def test_a_row_longer_than_the_others_is_refused(tmp_path):
     csv = tmp_path / "long.csv"
     csv.write_text(HEAD + "\n" + "\n".join(ROWS[:20]) + "\n" + ROWS[20] + ",7\n")
-    with pytest.raises(ArtefactError, match=r"long.csv: not a readable CSV \(.*Expected 7 "
-                       r"fields in line 22, saw 8"):
+    with pytest.raises(ArtefactError, match=r"long.csv: not a readable CSV \(line 22 has 8 "
+                       r"fields, the rows before it 7"):
         import_recording(csv, mapping(tmp_path, "m", sections_json=None, schedule=None,
                                       schedule_overrides={}, static_factor=None))
 

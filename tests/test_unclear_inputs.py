@@ -452,3 +452,51 @@ def test_ctrl_c_while_parsing_a_csv_exits_130_leaving_nothing(tmp_path):
     lines = [ln for ln in err.splitlines() if ln.strip()]
     assert lines == ["Error: interrupted (Ctrl-C); no output was left half-written"], err
     assert list(out.parent.iterdir()) == []
+
+
+# ------------------------------------------------------------------ B9 no library text leaks
+LEAKS = ("np.float64(", "np.int64(", "np.str_(", "Error tokenizing data", "C error",
+         "array must not contain infs or NaNs", "RuntimeWarning")
+
+_ROWS = ["0,1,0,0,0,0,1", "10,1,0,0,0,0,1", "20,1,0,0,0,0,1", "30,1,0,0,0,0,1"]
+
+
+def _import_case(folder: Path, rows, time_unit="ms"):
+    (folder / "rec.csv").write_text("time_ms,gx,gy,gz,ax,ay,az\n" + "\n".join(rows) + "\n")
+    (folder / "map.yaml").write_text(yaml.safe_dump(
+        {"columns": {"gyro": ["gx", "gy", "gz"], "accel": ["ax", "ay", "az"],
+                     "time": "time_ms"},
+         "gyro_unit": "deg/s", "accel_unit": "g", "time_unit": time_unit}))
+    return ("import", folder / "rec.csv", "--map", folder / "map.yaml", "--no-check", "all",
+            "-o", folder / "o.parquet")
+
+
+LEAK_CASES = {
+    "extra-fields": (lambda d: _import_case(d, [*_ROWS[:2], "20,1,0,0,0,0,1,5,6", _ROWS[3]]),
+                     "line 4 has 9 fields, the rows before it 7"),
+    "numbers-as-datetimes": (lambda d: _import_case(d, _ROWS, "datetime"),
+                             "first at data row 0 ('0', line 2)"),
+    "non-numeric": (lambda d: _import_case(d, [_ROWS[0], "10,x,0,0,0,0,1", *_ROWS[2:]]),
+                    "column 'gx' has 1 missing or non-numeric value(s)"),
+    "repeated-stamp": (lambda d: _import_case(d, [_ROWS[0], _ROWS[1], "10,1,0,0,0,0,1"]),
+                       "repeats the stamp 10"),
+}
+
+
+@pytest.mark.parametrize("name", list(LEAK_CASES))
+def test_messages_show_no_numpy_pandas_or_scipy_text(run, tmp_path, name):
+    make, fragment = LEAK_CASES[name]
+    res = run(*make(tmp_path))
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert fragment in line, line
+    assert not any(t in res.output for t in LEAKS), line
+
+
+def test_noise_on_a_record_without_noise_says_so_not_scipy(run, kinds, tmp_path):
+    """A smooth simulated motion has no noise terms: the fit's failure is ours to explain."""
+    res = run("noise", kinds / "imu.parquet", "-o", tmp_path / "n.yaml")
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert "no noise model fits its curve" in line and "is the stretch static" in line
+    assert not any(t in res.output for t in LEAKS), res.output

@@ -216,11 +216,21 @@ def analyse(path, cfg: NoiseConfig) -> NoiseResult:
     for i, col in enumerate(channels):
         sensor, axis = col.split("_")
         try:
-            ident = identify(tau, avar[i], edfs, ms, h, n_terms=full_terms, terms=cfg.terms,
-                             confidence=cfg.confidence, fit_min_tau=cfg.fit_min_tau_s,
-                             fit_max_tau=fit_max)
-        except ValueError as exc:
-            raise SinsError(f"{path}: {col}: {exc}") from None
+            with np.errstate(invalid="ignore", divide="ignore"):
+                ident = identify(tau, avar[i], edfs, ms, h, n_terms=full_terms,
+                                 terms=cfg.terms, confidence=cfg.confidence,
+                                 fit_min_tau=cfg.fit_min_tau_s, fit_max_tau=fit_max)
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            if str(exc).startswith("fewer than two"):          # ours, already plain
+                raise SinsError(f"{path}: {col}: {exc}") from None
+            adev = np.sqrt(avar[i][np.isfinite(avar[i])])
+            span = (f"Allan deviation {adev.min():.3g} to {adev.max():.3g} "
+                    f"{SI_RATE[sensor]} over τ {tau[0]:g}–{tau[-1]:g} s" if adev.size
+                    else "no Allan deviation point")
+            raise SinsError(f"{path}: {col}: no noise model fits its curve ({span}): is the "
+                            "stretch static, with sensor noise? A smooth motion or a "
+                            "noise-free simulation has no noise terms (choose a static "
+                            "stretch with <<window>>, <<section>> or <<detect>>)") from None
         names = list(ident.coef)
         cvec = np.array([ident.coef[n] for n in names])
         phi = np.column_stack([TERMS[n][0](tau) for n in names])

@@ -274,7 +274,7 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
                          low_memory=False, skipinitialspace=True,
                          compression=compression)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError) as exc:
-        raise ArtefactError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]}; "
+        raise ArtefactError(f"{path}: not a readable CSV ({_parser_problem(exc)}; "
                             f"{resolved.text()})") from None
     width = df.shape[1]
     if not names:
@@ -293,6 +293,22 @@ def read_csv_columns(path: Path, dialect: CsvDialect):
         lines = lines[:-1] if lines is not None else None
         resolved = replace(resolved, dropped_last=cut)
     return df, lines, resolved
+
+
+#: pandas' C tokenizer on a row longer than the first
+_TOO_MANY = re.compile(r"Expected (\d+) fields in line (\d+), saw (\d+)")
+
+
+def _parser_problem(exc: Exception) -> str:
+    """What pandas' parser found, in our words (its line numbers are the file's, 1-based,
+    as ours are), never its tokenizer's text."""
+    text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    m = _TOO_MANY.search(text)
+    if m:
+        return (f"line {m[2]} has {m[3]} fields, the rows before it {m[1]}: a row with "
+                "extra fields, or a delimiter inside a field")
+    text = re.sub(r"^Error tokenizing data\.\s*", "", text)
+    return re.sub(r"^C error:\s*", "", text)
 
 
 def _partial_last_row(df) -> dict | None:

@@ -134,7 +134,7 @@ class CsvSource(Source):
             raise ArtefactError(f"{self.where}: column {name!r} has {int(bad.sum())} value(s) "
                                 f"that are not ISO 8601 date-times (mapping {mapping} "
                                 f"time_unit: datetime), first at data row {r} "
-                                f"({raw.iloc[r]!r}{self._line(r)})")
+                                f"({_cell(raw.iloc[r])}{self._line(r)})")
         ns = stamps.dt.as_unit("ns").astype("int64").to_numpy()
         return ns, [str(v) for v in raw.tolist()]
 
