@@ -401,7 +401,7 @@ COMMAND_CASES = [
          small_csv(edit_mapping=lambda m: m.update(gyro_unit="rpm"))),
     Case("import-non-numeric", ("import", "{case}/rec.csv", "--map", "{case}/map.yaml",
                                 "-o", OUT), 1,
-         "rec.csv: column 'time_ms' has 1 missing or non-numeric value(s), first at data row 10",
+         "rec.csv: column 'time_ms' has 1 missing or non-numeric value(s), first at line 12 ('200x')",
          small_csv(edit_csv=lambda c: c.replace("\n200,", "\n200x,", 1))),
     Case("import-mapping-missing", ("import", "{repo}/configs/real/example_ferraris_session.csv",
                                     "--map", "{case}/m.yaml", "-o", OUT), 1, "m.yaml: no such file"),
@@ -564,25 +564,25 @@ IMPORT = ("import", "{case}/rec.csv", "--map", "{case}/map.yaml", "-o", OUT)
 IMPORT_NPZ = ("import", "{case}/a.npz", "--map", "{case}/map.yaml", "-o", OUT)
 KEEP = [*range(1000), *range(1100, 2000)]
 RECORDING_CASES = [
-    Case("import-gap", IMPORT, 1, "1 gap(s) in time column 't' (ms), the first after data row "
-         "999 (line 1001) at t = 9.756 s: 986 ms without a sample (about 100 missing at "
+    Case("import-gap", IMPORT, 1, "1 gap(s) in time column 't' (ms), the first after line "
+         "1001 at t = 9.756 s: 986 ms without a sample (about 100 missing at "
          "102.4 Hz", stamped(rows=KEEP)),
     Case("import-gap-split-existing-segment", (*IMPORT, "--split-gaps"), 1,
          "o.seg2.parquet: output exists (use --force to overwrite)",
          both(stamped(rows=KEEP), previous("o.seg2.parquet"))),
     Case("import-jitter-beyond-tolerance", IMPORT, 1, "jitters beyond the tolerance: the "
-         "stamp at data row 300 (line 302) (t = 2.934 s) is 4.307 ms off the fitted uniform "
+         "stamp at line 302 (t = 2.934 s) is 4.307 ms off the fitted uniform "
          "grid, more than 0.25 x the 9.766 ms sample interval = 2.441 ms", stamped(_late)),
     Case("import-jitter-tolerance-out-of-range", IMPORT, 1,
          "key 'time_base.jitter_tolerance' must be < 0.5 (got 0.6)",
          stamped(time_base={"jitter_tolerance": 0.6})),
     Case("import-rows-out-of-order", IMPORT, 1, "rows out of time order: column 't' goes back "
-         "at data row 701 (line 703) (6836 after 6846; 1 such step(s)); sort them with --sort",
+         "at line 703 (6836 after 6846; 1 such step(s)); sort them with --sort",
          stamped(_swapped)),
     Case("import-repeated-stamp", (*IMPORT, "--sort"), 1, "column 't' repeats the stamp 488 at "
-         "data row 50 (line 52) and data row 51 (line 53)", stamped(_repeated)),
-    Case("import-saturated-gyro", IMPORT, 1, "gyro column 'gyr_z' is at the rail at data row "
-         "1419 (line 1421) (t = 13.857 s): 410.4 deg/s, |value| >= 0.99 x the range 400 deg/s "
+         "line 52 and line 53", stamped(_repeated)),
+    Case("import-saturated-gyro", IMPORT, 1, "gyro column 'gyr_z' is at the rail at line "
+         "1421 (t = 13.857 s): 410.4 deg/s, |value| >= 0.99 x the range 400 deg/s "
          "(gyro_range, mapping {case}/map.yaml); 27 sample(s) saturated in gyr_z",
          stamped(gyro_range_deg_s=400)),
     Case("import-unknown-time-unit", IMPORT, 1, "key 'time_unit' is 'min'; choose one of s, "
@@ -599,7 +599,7 @@ RECORDING_CASES = [
     Case("import-npz-rate-key-missing", IMPORT_NPZ, 1, "a.npz: no array 'sampling_rate' "
          "(mapping {case}/map.yaml sample_rate_key)", archive(sample_rate_key="sampling_rate")),
     Case("import-npz-nan", IMPORT_NPZ, 1, "a.npz: array 'gyr[:, 1]' has 1 NaN or infinite "
-         "value(s), first at row 17 (nan)", archive(edit=_nan_at_17)),
+         "value(s), first at index 17 (nan)", archive(edit=_nan_at_17)),
     Case("import-npz-transposed", IMPORT_NPZ, 1, "a.npz: array 'gyr' (mapping {case}/map.yaml "
          "columns.gyro) has shape (3, 100), expected (N, 3) (transposed? store it as N x k)",
          archive(edit=_transposed)),

@@ -80,7 +80,7 @@ def test_mapping_errors(small, tmp_path):
     text = csv.read_text().replace("\n200,", "\n200x,", 1)
     bad_csv = _write(tmp_path, "nan.csv", text)
     with pytest.raises(ArtefactError, match=r"nan.csv: column 'time_ms' has 1 missing or "
-                       r"non-numeric value\(s\), first at data row 10 \('200x', line 12\)"):
+                       r"non-numeric value\(s\), first at line 12 \('200x'\)"):
         import_csv(bad_csv, mapping)
     with pytest.raises(ArtefactError, match="nope.csv: no such file"):
         import_csv(tmp_path / "nope.csv", mapping)

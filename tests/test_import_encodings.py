@@ -113,5 +113,5 @@ def test_a_whole_last_line_without_newline_is_kept_and_a_gap_is_named(tmp_path):
     (tmp_path / "o.parquet").unlink()
     r = _small(tmp_path, _rows(10) + "0.10,0.1,,0.3\n" + _rows(5).replace("0.0", "0.2"))
     assert r.exit_code == 1
-    assert "column 'gy' has 1 missing or non-numeric value(s), first at data row 10 " \
-           "(empty, line 12)" in r.output and "np.float64" not in r.output
+    assert "column 'gy' has 1 missing or non-numeric value(s), first at line 12 " \
+           "(empty)" in r.output and "np.float64" not in r.output

@@ -116,7 +116,7 @@ def test_archive_refusals(tmp_path):
     bad[17, 1] = np.nan
     c = _archive(tmp_path, "c.npz", gyr=bad, fs=np.float64(100.0))
     with pytest.raises(ArtefactError, match=r"c.npz: array 'gyr\[:, 1\]' has 1 NaN or "
-                       r"infinite value\(s\), first at row 17 \(nan\)"):
+                       r"infinite value\(s\), first at index 17 \(nan\)"):
         import_recording(c, _map(tmp_path, **ok))
     d = _archive(tmp_path, "d.npz", gyr=g, fs=np.array([100.0, 200.0]))
     with pytest.raises(ArtefactError, match=r"array 'fs' \(mapping .* sample_rate_key\) holds "

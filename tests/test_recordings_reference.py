@@ -142,7 +142,7 @@ def test_reference_refusals(tmp_path):
     q = ROT.as_quat(scalar_first=True)
     q[77] *= 1.5
     with pytest.raises(ArtefactError, match=r"ref.csv: reference quaternion q0, q1, q2, q3 has "
-                       r"norm 1.5 at data row 77 \(line 79\) \(1 row\(s\) off 1 by more than "
+                       r"norm 1.5 at line 79 \(1 row\(s\) off 1 by more than "
                        r"0.01\): not a unit quaternion; check reference.columns and "
                        r"reference.order"):
         ref_q(tmp_path, {f"q{j}": q[:, j] for j in range(4)}, {"order": "scalar_first"})

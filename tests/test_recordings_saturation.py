@@ -62,7 +62,7 @@ def test_gyro_at_the_rail_refused_naming_the_first_sample(tmp_path):
     assert "\n" not in line
     axes = ", ".join(n for k, n in enumerate(("gyr_x", "gyr_y", "gyr_z")) if hit[:, k].any())
     assert (f"example_ferraris_session.csv: gyro column {('gyr_x', 'gyr_y', 'gyr_z')[j]!r} is "
-            f"at the rail at data row {r} (line {r + 2}) (t = {r / FS:.6g} s): "
+            f"at the rail at line {r + 2} (t = {r / FS:.6g} s): "
             f"{RAW[r, 1 + j]:.5g} deg/s, |value| >= 0.99 x the range 800 deg/s (gyro_range, "
             f"mapping ") in line, line
     assert f"{int(hit.any(axis=1).sum())} sample(s) saturated in {axes}: import them " \
@@ -84,7 +84,7 @@ def test_flagged_samples_listed_per_column(tmp_path):
             col = sat["gyro"]["columns"][name]
             assert col["count"] == int(gyro_hit[:, k].sum())
             first = int(np.argmax(gyro_hit[:, k]))
-            assert col["first_row"] == f"data row {first} (line {first + 2})"
+            assert col["first_row"] == f"line {first + 2}"
             assert col["runs"][0]["t_s"] == pytest.approx(first / FS)
         else:
             assert name not in sat["gyro"]["columns"]

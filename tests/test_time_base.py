@@ -132,8 +132,8 @@ def test_jitter_beyond_the_tolerance_refused_naming_the_stamp(tmp_path):
     res = run("import", csv, "--map", m, "-o", out / "o.parquet")
     assert res.exit_code == 1
     line = one_line(res)
-    assert "time column 't' (ms) jitters beyond the tolerance: the stamp at data row 300 " \
-           f"(line 302) (t = {late[300] / 1000:g} s) is " in line, line
+    assert "time column 't' (ms) jitters beyond the tolerance: the stamp at line 302 " \
+           f"(t = {late[300] / 1000:g} s) is " in line, line
     assert "off the fitted uniform grid, more than 0.25 x the 9.766 ms sample interval = " \
            "2.441 ms (1 stamp(s) beyond it" in line and "time_base.jitter_tolerance" in line
     assert list(out.iterdir()) == []
@@ -142,7 +142,7 @@ def test_jitter_beyond_the_tolerance_refused_naming_the_stamp(tmp_path):
                    time_base={"jitter_tolerance": 0.45})
     (one,) = import_recording(csv, m)
     tb = one.meta["time_base"]
-    assert tb["residual_max_row"] == "data row 300 (line 302)"
+    assert tb["residual_max_row"] == "line 302"
     assert tb["residual_max_s"] == pytest.approx(late[300] / 1000 - 300 / FS, abs=2e-5)
 
 
@@ -159,7 +159,7 @@ def test_gap_refused_naming_its_time_and_length(tmp_path):
     assert res.exit_code == 1
     length_ms = MS[5100] - MS[4999]
     assert one_line(res).endswith(
-        f"rec.csv: 1 gap(s) in time column 't' (ms), the first after data row 4999 (line 5001) "
+        f"rec.csv: 1 gap(s) in time column 't' (ms), the first after line 5001 "
         f"at t = {MS[4999] / 1000:g} s: {length_ms} ms without a sample (about 100 missing at "
         f"102.4 Hz; a gap is a step over 14.65 ms); split the recording into segments with "
         f"--split-gaps (mapping {m} time_base.gaps: split)"), res.output
@@ -184,10 +184,10 @@ def test_gap_split_into_segments_on_request(tmp_path):
         assert 1.0 / t.meta["sample_interval_s"] == pytest.approx(FS, rel=1e-6)
         assert tb["gaps"] == [] and tb["within_tolerance"] and tb["segments"] == 1
         (gap,) = tb["recording_gaps"]
-        assert gap["after_row"] == "data row 4999 (line 5001)"
+        assert gap["after_row"] == "line 5001"
         assert gap["t_s"] == MS[4999] / 1000 and gap["length_s"] == pytest.approx(
             (MS[5100] - MS[4999]) / 1000) and gap["missing_samples"] == 100
-    assert two.meta["segment"]["first_row"] == "data row 5000 (line 5002)"
+    assert two.meta["segment"]["first_row"] == "line 5002"
     assert one.meta["t0_s"] == two.meta["t0_s"] == 0.0
     # the fitted grid of segment 2 starts at its first stamp (within the rounding)
     assert two.meta["time_base"]["fit_intercept_s"] == pytest.approx(5100 / FS, abs=6e-4)
@@ -212,7 +212,7 @@ def test_rows_out_of_order_refused_or_sorted(tmp_path):
     swapped[[700, 701]] = [701, 700]
     csv, m = timed(tmp_path, [int(v) for v in MS[swapped]], rows=swapped)
     with pytest.raises(ArtefactError, match=r"rows out of time order: column 't' goes back at "
-                       r"data row 701 \(line 703\) \(6836 after 6846; 1 such step\(s\)\); sort "
+                       r"line 703 \(6836 after 6846; 1 such step\(s\)\); sort "
                        r"them with sort \(mapping .* sort: true\)"):
         import_recording(csv, m)
     (good,) = import_recording(*timed(tmp_path, [int(v) for v in MS], name="good.csv"))
@@ -230,8 +230,8 @@ def test_repeated_stamp_refused_even_when_sorting(tmp_path):
     rep = MS.copy()
     rep[51] = rep[50]
     csv, m = timed(tmp_path, [int(v) for v in rep], sort=True)
-    with pytest.raises(ArtefactError, match=r"column 't' repeats the stamp 488 at data row 50 "
-                       r"\(line 52\) and data row 51 \(line 53\) \(1 repeated stamp\(s\)\)"):
+    with pytest.raises(ArtefactError, match=r"column 't' repeats the stamp 488 at line 52 "
+                       r"and line 53 \(1 repeated stamp\(s\)\)"):
         import_recording(csv, m)
 
 
@@ -304,12 +304,12 @@ def test_iso_8601_date_times(tmp_path):
     bad = list(text)
     bad[9] = "yesterday"
     with pytest.raises(ArtefactError, match=r"column 't' has 1 value\(s\) that are not ISO "
-                       r"8601 date-times \(mapping .* time_unit: datetime\), first at data row "
-                       r"9 \('yesterday', line 11\)"):
+                       r"8601 date-times \(mapping .* time_unit: datetime\), first at line "
+                       r"11 \('yesterday'\)"):
         import_recording(*timed(tmp_path, bad, name="bad.csv", unit="datetime"))
     back = list(text)
     back[20], back[21] = text[21], text[20]
-    with pytest.raises(ArtefactError, match=r"goes back at data row 21 \(line 23\) "
+    with pytest.raises(ArtefactError, match=r"goes back at line 23 "
                        + re.escape(f"('{text[20]}' after '{text[21]}'")):
         import_recording(*timed(tmp_path, back, name="back.csv", unit="datetime"))
 

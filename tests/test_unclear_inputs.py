@@ -344,7 +344,11 @@ def _server(kind: str):
             def log_message(self, *a):
                 pass
 
-        httpd = ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+        class Server(ThreadingHTTPServer):
+            def handle_error(self, request, client_address):
+                pass                            # the probe hangs up unasked: no traceback
+
+        httpd = Server(("127.0.0.1", 0), Quiet)
         threading.Thread(target=httpd.serve_forever, daemon=True).start()
         return httpd.server_address[1], lambda: (httpd.shutdown(), httpd.server_close())
     s = socket.socket()
@@ -475,7 +479,7 @@ LEAK_CASES = {
     "extra-fields": (lambda d: _import_case(d, [*_ROWS[:2], "20,1,0,0,0,0,1,5,6", _ROWS[3]]),
                      "line 4 has 9 fields, the rows before it 7"),
     "numbers-as-datetimes": (lambda d: _import_case(d, _ROWS, "datetime"),
-                             "first at data row 0 ('0', line 2)"),
+                             "first at line 2 ('0')"),
     "non-numeric": (lambda d: _import_case(d, [_ROWS[0], "10,x,0,0,0,0,1", *_ROWS[2:]]),
                     "column 'gx' has 1 missing or non-numeric value(s)"),
     "repeated-stamp": (lambda d: _import_case(d, [_ROWS[0], _ROWS[1], "10,1,0,0,0,0,1"]),
@@ -500,3 +504,64 @@ def test_noise_on_a_record_without_noise_says_so_not_scipy(run, kinds, tmp_path)
     (line,) = _one_line(res)
     assert "no noise model fits its curve" in line and "is the stretch static" in line
     assert not any(t in res.output for t in LEAKS), res.output
+
+
+# ------------------------------------------------------------------ B10 one row convention
+def _lines_case(folder: Path, edit):
+    """A CSV with two comment lines and a blank line before the data, so that a data row's
+    index, its count from 1 and its line in the file all differ; ``edit(rows)`` breaks one
+    row and returns the 1-based file line the message must name."""
+    rows = [f"{20 * k},0.01,0,0,0,0,1.0" for k in range(60)]
+    bad_row = edit(rows)
+    head = ["# logger v1", "# 50 Hz", "time_ms,gx,gy,gz,ax,ay,az", ""]
+    (folder / "rec.csv").write_text("\n".join(head + rows) + "\n")
+    (folder / "map.yaml").write_text(yaml.safe_dump(
+        {"columns": {"gyro": ["gx", "gy", "gz"], "accel": ["ax", "ay", "az"],
+                     "time": "time_ms"}, "csv": {"comment": "#"},
+         "gyro_unit": "deg/s", "accel_unit": "g", "time_unit": "ms"}))
+    return len(head) + bad_row + 1          # the file's line of data row ``bad_row``
+
+
+def _non_numeric(rows):
+    rows[30] = rows[30].replace("0.01", "0.0x1")
+    return 30
+
+
+def _gap(rows):
+    del rows[41:46]
+    return 40
+
+
+def _late(rows):
+    rows[25] = rows[25].replace(rows[25].split(",")[0], str(20 * 25 + 7), 1)
+    return 25
+
+
+def _back(rows):
+    rows[10], rows[11] = rows[11], rows[10]
+    return 11
+
+
+def _repeat(rows):
+    rows[12] = rows[11]
+    return 11
+
+
+LINE_CASES = {"non-numeric": (_non_numeric, "first at line {n} ("),
+              "gap": (_gap, "the first after line {n} at t"),
+              "jitter": (_late, "the stamp at line {n} (t ="),
+              "out-of-order": (_back, "goes back at line {n} ("),
+              "repeated": (_repeat, "at line {n} and line {m} (")}
+
+
+@pytest.mark.parametrize("name", list(LINE_CASES))
+def test_import_messages_name_the_files_1_based_line(run, tmp_path, name):
+    edit, fragment = LINE_CASES[name]
+    n = _lines_case(tmp_path, edit)
+    assert (tmp_path / "rec.csv").read_text().splitlines()[n - 1].strip()     # a data line
+    res = run("import", tmp_path / "rec.csv", "--map", tmp_path / "map.yaml", "--no-check",
+              "all", "-o", tmp_path / "o.parquet")
+    assert res.exit_code == 1, res.output
+    (line,) = _one_line(res)
+    assert fragment.format(n=n, m=n + 1) in line, line
+    assert "data row" not in line and "row " not in line.replace("header row", ""), line

@@ -3,7 +3,8 @@
 Both give the same interface to the importer: the number of rows, the values of a named
 column or array as floats (refusing missing or non-numeric values by row and column), a
 scalar (an archive's sampling rate), and the words messages use ("column" or "array", a
-data row with its line number).
+place in the file: a CSV's 1-based line number, as editors show it, and an archive's
+0-based array index, as numpy indexes it).
 """
 
 from __future__ import annotations
@@ -29,8 +30,8 @@ class Source:
         raise NotImplementedError
 
     def row(self, i: int) -> str:
-        """Data row ``i`` (0-based) as messages name it."""
-        return f"data row {i}"
+        """Data row ``i`` (0-based) as messages name it: an archive's array index."""
+        return f"index {i}"
 
     def missing(self, name: str, key: str, mapping: str) -> ArtefactError:
         return ArtefactError(f"{self.where}: no {self.noun} {name!r} (mapping {mapping} "
@@ -79,8 +80,12 @@ class CsvSource(Source):
                 f"({self.dialect.text()})")
 
     def row(self, i):
-        line = f" (line {int(self.lines[i])})" if self.lines is not None else ""
-        return f"data row {i}{line}"
+        """Data row ``i`` (0-based) as messages name it: its 1-based line in the file (or,
+        when quoted fields span lines and the lines are not known, the 1-based count of
+        data rows)."""
+        if self.lines is not None:
+            return f"line {int(self.lines[i])}"
+        return f"data row {i + 1} (counted from 1)"
 
     def _column(self, name, key, mapping):
         if not self.has(name):
@@ -110,13 +115,10 @@ class CsvSource(Source):
                 r = int(np.argmax(bad))
                 what = "missing or non-numeric" if not nan_ok else "non-numeric or infinite"
                 raise ArtefactError(f"{self.where}: column {name!r} has {int(bad.sum())} "
-                                    f"{what} value(s), first at data row {r} "
-                                    f"({_cell(raw.iloc[r])}{self._line(r)})")
+                                    f"{what} value(s), first at {self.row(r)} "
+                                    f"({_cell(raw.iloc[r])})")
             out[:, j] = col
         return out, list(names)
-
-    def _line(self, r):
-        return f", line {int(self.lines[r])}" if self.lines is not None else ""
 
 
     def labels(self, name, key, mapping):
@@ -133,8 +135,8 @@ class CsvSource(Source):
             r = int(np.argmax(bad))
             raise ArtefactError(f"{self.where}: column {name!r} has {int(bad.sum())} value(s) "
                                 f"that are not ISO 8601 date-times (mapping {mapping} "
-                                f"time_unit: datetime), first at data row {r} "
-                                f"({_cell(raw.iloc[r])}{self._line(r)})")
+                                f"time_unit: datetime), first at {self.row(r)} "
+                                f"({_cell(raw.iloc[r])})")
         ns = stamps.dt.as_unit("ns").astype("int64").to_numpy()
         return ns, [str(v) for v in raw.tolist()]
 
@@ -222,7 +224,7 @@ class NpzSource(Source):
             r, j = (int(v) for v in np.argwhere(bad)[0])
             raise ArtefactError(f"{self.where}: {self.noun} {labels[j]!r} has "
                                 f"{int(bad[:, j].sum())} NaN or infinite value(s), first at "
-                                f"row {r} ({float(out[r, j])!r})")
+                                f"{self.row(r)} ({float(out[r, j])!r})")
         return out, labels
 
     def labels(self, name, key, mapping):
@@ -253,7 +255,7 @@ class NpzSource(Source):
         bad = np.isnat(ns)
         if bad.any():
             raise ArtefactError(f"{self.where}: array {name!r} has {int(bad.sum())} NaT "
-                                f"value(s), first at row {int(np.argmax(bad))}")
+                                f"value(s), first at {self.row(int(np.argmax(bad)))}")
         return ns.astype(np.int64), [str(v) for v in ns]
 
     def integers(self, name):
