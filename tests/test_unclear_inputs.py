@@ -212,6 +212,11 @@ def kinds(tmp_path_factory):
     ok("calibrate", d / "session.parquet", "-o", d / "cal.yaml", "-q")
     ok("simulate", "motion", "--set", "duration=1", "-o", d / "imu.parquet", "-q")
     (d / "al.yaml").write_text(yaml.safe_dump({"kind": "alignment", "version": 1}))
+    real = REPO / "configs" / "real"
+    mapping = yaml.safe_load((real / "ferraris_mapping.yaml").read_text())
+    mapping["schedule"] = str(d / "cal.yaml")                 # a calibration as the schedule
+    mapping["sections_json"] = str(real / "example_ferraris_session_list.json")
+    (d / "schedule_is_cal.yaml").write_text(yaml.safe_dump(mapping))
     return d
 
 
@@ -246,6 +251,9 @@ WRONG_KIND = [
      "expected an alignment study config"),
     (("calibrate", "--study", "-c", C + "/thesis/fig4.yaml"), "this is a motion config",
      "expected a calibration study config"),
+    (("import", "{repo}/configs/real/example_ferraris_session.csv", "--map",
+      "{d}/schedule_is_cal.yaml"), "cal.yaml: this is a calibration file",
+     "expected a calibration schedule"),
     (("advise", "-e", "{d}/cal.yaml"), "this is a calibration file",
      "expected an advise environment"),
     (("advise", "-e", C + "/thesis/fig4.yaml"), "this is a motion config",
