@@ -232,16 +232,18 @@ def test_damaged_and_missing_artefacts_are_named_and_the_rest_is_built(run_dir, 
     assert status["table1_calibration_accelerometers"].status == "missing"
     assert "no suitable calibration_study" in status["table1_calibration_accelerometers"].reason
     assert status["table2_calibration_gyros"].status == "built"     # the other study
-    assert status["fig4_yaw_error"].status == "built"
-    # fig4's optional cross-check input is the damaged sweep: fig4 is still built, without
-    # the cross-check
-    assert (out / "fig4_yaw_error.png").stat().st_size > 1000
+    # fig4's optional cross-check input is the damaged sweep: there but unreadable, it is
+    # not passed over silently — fig4 is damaged too, naming it
+    assert status["fig4_yaw_error"].status == "damaged"
+    assert "optional input sweep is damaged" in status["fig4_yaw_error"].reason
+    assert str(sweep) in status["fig4_yaw_error"].reason
+    assert not (out / "fig4_yaw_error.png").exists()
     html = (out / "index.html").read_text(encoding="utf-8")
     assert "Not built:" in html
     assert "damaged" in html and "missing" in html
     assert str(sweep) in html
     assert "phase/sweep.parquet" in html
-    assert summary.line().startswith("report: 2 built, 2 missing, 2 damaged")
+    assert summary.line().startswith("report: 1 built, 2 missing, 3 damaged")
 
 
 def test_wrong_content_and_bug_in_one_item_do_not_stop_the_others(run_dir, tmp_path):
