@@ -573,3 +573,11 @@ def test_import_messages_name_the_files_1_based_line(run, tmp_path, name):
     (line,) = _one_line(res)
     assert fragment.format(n=n, m=n + 1) in line, line
     assert "data row" not in line and "row " not in line.replace("header row", ""), line
+
+
+def test_jitter_is_not_split_into_segments_either(run, tmp_path):
+    t = 20.0 * np.arange(400) + np.random.default_rng(0).uniform(-7, 7, 400)
+    csv, mp = _csv(tmp_path, t)
+    res = run("import", csv, "--map", mp, "--split-gaps", "-o", tmp_path / "o.parquet")
+    assert res.exit_code == 1 and "jitters, it does not gap" in res.output, res.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["map.yaml", "rec.csv"]

@@ -274,8 +274,9 @@ def enforce(tb: TimeBase, t: np.ndarray, row: Callable[[int], str], t0: float, s
         the file (the caller adds it).
     """
     found = gaps(tb, t, row, t0)
-    if found and not split:
+    if found:                        # jitter taken for gaps is neither refused nor split as such
         _refuse_jitter_taken_for_gaps(tb, t, found, mapping)
+    if found and not split:
         g = found[0]
         clock = f" ({g['source_t_s']:.9g} s on the recording's clock)" if t0 != 0.0 else ""
         raise ArtefactError(
