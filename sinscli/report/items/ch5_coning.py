@@ -23,7 +23,7 @@ CLAIM = ("Chapter 5, coning of 1° at 2 Hz with ε = 90°: yaw and roll oscillat
 @figure("ch5_coning_attitude", order=93,
         title="Chapter 5 — coning 1° / 2 Hz: attitude and error",
         claim=CLAIM,
-        attitude=parquet("ch5/coning.attitude.parquet", "attitude"),
+        attitude=parquet("ch5/coning.attitude.parquet", "attitude", method="SAKS3h4"),
         imu=parquet("ch5/coning.parquet", "imu"))
 def ch5_coning_attitude(src: Sources) -> Output:
     from sinscli.report.chapter5 import coning_figures

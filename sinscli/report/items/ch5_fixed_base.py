@@ -26,8 +26,9 @@ CLAIM = ("Chapter 5, fixed base: integrated without the Earth-rate term, the att
         title="Chapter 5 — fixed base: attitude error relative to inertial space and to the "
               "geographic frame",
         claim=CLAIM,
-        geographic=parquet("ch5/fixed_base.attitude.parquet", "attitude"),
-        inertial=parquet("ch5/fixed_base.attitude_inertial.parquet", "attitude"),
+        geographic=parquet("ch5/fixed_base.attitude.parquet", "attitude", method="SAKS3h4"),
+        inertial=parquet("ch5/fixed_base.attitude_inertial.parquet", "attitude",
+                         method="SAKS3h4"),
         imu=parquet("ch5/fixed_base.parquet", "imu"))
 def ch5_fixed_base_attitude(src: Sources) -> Output:
     from sinscli.report.chapter5 import earth_rate_drift, error_rotvec, static_change

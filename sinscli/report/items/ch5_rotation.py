@@ -23,8 +23,8 @@ AXES = "xyz"
 @figure("ch5_rotation_attitude", order=92,
         title=f"Chapter 5 — 1 s rotations at {CH5_ROTATION_RATE_DEG_S:g} °/s: angle turned and error",
         claim=CLAIM,
-        **{f"attitude_{a}": parquet(f"ch5/rotation_{a}.attitude.parquet", "attitude")
-           for a in AXES},
+        **{f"attitude_{a}": parquet(f"ch5/rotation_{a}.attitude.parquet", "attitude",
+                                    method="SAKS3h4") for a in AXES},
         **{f"imu_{a}": parquet(f"ch5/rotation_{a}.parquet", "imu") for a in AXES})
 def ch5_rotation_attitude(src: Sources) -> Output:
     from sinscli.report.attitude_figures import dcms

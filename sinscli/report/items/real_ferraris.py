@@ -22,10 +22,10 @@ CLAIM = ("Real signals (our check, not a thesis figure): each hand turn of the F
 @figure("real_ferraris_turns", order=95,
         title="Real Ferraris session — the three hand turns integrated, calibrated and not",
         claim=CLAIM,
-        **{f"cal_{s}": parquet(f"ch5/real/ferraris_{s}.calibrated.parquet", "attitude")
-           for s in SECTIONS},
-        **{f"raw_{s}": parquet(f"ch5/real/ferraris_{s}.uncalibrated.parquet", "attitude")
-           for s in SECTIONS})
+        **{f"cal_{s}": parquet(f"ch5/real/ferraris_{s}.calibrated.parquet", "attitude",
+                               method="SAKS3h4") for s in SECTIONS},
+        **{f"raw_{s}": parquet(f"ch5/real/ferraris_{s}.uncalibrated.parquet", "attitude",
+                               method="SAKS3h4") for s in SECTIONS})
 def real_ferraris_turns(src: Sources) -> Output:
     from sinscli.attitude import orthonormalize, rotvec_from_dcm
     from sinscli.report.attitude_figures import dcms

@@ -22,8 +22,8 @@ CLAIM = ("Real signals (our check, not a thesis figure): the hand-held VQF recor
 @figure("real_vqf_attitude", order=96,
         title="Real VQF recording — attitude from the leveled start, with and without the bias",
         claim=CLAIM,
-        attitude=parquet("ch5/real/vqf.attitude.parquet", "attitude"),
-        no_bias=parquet("ch5/real/vqf.attitude_no_bias.parquet", "attitude"),
+        attitude=parquet("ch5/real/vqf.attitude.parquet", "attitude", method="SAKS3h4"),
+        no_bias=parquet("ch5/real/vqf.attitude_no_bias.parquet", "attitude", method="SAKS3h4"),
         imu=parquet("ch5/real/vqf.parquet", "imu"),
         alignment=yaml_artefact("ch5/real/vqf.alignment.yaml", "alignment"))
 def real_vqf_attitude(src: Sources) -> Output:
