@@ -259,8 +259,13 @@ def time_span(ctx, param, value):
     except ValueError:
         raise click.BadParameter(f"{value!r} is not T0:T1 or T0: (seconds, e.g. 0:60 or "
                                  "30:)") from None
-    if not (math.isfinite(t0) and not math.isnan(t1)):
-        raise click.BadParameter(f"{value!r}: T0 must be a finite number of seconds")
+    # T1 = inf only from an empty end (T0:): "0:inf" or "0:nan" typed out are refused
+    open_end = value.split(":")[-1].strip() == ""
+    bad = [n for n, v in (("T0", t0), ("T1", t1))
+           if not (math.isfinite(v) or (n == "T1" and open_end))]
+    if bad:
+        raise click.BadParameter(f"{value!r}: {' and '.join(bad)} is not a finite time in "
+                                 "seconds (e.g. 0:60, or 30: to the end)")
     if not t1 > t0:
         raise click.BadParameter(f"{value!r}: T1 must be after T0")
     return [t0, t1]
