@@ -28,6 +28,7 @@ from sinscli.alignment.detector import (AlignmentError, check_static, detect_sta
                                         record_floor, window_figures)
 from sinscli.alignment.leveling import gyrocompass as triad_gyrocompass
 from sinscli.alignment.leveling import level, local_axes, yaw_from_heading
+from sinscli.alignment.detector import window_rows
 from sinscli.alignment.provenance import calibration_provenance, check_latitude
 from sinscli.earth import EARTH_RATE_RAD_S
 
@@ -101,21 +102,6 @@ def gyrocompass_checks(f_mean, w_mean, latitude, gravity, accel_err, gyro_err, s
     return checks, c, acc, reason
 
 
-def _window_rows(t, window, where) -> slice:
-    t0, t1 = window
-    tol = 1e-9 * max(1.0, abs(t0), abs(t1))
-    idx = np.flatnonzero((t >= t0 - tol) & (t <= t1 + tol))
-    step = float(t[1] - t[0]) if len(t) > 1 else 0.0
-    if len(t) and (t0 < t[0] - tol - step or t1 > t[-1] + tol + step):   # a sample's width
-        how = "reaches outside" if len(idx) else "lies outside"
-        raise AlignmentError(f"{where}: window {t0:g}:{t1:g} s {how} the record (time stamps "
-                             f"{t[0]:g} to {t[-1]:g} s); give a window within them")
-    if len(idx) < 2:
-        raise AlignmentError(f"{where}: window {t0:g}:{t1:g} s holds {len(idx)} sample(s) "
-                             f"(the record's time stamps run from {t[0]:g} to {t[-1]:g} s)")
-    return slice(int(idx[0]), int(idx[-1]) + 1)
-
-
 def align(gyro, accel, t, sample_interval_s: float, latitude: float, *, height_m: float = 0.0,
           frame: str = "enu-rfu", window=None, detector: DetectorConfig | None = None,
           gyrocompass: GyrocompassConfig | None = None, heading: str = "auto",
@@ -172,7 +158,7 @@ def align(gyro, accel, t, sample_interval_s: float, latitude: float, *, height_m
     g = float(normal_gravity(latitude, height_m))
     floor = record_floor(gyro, accel, fs, det, where)
     if window is not None:
-        rows = _window_rows(t, window, where)
+        rows = window_rows(t, window, where)
         label, found = f"{where}: window {window[0]:g}:{window[1]:g} s", {}
     else:
         rows, found = detect_static(gyro, accel, t, fs, det, g, floor, where)

@@ -174,3 +174,20 @@ def detect_static(gyro, accel, t, fs, det: DetectorConfig, gravity: float, floor
                              "'detector' keys)")
     a, b = max(good, key=lambda r: r[1] - r[0]) if det.choose == "longest" else good[0]
     return slice(int(a), int(b)), found
+
+
+def window_rows(t, window, where) -> slice:
+    """The rows of stamps ``t`` (s) inside ``window = (t0, t1)`` s; AlignmentError naming
+    ``where`` when it reaches outside the record (by more than a sample) or holds < 2."""
+    t0, t1 = window
+    tol = 1e-9 * max(1.0, abs(t0), abs(t1))
+    idx = np.flatnonzero((t >= t0 - tol) & (t <= t1 + tol))
+    step = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    if len(t) and (t0 < t[0] - tol - step or t1 > t[-1] + tol + step):   # a sample's width
+        how = "reaches outside" if len(idx) else "lies outside"
+        raise AlignmentError(f"{where}: window {t0:g}:{t1:g} s {how} the record (time stamps "
+                             f"{t[0]:g} to {t[-1]:g} s); give a window within them")
+    if len(idx) < 2:
+        raise AlignmentError(f"{where}: window {t0:g}:{t1:g} s holds {len(idx)} sample(s) "
+                             f"(the record's time stamps run from {t[0]:g} to {t[-1]:g} s)")
+    return slice(int(idx[0]), int(idx[-1]) + 1)
