@@ -89,6 +89,43 @@ def test_written_as_the_extension_says(made, tmp_path, name, magic):
 def test_refusals_name_the_problem_and_write_nothing(made, tmp_path):
     r = CliRunner().invoke(cli, ["plot", str(made / "att.parquet"), "-o", str(tmp_path / "a.jpg")])
     assert r.exit_code == 2 and ".png, .svg, .pdf" in r.output
-    r = CliRunner().invoke(cli, ["plot", str(made / "n.yaml"), "-o", str(tmp_path / "a.png")])
+    (tmp_path / "in").mkdir()
+    bad = tmp_path / "in" / "att.parquet"
+    bad.write_bytes(b"not a parquet")
+    r = CliRunner().invoke(cli, ["plot", str(bad), "-o", str(tmp_path / "a.png")])
     assert r.exit_code == 1 and "not a readable Parquet file" in r.output
-    assert not any(tmp_path.iterdir())
+    assert not (tmp_path / "a.png").exists()
+
+
+def test_calibration_residuals_per_position(made, tmp_path):
+    import yaml
+
+    _run("calibrate", made / "sess.parquet", "-o", tmp_path / "cal.yaml")
+    doc = yaml.safe_load((tmp_path / "cal.yaml").read_text())
+    fig = figure_of(tmp_path / "cal.yaml")
+    names = list(doc["positions"])
+    top = fig.axes[0]
+    heights = [p.get_height() for p in top.patches]
+    want = [doc["positions"][n]["accel"]["norm_error_m_s2"] * 1e3 for n in names
+            if "norm_error_m_s2" in doc["positions"][n].get("accel", {})]
+    assert np.allclose(heights, want, rtol=1e-15) and "mm/s²" in top.get_ylabel()
+    assert [t.get_text() for t in fig.axes[-1].get_xticklabels()] == names
+    gyro = next(ax for ax in fig.axes if ax.get_ylabel().startswith("gyro"))
+    before = _line(gyro, "gyro: before")[1]
+    assert np.allclose(before, [np.degrees(doc["positions"][n]["gyro"]["mean_error_before"])
+                                for n in names], rtol=1e-15)
+    res = CliRunner().invoke(cli, ["plot", str(tmp_path / "cal.yaml"), "-o",
+                                   str(tmp_path / "cal.svg")])
+    assert res.exit_code == 0 and (tmp_path / "cal.svg").read_text().startswith("<?xml")
+
+
+def test_noise_yaml_draws_its_curve_and_other_yaml_kinds_are_refused(made, tmp_path):
+    fig = figure_of(made / "n.yaml")
+    curve = read_table(made / "n.curve.parquet").data
+    x, y = _line(fig.axes[0], "gyro_x")
+    assert np.array_equal(x, curve["tau"]) and np.array_equal(y, curve["adev_gyro_x"])
+    (tmp_path / "m.yaml").write_text("columns: {gyro: [a, b, c]}\n")
+    res = CliRunner().invoke(cli, ["plot", str(tmp_path / "m.yaml"), "-o",
+                                   str(tmp_path / "m.png")])
+    assert res.exit_code == 1 and "has no figure" in res.output
+    assert not (tmp_path / "m.png").exists()

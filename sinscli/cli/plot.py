@@ -18,7 +18,9 @@ from sinscli.cli.options import OutputFile, force_option, input_argument, quiet_
 def plot(artefact, output, title, force, quiet):
     """Draw an artefact: an attitude (angles in degrees, errors against truth or the
     reference when present), an IMU record (rates, specific force, sections, the static
-    windows the detector finds), an Allan deviation curve, a coning sweep.
+    windows the detector finds), an Allan deviation curve (or a noise YAML's), a coning
+    sweep, a calibration YAML (per position: |calibrated f| - g, and each triad's mean
+    error before and after).
 
     \b
     Example:

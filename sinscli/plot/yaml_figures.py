@@ -1,0 +1,81 @@
+"""Figures of the YAML artefacts: a calibration's residuals per position, and a noise
+analysis's Allan curve (its ``curve_file``).
+
+The calibration figure is the check an engineer makes of a calibration: per position of
+the session, ``|calibrated mean f| − g`` (mm/s²; zero for a perfect accelerometer
+calibration whatever the pose), and where the calibration reports them, the mean error of
+each triad's outputs against the position's nominal input before and after calibration
+(log scale: the calibration should take it down by orders of magnitude).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sinscli.errors import ArtefactError
+
+
+def calibration(doc: dict, title: str):
+    """Residuals per position of a calibration document (``sinscli calibrate``'s YAML)."""
+    from sinscli.plot.figures import _legend, _plt
+
+    positions = doc.get("positions")
+    if not isinstance(positions, dict) or not positions:
+        raise ArtefactError("the calibration has no 'positions' to draw")
+    names = list(positions)
+    x = np.arange(len(names))
+
+    def values(triad, key):
+        return np.array([float((positions[n].get(triad) or {}).get(key, np.nan))
+                         for n in names])
+
+    norm = values("accel", "norm_error_m_s2") * 1e3
+    panels = [("norm", norm)] if np.isfinite(norm).any() else []
+    for triad, scale, unit in (("accel", 1.0, "m/s²"), ("gyro", np.degrees(1.0), "deg/s")):
+        before, after = values(triad, "mean_error_before"), values(triad, "mean_error_after")
+        if np.isfinite(before).any() or np.isfinite(after).any():
+            panels.append((triad, (before * scale, after * scale, unit)))
+    if not panels:
+        raise ArtefactError("the calibration's positions hold no residuals to draw")
+    plt = _plt()
+    fig, axs = plt.subplots(len(panels), 1, figsize=(max(7.0, 0.35 * len(names) + 3.0),
+                                                     2.6 * len(panels) + 0.8),
+                            sharex=True, squeeze=False)
+    for ax, (kind, data) in zip(axs[:, 0], panels):
+        if kind == "norm":
+            ok = np.isfinite(data)
+            ax.bar(x[ok], data[ok], color="C0", width=0.6, label="|calibrated f| − g")
+            ax.axhline(0.0, color="k", lw=0.6)
+            ax.set_ylabel("|f| − g, mm/s²")
+        else:
+            before, after, unit = data
+            # a position the estimator fits exactly (three rotations for nine gyro
+            # coefficients) has a residual at the rounding floor: not drawn, but said
+            exact = np.isfinite(after) & (after <= 1e-9 * np.nanmax(before))
+            shown = np.where(exact, np.nan, after)
+            ax.semilogy(x, before, "o", color="C3", ms=4, label=f"{kind}: before")
+            fitted = [n for n, e in zip(names, exact) if e]
+            note = f" ({', '.join(fitted)}: fitted exactly, not drawn)" if fitted else ""
+            ax.semilogy(x, shown, "s", color="C2", ms=4, label=f"{kind}: after{note}")
+            ax.set_ylabel(f"{kind} mean error, {unit}")
+        ax.grid(True, which="both", lw=0.3)
+        _legend(ax)
+    axs[-1, 0].set_xticks(x, names, rotation=60 if len(names) > 12 else 0, fontsize=8)
+    axs[-1, 0].set_xlabel("position")
+    axs[0, 0].set_title(f"{title}: method {doc.get('method')}")
+    fig.tight_layout()
+    return fig
+
+
+def noise_curve(doc: dict, path: Path, title: str):
+    """The Allan curve a noise-terms YAML names (``curve_file``, beside it)."""
+    from sinscli.io import read_table
+    from sinscli.plot.figures import allan
+
+    name = doc.get("curve_file")
+    if not isinstance(name, str):
+        raise ArtefactError("the noise analysis names no 'curve_file' to draw")
+    curve = Path(path).parent / name
+    return allan(read_table(curve, "allan_curve"), title)
