@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sinscli.errors import ArtefactError, SinsError, UsageError
+from sinscli.errors import SinsError, UsageError
 
 #: formats matplotlib writes that a user asks for by extension
 FORMATS = (".png", ".svg", ".pdf")
@@ -22,7 +22,7 @@ FORMATS = (".png", ".svg", ".pdf")
 ARCSEC_BELOW_DEG = 0.05
 
 
-def _plt():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -31,7 +31,7 @@ def _plt():
     return plt
 
 
-def _legend(ax):
+def legend_outside(ax):
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
 
 
@@ -46,7 +46,7 @@ def _error_scale(values_rad) -> tuple[float, str]:
 def attitude(table, title):
     """yaw, pitch, roll (deg) against t; the errors against truth and against the
     reference, when the table holds them, in a panel below."""
-    plt = _plt()
+    plt = pyplot()
     d = table.data
     errs = [c for c in ("err_yaw", "err_pitch", "err_roll", "err_angle") if c in d]
     refs = [c for c in ("ref_err_yaw", "ref_err_pitch", "ref_err_roll", "ref_err_angle")
@@ -60,7 +60,7 @@ def attitude(table, title):
         if c in d:
             axes[0].plot(t, np.degrees(d[c].to_numpy()), lw=0.9, label=c)
     axes[0].set_ylabel("angle, deg")
-    _legend(axes[0])
+    legend_outside(axes[0])
     for ax, cols, what in ((axes[1] if errs else None, errs, "error against truth"),
                            (axes[-1] if refs else None, refs, "error against reference")):
         if ax is None:
@@ -69,7 +69,7 @@ def attitude(table, title):
         for c in cols:
             ax.plot(t, d[c].to_numpy() * k, lw=0.9, label=c)
         ax.set_ylabel(f"{what}, {unit}")
-        _legend(ax)
+        legend_outside(ax)
     axes[-1].set_xlabel("time, s")
     for ax in axes:
         ax.grid(True, lw=0.3)
@@ -90,7 +90,7 @@ def imu(table, title):
     shaded."""
     from sinscli.io.schemas import ACCEL, GYRO
 
-    plt = _plt()
+    plt = pyplot()
     d, units = table.data, table.units
     t = d["t"].to_numpy()
     dt = float(table.meta.get("sample_interval_s") or np.median(np.diff(t)))
@@ -139,7 +139,7 @@ def imu(table, title):
     for ax in axes:
         _spans(ax, t, runs, "C2", "static (detector)")
         ax.grid(True, lw=0.3)
-        _legend(ax)
+        legend_outside(ax)
     axes[-1].set_xlabel("time, s")
     axes[0].set_title(title, pad=18 if "section" in d else 6)
     fig.tight_layout()
@@ -151,7 +151,7 @@ def allan(table, title):
     fitted model where the curve holds it; gyros and accelerometers apart."""
     from sinscli.noise.curve import axes_in, column
 
-    plt = _plt()
+    plt = pyplot()
     d = table.data
     axes_have = axes_in(table)
     groups = [[a for a in axes_have if a.startswith("gyro")],
@@ -174,7 +174,7 @@ def allan(table, title):
         ax.set_xlabel("averaging time τ, s")
         ax.set_ylabel(f"Allan deviation, {unit}")
         ax.grid(True, which="both", lw=0.3)
-        _legend(ax)
+        legend_outside(ax)
     axs[0][0].set_title(title)
     fig.tight_layout()
     return fig
@@ -183,7 +183,7 @@ def allan(table, title):
 def sweep(table, title):
     """|drift| (deg/h) against μ, log–log, one line per method (and ε), the law's
     prediction dashed where the sweep holds it."""
-    plt = _plt()
+    plt = pyplot()
     d = table.data
     fig, ax = plt.subplots(figsize=(9.5, 5.2))
     groups = list(d.groupby(["method", "epsilon"], sort=False))
@@ -202,7 +202,7 @@ def sweep(table, title):
     ax.set_ylabel("|drift|, deg/h (dashed: the law)")
     ax.grid(True, which="both", lw=0.3)
     if len(groups) <= 24:
-        _legend(ax)
+        legend_outside(ax)
     ax.set_title(title)
     fig.tight_layout()
     return fig
@@ -210,48 +210,6 @@ def sweep(table, title):
 
 #: schema or YAML kind -> drawer
 DRAWERS = {"attitude": attitude, "imu": imu, "allan_curve": allan, "coning_sweep": sweep}
-
-
-#: YAML artefact kinds with a figure (:mod:`sinscli.plot.yaml_figures`)
-YAML_KINDS = ("calibration", "noise_terms")
-
-
-def figure_of(path, title: str | None = None):
-    """The figure of the artefact at ``path``: a Parquet's schema's drawer, or a
-    calibration's residuals per position, or a noise analysis's Allan curve."""
-    from sinscli.io import read_table
-
-    if Path(path).suffix.lower() in (".yaml", ".yml"):
-        return _yaml_figure(path, title)
-    table = read_table(path)
-    name = table.meta.get("schema")
-    if name not in DRAWERS:
-        raise ArtefactError(f"{path}: schema {name!r} has no figure; `sinscli plot` draws "
-                            f"{', '.join(sorted(DRAWERS))} tables and {', '.join(YAML_KINDS)} "
-                            "YAMLs")
-    return DRAWERS[name](table, title or f"{Path(path).name} ({name})")
-
-
-def _yaml_figure(path, title):
-    from sinscli.io.yaml_io import read_yaml
-    from sinscli.plot import yaml_figures
-
-    doc = read_yaml(path)
-    kind = doc.get("kind") if isinstance(doc, dict) else None
-    if kind not in YAML_KINDS:
-        raise ArtefactError(f"{path}: a YAML of kind {kind!r} has no figure; `sinscli plot` "
-                            f"draws {', '.join(YAML_KINDS)} YAMLs and "
-                            f"{', '.join(sorted(DRAWERS))} tables")
-    from sinscli.io import read_yaml_artefact
-
-    doc = read_yaml_artefact(path, kind)          # checked whole (end marker, version)
-    label = title or f"{Path(path).name} ({kind})"
-    try:
-        if kind == "calibration":
-            return yaml_figures.calibration(doc, label)
-        return yaml_figures.noise_curve(doc, Path(path), label)
-    except ArtefactError as exc:
-        raise exc.located(path)
 
 
 def save(fig, path) -> Path:
@@ -264,5 +222,5 @@ def save(fig, path) -> Path:
                          f"{', '.join(FORMATS)}")
     with atomic_path(path, force=True) as tmp:
         fig.savefig(tmp, format=suffix[1:], dpi=120)
-    _plt().close(fig)
+    pyplot().close(fig)
     return Path(path)

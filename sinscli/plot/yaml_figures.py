@@ -19,7 +19,7 @@ from sinscli.errors import ArtefactError
 
 def calibration(doc: dict, title: str):
     """Residuals per position of a calibration document (``sinscli calibrate``'s YAML)."""
-    from sinscli.plot.figures import _legend, _plt
+    from sinscli.plot.figures import legend_outside, pyplot
 
     positions = doc.get("positions")
     if not isinstance(positions, dict) or not positions:
@@ -39,7 +39,7 @@ def calibration(doc: dict, title: str):
             panels.append((triad, (before * scale, after * scale, unit)))
     if not panels:
         raise ArtefactError("the calibration's positions hold no residuals to draw")
-    plt = _plt()
+    plt = pyplot()
     fig, axs = plt.subplots(len(panels), 1, figsize=(max(7.0, 0.35 * len(names) + 3.0),
                                                      2.6 * len(panels) + 0.8),
                             sharex=True, squeeze=False)
@@ -61,7 +61,7 @@ def calibration(doc: dict, title: str):
             ax.semilogy(x, shown, "s", color="C2", ms=4, label=f"{kind}: after{note}")
             ax.set_ylabel(f"{kind} mean error, {unit}")
         ax.grid(True, which="both", lw=0.3)
-        _legend(ax)
+        legend_outside(ax)
     axs[-1, 0].set_xticks(x, names, rotation=60 if len(names) > 12 else 0, fontsize=8)
     axs[-1, 0].set_xlabel("position")
     axs[0, 0].set_title(f"{title}: method {doc.get('method')}")
