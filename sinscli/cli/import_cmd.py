@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import click
@@ -82,9 +83,49 @@ def import_cmd(recording, mapping, guess, topic, output, sort, split_gaps, fill_
       sinscli import configs/real/example_ferraris_session.csv --guess
     """
     if guess:
-        return _guess(recording, mapping, output)
+        with _from_stdin(recording, None) as recording:
+            return _guess(recording, mapping, output)
     if output is None:
         raise click.UsageError("Missing option '-o' / '--output'.")
+    if recording is not None and str(recording) == "-":
+        from sinscli.cli.outputs import prepare_outputs
+
+        prepare_outputs([output], [mapping], force)
+    with _from_stdin(recording, output) as recording:
+        _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_check,
+                force, quiet)
+
+
+@contextlib.contextmanager
+def _from_stdin(recording, output):
+    """``recording`` as given, or for ``-`` the standard input spooled to a temporary file
+    beside ``output`` (the system's temporary folder without one), removed afterwards;
+    errors then name "standard input"."""
+    if recording is None or str(recording) != "-":
+        yield recording
+        return
+    import sys
+    import tempfile
+
+    from sinscli.errors import SinsError
+    from sinscli.io.temporaries import unlink
+    from sinscli.recordings.stdin_spool import renamed, spool
+
+    if sys.stdin.isatty():
+        raise click.UsageError("RECORDING '-' reads standard input, which is a terminal here: "
+                               "pipe a recording into it (cat rec.csv | sinscli import - ...)")
+    folder = Path(output).parent if output is not None else Path(tempfile.gettempdir())
+    tmp = spool(sys.stdin.buffer, folder)
+    try:
+        yield tmp
+    except SinsError as exc:
+        raise renamed(exc, tmp) from None
+    finally:
+        unlink(tmp)
+
+
+def _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_check, force,
+            quiet):
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.io import atomic_set, write_table
@@ -109,6 +150,13 @@ def import_cmd(recording, mapping, guess, topic, output, sort, split_gaps, fill_
     tables = import_recording(recording, mapping, no_check=no_check, sort=sort,
                               split_gaps=split_gaps, fill_gaps=fill_gaps, topic=topic)
     tables = tables if isinstance(tables, list) else [tables]
+    from sinscli.io.temporaries import TMP_TAG
+
+    if recording is not None and TMP_TAG in Path(recording).name:
+        from sinscli.recordings.stdin_spool import STDIN_NAME
+
+        for table in tables:                 # not the spool's name, gone after the run
+            table.meta["source"] = STDIN_NAME
     split = split_gaps or tables[0].meta["mapping_config"]["time_base"]["gaps"] == "split"
     paths = ([sibling(output, SEGMENT_SUFFIX.format(k=k + 1)) for k in range(len(tables))]
              if split else [output])
@@ -165,7 +213,14 @@ def _guess(recording, mapping, output):
     if is_bag(recording):
         raise click.UsageError(f"{recording} is a ROS bag, which needs no mapping: sinscli "
                                f"import {recording} -o OUT.parquet")
-    click.echo(guess_mapping(recording).text(), nl=False)
+    text = guess_mapping(recording).text()
+    from sinscli.io.temporaries import TMP_TAG
+
+    if TMP_TAG in Path(recording).name:      # piped in: the proposal cannot name a file
+        text = (text.replace(f'source: "{Path(recording).name}"\n', "")
+                .replace(f"source: {Path(recording).name}\n", "")
+                .replace(str(recording), "-"))
+    click.echo(text, nl=False)
 
 
 def _stale_segments(output: Path, count: int) -> list[Path]:
