@@ -69,6 +69,7 @@ def import_cmd(recording, mapping, guess, topic, output, sort, split_gaps, fill_
     (each with its own time column) and takes no RECORDING (sinscli import --map MAP.yaml
     -o OUT.parquet): the base sensor's stamps become the record's, the other sensor is
     interpolated onto them, and the skew between the two is measured and reported.
+    RECORDING '-' reads standard input (a CSV, gzip or .npz piped in).
     --guess prints a proposed mapping for RECORDING instead (columns, units and time unit
     inferred from the header and the data, each inference in a comment, FILL_IN where
     the file cannot tell) and writes nothing; every key: docs/mapping.md.
