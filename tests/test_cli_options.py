@@ -184,3 +184,13 @@ def test_an_output_named_with_another_extension_is_refused(name, made, tmp_path)
         argv[i] = "-"
         res = CliRunner().invoke(cli, argv)
         assert res.exit_code == 2 and "standard output" in res.output, res.output
+
+
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+def test_summaries_on_stderr_data_on_stdout(name, made, tmp_path):
+    """What a command says it did goes to stderr, so that stdout carries data only (a
+    pipeline reading `sinscli export -o -` or `sinscli methods` is never polluted)."""
+    res = CliRunner().invoke(cli, _argv(name, made, tmp_path), catch_exceptions=False)
+    assert res.exit_code == 0, res.output
+    assert res.stdout == "", res.stdout
+    assert res.stderr.strip(), "a command without -q says what it wrote"

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import click
 
+from sinscli.cli.options import say
 from sinscli.cli.options import PARQUET, YAML
 from sinscli.cli.options import OutputFile, force_option, quiet_option
 
@@ -82,7 +83,7 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
 
     def echo(text):                    # -q: nothing printed, the files hold it all
         if not quiet:
-            click.echo(text)
+            say(text)
 
     prepare_outputs([output, table, figure], [environment, record, costs], force)
     env, ests = resolve_environment(environment, record, budget_deg_h, rates_hz)

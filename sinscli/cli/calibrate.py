@@ -10,6 +10,7 @@ import click
 from sinscli.calibration.names import METHOD_NAMES, THESIS_LABELS, TRIADS
 from sinscli.cli.checks import no_check_option
 from sinscli.cli.distributed_options import resume_option, scheduler_option
+from sinscli.cli.options import say
 from sinscli.cli.options import PARQUET, YAML
 from sinscli.cli.options import OutputFile, config_option, force_option, output_option, \
     quiet_option, seed_option, set_option
@@ -59,7 +60,7 @@ def apply(calibration, record, output, force, quiet):
     if not quiet:
         from sinscli.pipeline.calibration import applied_line
 
-        click.echo(f"{output}: {info['rows']} samples; {applied_line(calibration, info)}")
+        say(f"{output}: {info['rows']} samples; {applied_line(calibration, info)}")
 
 
 @click.command(name="calibrate", cls=_WithApply)
@@ -156,27 +157,27 @@ def calibrate(session, output, method, schedule, no_static_check, g_sensitivity,
     body = cal.body
     warn_overrides(body["plausibility"])
     if not quiet:
-        click.echo(f"{output}: method {body['method']} on {len(body['positions_used'])} positions")
+        say(f"{output}: method {body['method']} on {len(body['positions_used'])} positions")
         for triad in TRIADS:
             if triad in body:
                 t = body[triad]
                 diag = [t["matrix"][i][i] for i in range(3)]
-                click.echo(f"  {triad}: bias {_fmt(t['bias'])} [{t['units']['bias']}], "
+                say(f"  {triad}: bias {_fmt(t['bias'])} [{t['units']['bias']}], "
                            f"matrix diagonal {_fmt(diag)}, residual RMS "
                            f"{t['residual_rms']:.3g} [{t['units']['residuals']}]")
         mp = body.get("multipose")
         if mp:
             d = mp["gravity_direction_residual_rms_rad"]
-            click.echo(f"  {mp['poses_found']} poses after a {mp['initial_rest_s']:g} s rest "
+            say(f"  {mp['poses_found']} poses after a {mp['initial_rest_s']:g} s rest "
                        f"(threshold {mp['threshold_factor']:g} x the rest's noise); "
                        f"|f| - g RMS {mp['norm_error_rms_m_s2']:.3g} m/s^2; gravity direction "
                        f"through the motions {d['before']:.3g} -> {d['after']:.3g} rad RMS")
         elif "hold_norm_error" in body.get("accel", {}):
             n = body["accel"]["hold_norm_error"]
-            click.echo(f"  |f| - g over the holds: RMS {n['rms_m_s2']:.3g}, max "
+            say(f"  |f| - g over the holds: RMS {n['rms_m_s2']:.3g}, max "
                        f"{n['max_abs_m_s2']:.3g} m/s^2")
         if checks_summary(body["plausibility"]):
-            click.echo(f"  {checks_summary(body['plausibility'])}")
+            say(f"  {checks_summary(body['plausibility'])}")
 
 
 def _fmt(values) -> str:
@@ -224,7 +225,7 @@ def _study(config, output, summary, seed, overrides, force, quiet, scheduler=Non
         write_table(output, runs, "calibration_study_runs", result.units,
                     {**common, "config": to_dict(cfg)}, force=force)
     if not quiet:
-        click.echo(format_table(body))
-        click.echo("")
-        click.echo(format_table(body, "check_rms"))
-        click.echo(f"{output}: {len(runs)} runs; summary {summary}")
+        say(format_table(body))
+        say("")
+        say(format_table(body, "check_rms"))
+        say(f"{output}: {len(runs)} runs; summary {summary}")

@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from sinscli.cli.checks import no_check_option
+from sinscli.cli.options import say
 from sinscli.cli.options import PARQUET
 from sinscli.cli.options import force_option, output_option, quiet_option
 
@@ -174,19 +175,19 @@ def _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_c
     if quiet:
         return
     for path, table in zip(paths, tables):
-        click.echo(f"{path}: {_line(table)}")
+        say(f"{path}: {_line(table)}")
     meta = tables[0].meta
     if "files" in meta:
-        click.echo(f"  {_files_line(meta)}")
+        say(f"  {_files_line(meta)}")
     if "rosbag" in meta:
-        click.echo(f"  {_bag_line(meta['rosbag'])}")
+        say(f"  {_bag_line(meta['rosbag'])}")
     if summary(meta["plausibility"]):
-        click.echo(f"  {summary(meta['plausibility'])}")
+        say(f"  {summary(meta['plausibility'])}")
     filled = meta["time_base"].get("filled")
     if filled:
-        click.echo(f"  note: filled {len(filled['gaps'])} gap(s) of up to "
+        say(f"  note: filled {len(filled['gaps'])} gap(s) of up to "
                    f"{filled['max_samples']} sample(s) by interpolation: {filled['rows']} "
-                   "row(s), flagged in column 'filled'", err=True)
+                   "row(s), flagged in column 'filled'")
     cut = meta.get("csv_dialect", {}).get("dropped_partial_last_line")
     if cut:
         where = f"line {cut['line']}" if cut.get("line") else "the last line"

@@ -29,6 +29,11 @@ def info(artefact, show_config, as_json):
       sinscli info --show-config runs/fig4_imu.parquet
       sinscli info --json runs/fig4_imu.parquet
     """
+    from sinscli.cli.main import json_report
+
+    report = json_report()
+    if report is not None:               # sinscli --json: the data as JSON, nothing else
+        as_json, report["done"] = True, True
     if artefact.suffix.lower() in (".yaml", ".yml"):
         _yaml(artefact, show_config, as_json)
         return

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import click
 
+from sinscli.cli.options import complete_method
 from sinscli.cli.options import PARQUET
 from sinscli.cli.options import (force_option, input_argument, output_option, progress,
                                  quiet_option, time_span)
@@ -17,6 +18,7 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
 @input_argument("record")
 @output_option(help="Attitude Parquet.", suffixes=PARQUET, what="an attitude Parquet")
 @click.option("-m", "--method", default="SAKS3h4", show_default=True,
+              shell_complete=complete_method,
               help="Integration method (see `sinscli methods`).")
 @click.option("--initial", type=click.Choice(["truth", "level", "reference"]), default=None,
               help="Initial attitude: the record's truth, level with zero yaw, or the "

@@ -84,15 +84,31 @@ class LazyGroup(click.Group):
         # environment's: a file we may not read, a full disk) become one line and exit 1;
         # Ctrl-C exits 130 (SIGTERM 143); anything else is a bug, one line and exit 70
         # unless --debug.
+        # the group's callback (which sets ctx.obj, --json among it) runs inside
+        try:
+            out = self._invoke(ctx)
+        except click.ClickException as exc:
+            _json_report(ctx, exc.exit_code, exc.format_message())
+            raise
+        except click.exceptions.Exit as exc:
+            if exc.exit_code:
+                _json_report(ctx, exc.exit_code, None)
+            raise
+        _json_report(ctx, 0, None)
+        return out
+
+    def _invoke(self, ctx):
         from sinscli.errors import EXIT_INTERRUPTED, EXIT_TERMINATED, SinsError, UsageError
 
-        debug = (ctx.obj or {}).get("debug")
+        def debug():
+            return (ctx.obj or {}).get("debug")
+
         try:
             return super().invoke(ctx)
         except (click.exceptions.Exit, click.exceptions.Abort, click.ClickException):
             raise
         except (KeyboardInterrupt, Terminated) as exc:
-            if debug:
+            if debug():
                 raise
             signal_name = "SIGTERM" if isinstance(exc, Terminated) else "Ctrl-C"
             failure = Interrupted(f"interrupted ({signal_name}); no output was left "
@@ -108,21 +124,21 @@ class LazyGroup(click.Group):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             ctx.exit(0)
         except UsageError as exc:
-            if debug:
+            if debug():
                 raise
             raise click.UsageError(_one_line(exc.render(flag_of)), ctx=ctx) from exc
         except SinsError as exc:
-            if debug:
+            if debug():
                 raise
             raise DomainFailure(_one_line(exc.render(flag_of))) from exc
         except OSError as exc:
-            if debug:
+            if debug():
                 raise
             if not exc.filename:
                 raise _internal(exc) from exc
             raise DomainFailure(f"{exc.filename}: {exc.strerror or exc}") from exc
         except Exception as exc:
-            if debug:
+            if debug():
                 raise
             raise _internal(exc) from exc
 
@@ -155,8 +171,12 @@ def _internal(exc: BaseException) -> InternalFailure:
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", prog_name="sinscli")
 @click.option("--debug", is_flag=True, help="Show full tracebacks on errors.")
+@click.option("--json", "as_json", is_flag=True,
+              help="End with one JSON object on stdout: the command, ok, exit code, the "
+                   "outputs it set out to write, its summary lines (instead of on stderr) "
+                   "and the error; `methods` and `info` print their data as JSON.")
 @click.pass_context
-def cli(ctx: click.Context, debug: bool) -> None:
+def cli(ctx: click.Context, debug: bool, as_json: bool) -> None:
     """Strapdown inertial attitude toolchain: simulate, import, calibrate, integrate and
     study coning drift, with Parquet/YAML artefacts.
 
@@ -167,10 +187,32 @@ def cli(ctx: click.Context, debug: bool) -> None:
     """
     ctx.ensure_object(dict)
     ctx.obj["debug"] = debug
+    if as_json:
+        ctx.obj["json"] = {"command": ctx.invoked_subcommand, "outputs": [], "summary": []}
     if ctx.invoked_subcommand is not None and not ctx.resilient_parsing:
         from sinscli.memory import memory_limit_setting
 
         memory_limit_setting()          # a malformed SINSCLI_MEMORY_LIMIT, named, whatever runs
+
+
+def _json_report(ctx: click.Context, code: int, error: str | None) -> None:
+    """The ``--json`` object of a run, on stdout (`methods` and `info` print their own)."""
+    import json
+
+    report = (ctx.obj or {}).get("json")
+    if report is None or report.get("done"):
+        return
+    report["done"] = True                # a subgroup (`simulate`) invokes through here too
+    body = {"command": report["command"], "ok": code == 0, "exit_code": code,
+            "outputs": report["outputs"], "summary": report["summary"], "error": error}
+    click.echo(json.dumps(body))
+
+
+def json_report(ctx: click.Context | None = None) -> dict | None:
+    """The ``--json`` report being collected for this run, or None without ``--json``."""
+    ctx = ctx or click.get_current_context(silent=True)
+    root = ctx.find_root() if ctx is not None else None
+    return (root.obj or {}).get("json") if root is not None else None
 
 
 def _on_sigterm(signum, frame):

@@ -46,6 +46,11 @@ def methods(equation, as_json):
       sinscli methods --equation poisson
       sinscli methods --json
     """
+    from sinscli.cli.main import json_report
+
+    report = json_report()
+    if report is not None:               # sinscli --json: the data as JSON, nothing else
+        as_json, report["done"] = True, True
     from sinscli.integrators import REGISTRY
 
     if as_json:

@@ -145,10 +145,24 @@ def steps(quiet: bool, label: str, count: int):
         yield lambda name=None: bar.update(1, name)
 
 
-def summary(quiet: bool, text: str, err: bool = False) -> None:
-    """A summary line (what was written), unless ``-q``."""
-    if not quiet:
+def summary(quiet: bool, text: str, err: bool = True) -> None:
+    """A summary line (what was written) on stderr, unless ``-q``: standard output is for
+    data (``export -o -``, ``import --guess``, ``methods``, ``info``)."""
+    if quiet:
+        return
+    from sinscli.cli.main import json_report
+
+    report = json_report()
+    if report is not None:
+        report["summary"].append(text)
+    else:
         click.echo(text, err=err)
+
+
+def say(text: str) -> None:
+    """A summary line of a command that has checked ``-q`` itself: on stderr, or into the
+    ``--json`` report."""
+    summary(False, text)
 
 
 def parse_set(values: tuple[str, ...]) -> dict:
@@ -239,6 +253,21 @@ def load_with_set(items: tuple[str, ...], load, where: Path | str | None):
                 message = message[len(prefix):]
                 break
         raise ConfigError(f"--set {culprit}: {message}") from None
+
+
+def complete_method(ctx, param, incomplete: str):
+    """Shell completion of ``-m/--method``: the registered names and aliases starting with
+    what was typed (aliases case-insensitively), each with its one-line description."""
+    from click.shell_completion import CompletionItem
+
+    from sinscli.integrators.registry import load_methods
+
+    out = []
+    for name, m in load_methods().items():
+        for word in (name, *m.aliases):
+            if word.lower().startswith(incomplete.lower()):
+                out.append(CompletionItem(word, help=m.description.split(". ")[0][:70]))
+    return out
 
 
 def set_option(example: str):

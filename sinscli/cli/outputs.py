@@ -114,6 +114,11 @@ def prepare_outputs(outputs: Iterable[Path | str | None], inputs: Iterable[Path 
         raise click.BadParameter(message, param_hint=hint)
     for out in outs:
         check_output(out, force)
+    from sinscli.cli.main import json_report
+
+    report = json_report(ctx)
+    if report is not None:
+        report["outputs"].extend(str(o) for o in outs if str(o) not in report["outputs"])
     return outs
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 
 from sinscli.cli.distributed_options import resume_option, scheduler_option
+from sinscli.cli.options import complete_method
 from sinscli.cli.options import PARQUET, YAML
 from sinscli.cli.options import (OutputFile, config_option, force_option, output_option,
                                  quiet_option, set_option)
@@ -17,7 +18,7 @@ from sinscli.cli.options import (OutputFile, config_option, force_option, output
 @click.option("--fits", "fits_path", type=OutputFile(YAML, "a fits YAML"), default=None,
               help="YAML of model fits (11)-(13) [default: OUTPUT with .fits.yaml in place "
                    "of .parquet].")
-@click.option("--method", "methods", multiple=True, help="Method(s), overriding 'methods'.")
+@click.option("--method", "methods", multiple=True, shell_complete=complete_method, help="Method(s), overriding 'methods'.")
 @click.option("--coning-compensation", "coning_compensation", is_flag=False,
               flag_value="law", default=None, metavar="[MODEL.yaml]",
               help="Also estimate the coning from each case's gyros and measure the drift "

@@ -1,0 +1,56 @@
+"""`sinscli --json CMD`: one JSON object on stdout at the end (the command, ok, exit
+code, outputs, summary lines, error) and nothing else there; `methods`/`info` print their
+data as JSON; `-m` completes method names in the shell."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from click.shell_completion import ShellComplete
+from click.testing import CliRunner
+
+from sinscli.cli.main import cli
+from sinscli.integrators.registry import load_methods
+
+C = Path(__file__).resolve().parents[1] / "configs"
+
+
+def _run(*args):
+    return CliRunner().invoke(cli, [str(a) for a in args])
+
+
+def test_json_report_of_a_run_and_of_a_failure(tmp_path):
+    res = _run("--json", "simulate", "motion", "--set", "duration=1", "-o", tmp_path / "m.parquet")
+    assert res.exit_code == 0, res.output
+    body = json.loads(res.stdout)
+    assert body["ok"] and body["exit_code"] == 0 and body["command"] == "simulate"
+    assert body["outputs"] == [str(tmp_path / "m.parquet")]
+    assert any("m.parquet" in line for line in body["summary"]) and body["error"] is None
+    assert res.stderr == ""                      # the summary went into the object
+    res = _run("--json", "integrate", tmp_path / "m.parquet", "-m", "nope", "-o",
+               tmp_path / "a.parquet")
+    assert res.exit_code == 1
+    body = json.loads(res.stdout)
+    assert not body["ok"] and body["exit_code"] == 1 and "unknown method 'nope'" in body["error"]
+    assert not (tmp_path / "a.parquet").exists()
+    res = _run("--json", "integrate", tmp_path / "m.parquet", "-o", tmp_path / "a.csv")
+    assert res.exit_code == 2 and json.loads(res.stdout)["exit_code"] == 2
+
+
+def test_json_methods_and_info_print_their_data(tmp_path):
+    res = _run("--json", "methods")
+    rows = [json.loads(line) for line in res.stdout.splitlines()]
+    assert [r["name"] for r in rows] == list(load_methods())
+    _run("simulate", "motion", "--set", "duration=1", "-o", tmp_path / "m.parquet")
+    info = json.loads(_run("--json", "info", tmp_path / "m.parquet").stdout)
+    assert info["schema"] == "imu"
+
+
+def test_method_completes_in_the_shell():
+    comp = ShellComplete(cli, {}, "sinscli", "_SINSCLI_COMPLETE")
+    words = [c.value for c in comp.get_completions(["integrate", "x.parquet", "-m"], "SAK")]
+    assert "SAKS3h4" in words and all(w.lower().startswith("sak") for w in words)
+    words = [c.value for c in comp.get_completions(["sweep-coning", "--method"], "bortz-opt")]
+    assert words and all(w.startswith("bortz-opt") for w in words)
+    assert set(words) <= set(load_methods())
