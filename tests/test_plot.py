@@ -129,3 +129,26 @@ def test_noise_yaml_draws_its_curve_and_other_yaml_kinds_are_refused(made, tmp_p
                                    str(tmp_path / "m.png")])
     assert res.exit_code == 1 and "has no figure" in res.output
     assert not (tmp_path / "m.png").exists()
+
+
+def test_fits_yaml_draws_its_sweep_with_model_13(made):
+    import yaml
+
+    doc = yaml.safe_load((made / "sw.fits.yaml").read_text())
+    fig = figure_of(made / "sw.fits.yaml")
+    ax = fig.axes[0]
+    sweep_rows = read_table(made / "sw.parquet").data
+    drawn = 0
+    for entries in doc["fits"].values():
+        for e in entries:
+            if not e.get("model13"):
+                continue
+            m = e["model13"]
+            (line,) = [ln for ln in ax.get_lines() if ln.get_label().startswith(
+                f"{e['method']} model (13)")]
+            mu, y = line.get_xdata(), line.get_ydata()
+            want = np.abs(m["k"] * mu ** m["N"] + m["g"] * mu ** (m["N"] + 2)) \
+                * e["amplitude"] ** 2 * sweep_rows["omega"].iloc[0] * np.degrees(1.0) * 3600
+            assert np.allclose(y, want, rtol=1e-12)
+            drawn += 1
+    assert drawn >= 1

@@ -9,7 +9,7 @@ from sinscli.errors import ArtefactError
 from sinscli.plot.figures import DRAWERS
 
 #: YAML artefact kinds with a figure (:mod:`sinscli.plot.yaml_figures`)
-YAML_KINDS = ("calibration", "noise_terms")
+YAML_KINDS = ("calibration", "noise_terms", "coning_fits")
 
 
 def figure_of(path, title: str | None = None):
@@ -45,6 +45,8 @@ def _yaml_figure(path, title):
     try:
         if kind == "calibration":
             return yaml_figures.calibration(doc, label)
+        if kind == "coning_fits":
+            return yaml_figures.coning_fits(doc, Path(path), label)
         return yaml_figures.noise_curve(doc, Path(path), label)
     except ArtefactError as exc:
         raise exc.located(path)

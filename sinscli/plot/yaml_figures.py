@@ -1,5 +1,6 @@
-"""Figures of the YAML artefacts: a calibration's residuals per position, and a noise
-analysis's Allan curve (its ``curve_file``).
+"""Figures of the YAML artefacts: a calibration's residuals per position, a noise
+analysis's Allan curve (its ``curve_file``), and a sweep's model fits over the sweep they
+were fitted to (its ``source``).
 
 The calibration figure is the check an engineer makes of a calibration: per position of
 the session, ``|calibrated mean f| − g`` (mm/s²; zero for a perfect accelerometer
@@ -79,3 +80,40 @@ def noise_curve(doc: dict, path: Path, title: str):
         raise ArtefactError("the noise analysis names no 'curve_file' to draw")
     curve = Path(path).parent / name
     return allan(read_table(curve, "allan_curve"), title)
+
+
+def coning_fits(doc: dict, path: Path, title: str):
+    """The sweep a fits YAML was fitted to (``source``, beside it), with each fit's model
+    (13), ``δ = k μ^N + g μ^(N+2)``, dotted over the μ range it was checked on, as drift
+    ``|δ| θ_m φ_m ω`` in deg/h (θ_m = φ_m = the amplitude, as the sweep's)."""
+    from sinscli.drift.models import model13
+    from sinscli.io import read_table
+    from sinscli.plot.figures import legend_outside, sweep
+
+    name = doc.get("source")
+    if not isinstance(name, str):
+        raise ArtefactError("the fits name no 'source' sweep to draw")
+    table = read_table(Path(path).parent / name, "coning_sweep")
+    fig = sweep(table, title)
+    ax = fig.axes[0]
+    d = table.data
+    for entries in (doc.get("fits") or {}).values():
+        for e in entries:
+            m13 = e.get("model13")
+            if not m13:
+                continue
+            rows = d[(d["method"] == e["method"]) & np.isclose(d["epsilon"], e["epsilon"])
+                     & np.isclose(d["amplitude"], e["amplitude"])].sort_values("mu")
+            lo, hi = m13["mu_range"]
+            rows = rows[(rows["mu"] >= lo) & (rows["mu"] <= hi)]
+            if rows.empty:
+                continue
+            mu = rows["mu"].to_numpy()
+            drift = np.abs(model13(mu, m13["k"], m13["N"], m13["g"])) * e["amplitude"] ** 2 \
+                * rows["omega"].to_numpy() * np.degrees(1.0) * 3600
+            ax.loglog(mu, drift, ls=":", lw=1.4, color="k", alpha=0.7,
+                      label=f"{e['method']} model (13): k {m13['k']:.4g}, N {m13['N']:g}, "
+                            f"g {m13['g']:.3g}")
+    legend_outside(ax)
+    fig.tight_layout()
+    return fig
