@@ -59,6 +59,32 @@ def test_compressed_csv_imports_as_the_plain_one(tmp_path, plain, name, opener):
         assert np.array_equal(got[c].to_numpy(), plain[c].to_numpy()), c
 
 
+def test_zstd_csv_imports_as_the_plain_one_and_without_the_module_is_named(
+        tmp_path, plain, monkeypatch):
+    import builtins
+
+    import zstandard
+
+    (tmp_path / "s.csv.zst").write_bytes(zstandard.ZstdCompressor().compress(CSV.read_bytes()))
+    r = _import(tmp_path, tmp_path / "s.csv.zst", _mapping(tmp_path, "s.csv.zst"))
+    assert r.exit_code == 0, r.output
+    got = read_table(tmp_path / "o.parquet").data
+    for c in plain.columns:
+        assert np.array_equal(got[c].to_numpy(), plain[c].to_numpy()), c
+    real = builtins.__import__
+
+    def no_zstd(name, *args, **kwargs):
+        if name == "zstandard":
+            raise ImportError(name)
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_zstd)
+    (tmp_path / "o.parquet").unlink()
+    r = _import(tmp_path, tmp_path / "s.csv.zst", _mapping(tmp_path, "s.csv.zst"))
+    assert r.exit_code == 1 and "pip install 'sinscli[zstd]'" in r.output, r.output
+    assert not (tmp_path / "o.parquet").exists()
+
+
 def test_latin1_with_its_encoding_and_refused_without(tmp_path, plain):
     text = "# Zeit in µs, Drehrate in °/s\n" + CSV.read_text(encoding="utf-8")
     (tmp_path / "l.csv").write_bytes(text.encode("latin-1"))

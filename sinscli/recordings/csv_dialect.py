@@ -132,7 +132,8 @@ def _opener(path: Path, compression: str | None):
         except ImportError:
             raise ArtefactError(f"{path}: a zstd-compressed file, and the zstandard module is "
                                 f"not installed: decompress it first (zstd -d {path}) or "
-                                "`pip install zstandard`") from None
+                                "install the optional extra: pip install 'sinscli[zstd]'") \
+                from None
         import zstandard
 
         return lambda: zstandard.open(path, "rb")
