@@ -24,7 +24,8 @@ def test_json_report_of_a_run_and_of_a_failure(tmp_path):
     res = _run("--json", "simulate", "motion", "--set", "duration=1", "-o", tmp_path / "m.parquet")
     assert res.exit_code == 0, res.output
     body = json.loads(res.stdout)
-    assert body["ok"] and body["exit_code"] == 0 and body["command"] == "simulate"
+    assert body["ok"] and body["exit_code"] == 0 and body["command"] == "simulate motion"
+    assert body["elapsed_s"] > 0 and body["peak_memory_mb"] > 10
     assert body["outputs"] == [str(tmp_path / "m.parquet")]
     assert any("m.parquet" in line for line in body["summary"]) and body["error"] is None
     assert res.stderr == ""                      # the summary went into the object
@@ -54,3 +55,10 @@ def test_method_completes_in_the_shell():
     words = [c.value for c in comp.get_completions(["sweep-coning", "--method"], "bortz-opt")]
     assert words and all(w.startswith("bortz-opt") for w in words)
     assert set(words) <= set(load_methods())
+
+
+def test_verbose_says_time_and_memory_on_stderr(tmp_path):
+    res = _run("-v", "simulate", "motion", "--set", "duration=1", "-o", tmp_path / "m.parquet")
+    assert res.exit_code == 0 and res.stdout == ""
+    last = res.stderr.strip().splitlines()[-1]
+    assert last.startswith("sinscli simulate motion: ") and "peak memory" in last

@@ -84,17 +84,20 @@ class LazyGroup(click.Group):
         # environment's: a file we may not read, a full disk) become one line and exit 1;
         # Ctrl-C exits 130 (SIGTERM 143); anything else is a bug, one line and exit 70
         # unless --debug.
-        # the group's callback (which sets ctx.obj, --json among it) runs inside
+        # the group's callback (which sets ctx.obj, --json and -v among it) runs inside
+        import time
+
+        start = time.perf_counter()
         try:
             out = self._invoke(ctx)
         except click.ClickException as exc:
-            _json_report(ctx, exc.exit_code, exc.format_message())
+            _finish(ctx, exc.exit_code, exc.format_message(), start)
             raise
         except click.exceptions.Exit as exc:
             if exc.exit_code:
-                _json_report(ctx, exc.exit_code, None)
+                _finish(ctx, exc.exit_code, None, start)
             raise
-        _json_report(ctx, 0, None)
+        _finish(ctx, 0, None, start)
         return out
 
     def _invoke(self, ctx):
@@ -175,8 +178,10 @@ def _internal(exc: BaseException) -> InternalFailure:
               help="End with one JSON object on stdout: the command, ok, exit code, the "
                    "outputs it set out to write, its summary lines (instead of on stderr) "
                    "and the error; `methods` and `info` print their data as JSON.")
+@click.option("-v", "--verbose", is_flag=True,
+              help="After the command, say how long it took and its peak memory (stderr).")
 @click.pass_context
-def cli(ctx: click.Context, debug: bool, as_json: bool) -> None:
+def cli(ctx: click.Context, debug: bool, as_json: bool, verbose: bool) -> None:
     """Strapdown inertial attitude toolchain: simulate, import, calibrate, integrate and
     study coning drift, with Parquet/YAML artefacts.
 
@@ -187,24 +192,41 @@ def cli(ctx: click.Context, debug: bool, as_json: bool) -> None:
     """
     ctx.ensure_object(dict)
     ctx.obj["debug"] = debug
+    ctx.obj["verbose"] = verbose
     if as_json:
-        ctx.obj["json"] = {"command": ctx.invoked_subcommand, "outputs": [], "summary": []}
+        ctx.obj["json"] = {"outputs": [], "summary": []}
     if ctx.invoked_subcommand is not None and not ctx.resilient_parsing:
         from sinscli.memory import memory_limit_setting
 
         memory_limit_setting()          # a malformed SINSCLI_MEMORY_LIMIT, named, whatever runs
 
 
-def _json_report(ctx: click.Context, code: int, error: str | None) -> None:
-    """The ``--json`` object of a run, on stdout (`methods` and `info` print their own)."""
+def _finish(ctx: click.Context, code: int, error: str | None, start: float) -> None:
+    """After a run: with ``-v`` its time and peak memory on stderr; with ``--json`` its
+    object on stdout (`methods` and `info` print their own). Once: a subgroup
+    (`simulate`) invokes through here too."""
     import json
+    import resource
+    import time
 
-    report = (ctx.obj or {}).get("json")
+    obj = ctx.obj or {}
+    if obj.get("finished"):
+        return
+    obj["finished"] = True
+    elapsed = time.perf_counter() - start
+    # the innermost group finishes first: its path names the whole command
+    command = " ".join(w for w in (ctx.command_path.split(" ", 1)[1:]
+                                   + [ctx.invoked_subcommand or ""]) if w)
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0     # KiB on Linux
+    if obj.get("verbose"):
+        click.echo(f"sinscli {command}: {elapsed:.3g} s, peak memory "
+                   f"{peak_mb:.0f} MB (resident), exit {code}", err=True)
+    report = obj.get("json")
     if report is None or report.get("done"):
         return
-    report["done"] = True                # a subgroup (`simulate`) invokes through here too
-    body = {"command": report["command"], "ok": code == 0, "exit_code": code,
-            "outputs": report["outputs"], "summary": report["summary"], "error": error}
+    body = {"command": command, "ok": code == 0, "exit_code": code,
+            "outputs": report["outputs"], "summary": report["summary"], "error": error,
+            "elapsed_s": elapsed, "peak_memory_mb": peak_mb}
     click.echo(json.dumps(body))
 
 
