@@ -27,11 +27,22 @@ def _dead_pid() -> int:
     return p.pid
 
 
-def test_a_live_lock_refuses_the_second_writer(tmp_path):
+HOLD = """
+import fcntl, os, sys, time
+from sinscli.io.temporaries import lock_output
+lock = lock_output(__import__("pathlib").Path(sys.argv[1]))
+print("held", flush=True)
+time.sleep(60)
+"""
+
+
+def test_a_live_lock_refuses_the_second_writer_and_a_killed_ones_is_taken(tmp_path):
     out = tmp_path / "m.parquet"
-    holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    holder = subprocess.Popen([sys.executable, "-c", HOLD, str(out)], env=env,
+                              stdout=subprocess.PIPE, text=True)
     try:
-        lock_name(out).write_text(str(holder.pid))
+        assert holder.stdout.readline().strip() == "held"
         res = CliRunner().invoke(cli, [*SIM, "-o", str(out)])
         assert res.exit_code == 1, res.output
         assert f"another sinscli run (PID {holder.pid}) is writing it now" in res.output
@@ -39,6 +50,20 @@ def test_a_live_lock_refuses_the_second_writer(tmp_path):
     finally:
         holder.kill()
         holder.wait()
+    # SIGKILL leaves the file but not the flock: the next writer takes it, then removes it
+    res = CliRunner().invoke(cli, [*SIM, "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.parquet"]
+
+
+def test_own_pid_in_a_left_lock_is_no_obstacle(tmp_path):
+    """A container's entry point has the same PID on every start: a lock file naming it,
+    left by a killed run, must not refuse the next run."""
+    out = tmp_path / "m.parquet"
+    lock_name(out).write_text(str(os.getpid()))
+    res = CliRunner().invoke(cli, [*SIM, "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert not lock_name(out).exists()
 
 
 def test_a_lock_left_by_a_killed_run_is_taken_over(tmp_path):

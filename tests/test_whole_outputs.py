@@ -312,15 +312,22 @@ def _dead_pid() -> int:
 def test_stale_temporaries_are_cleaned_but_not_a_live_runs(tmp_path):
     dead = tmp_path / f".a.parquet{atomic.TMP_TAG}{_dead_pid()}-0123abcd"
     live = tmp_path / f".b.parquet{atomic.TMP_TAG}{os.getppid()}-0123abcd"
-    reused = tmp_path / f".c.parquet{atomic.TMP_TAG}1-0123abcd"     # PID 1: started at boot
+    # PID 1 started at boot, before this file: a hard-link backup of an old output made by
+    # a live run. Its mtime is the old file's; its ctime (set by link()) is now, so it is
+    # kept (a PID reused since a file was last changed cannot be made here: ctime cannot
+    # be set back)
+    old = tmp_path / "old.parquet"
+    old.write_text("old")
+    os.utime(old, (0, 0))
+    backup = tmp_path / f".c.parquet{atomic.TMP_TAG}1-0123abcd"
+    os.link(old, backup)
     ours = tmp_path / f".d.parquet{atomic.TMP_TAG}{os.getpid()}-0123abcd"
     foreign = tmp_path / ".e.parquet.tmp"                             # not ours: kept
-    for p in (dead, live, reused, ours, foreign):
+    for p in (dead, live, ours, foreign):
         p.write_text("half")
-    os.utime(reused, (0, 0))                   # written before PID 1 started: reused PID
     removed = clean_stale_temporaries(tmp_path)
-    assert sorted(removed) == sorted([dead, reused])
-    assert live.exists() and ours.exists() and foreign.exists()
+    assert sorted(removed) == [dead]
+    assert live.exists() and ours.exists() and foreign.exists() and backup.exists()
 
 
 def test_temporary_names_are_recognisable(tmp_path):

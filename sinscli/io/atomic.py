@@ -4,11 +4,12 @@ files (:func:`atomic_set`), so an interrupted run never leaves a half-written ar
 half a set of them for Make to trust.
 
 Two runs writing one output at once cannot both succeed: a run holds the output's lock
-(``.NAME.sinscli-lock``, :func:`sinscli.io.temporaries.lock_output`) from its first byte
-to its rename, and the second is refused naming the first's PID; and without ``--force``
-the rename is a no-clobber hard link, so an output that appeared while the run worked
-(another run started before the lock) is kept and this run's result dropped, saying so.
-A run killed with SIGKILL leaves its lock; the next writer of that output takes it over.
+(``.NAME.sinscli-lock`` under ``flock``, :func:`sinscli.io.temporaries.lock_output`) from
+its first byte to its rename, and the second is refused naming the first's PID; and
+without ``--force`` the rename is a no-clobber hard link, so an output that appeared while
+the run worked (another run started before the lock) is kept and this run's result
+dropped, saying so. A run killed with SIGKILL leaves its lock file, but the kernel drops
+its flock: the next writer takes it, and the next write into that folder removes it.
 
 Temporary files are named ``.NAME.sinscli-tmp-PID-TOKEN`` (hidden, beside ``NAME``). A run
 that is killed before its renames leaves them behind; the next write into that folder
@@ -123,7 +124,7 @@ def atomic_path(path: Path | str, force: bool = False):
             unlink(tmp)
             raise
     finally:
-        unlink(lock)
+        lock.release()
 
 
 def _rename(tmp: Path, path: Path, force: bool) -> None:
@@ -160,7 +161,7 @@ class AtomicSet:
         self._failure: OutputError | None = None
         self._cleaned: set[Path] = set()
         self._protected: dict[Path, tuple[Path, int]] = {}   # path -> (hard link, inode)
-        self._locks: dict[Path, Path] = {}            # destination -> its lock
+        self._locks: dict = {}                        # destination -> its OutputLock
         self._forced: dict[Path, bool] = {}           # destination -> may replace
         self.committed: list[Path] = []
 
@@ -276,7 +277,7 @@ class AtomicSet:
 
     def _unlock(self) -> None:
         for lock in self._locks.values():
-            unlink(lock)
+            lock.release()
         self._locks.clear()
 
     def abort(self) -> None:

@@ -14,7 +14,7 @@ from sinscli.errors import OutputError
 
 #: marks the temporary files of sinscli in a folder
 TMP_TAG = ".sinscli-tmp-"
-_TMP_RE = re.compile(r"^\..+\.sinscli-tmp-(?P<pid>\d+)-[0-9a-f]+$")
+_TMP_RE = re.compile(r"^\..+\.sinscli-tmp-(?P<pid>\d+)-[0-9a-f]+(\.npz)?$")
 _LOCK_RE = re.compile(r"^\..+\.sinscli-lock$")
 
 
@@ -85,10 +85,12 @@ def _stale(path: Path, pid: int) -> bool:
         return False
     started = _process_start(pid)
     try:
-        written = path.lstat().st_mtime
+        # ctime, not mtime: a hard-link backup keeps its original's old mtime, but link()
+        # sets its ctime to when this run made it
+        written = path.lstat().st_ctime
     except OSError:
         return False
-    # the PID was reused: its process started after the file was last written
+    # the PID was reused: its process started after the file was last changed
     return started is not None and started > written + 1.0
 
 
@@ -111,13 +113,12 @@ def clean_stale_temporaries(folder: Path | str) -> list[Path]:
         if not entry.is_file(follow_symlinks=False):
             continue
         if m is None and _LOCK_RE.match(entry.name) is not None:
-            pid = _lock_pid(Path(entry.path))          # a lock a killed run left
-            if pid is None:
-                continue
-        elif m is None:
+            if _remove_if_unheld(Path(entry.path)):      # a lock a killed run left
+                removed.append(Path(entry.path))
             continue
-        else:
-            pid = int(m["pid"])
+        if m is None:
+            continue
+        pid = int(m["pid"])
         path = Path(entry.path)
         if _stale(path, pid):
             try:
@@ -137,17 +138,25 @@ def lock_name(path: Path | str) -> Path:
     return path.with_name(f".{path.name}{LOCK_TAG}")
 
 
-def _age_s(path: Path) -> float:
-    import time
+class OutputLock:
+    """The lock of an output being written (:func:`lock_output`): an open file held with
+    ``flock``; :meth:`release` removes it."""
 
-    try:
-        return time.time() - path.lstat().st_mtime
-    except OSError:
-        return float("inf")
+    def __init__(self, path: Path, fd: int):
+        self.path, self._fd = path, fd
+
+    def release(self) -> None:
+        if self._fd is None:
+            return
+        try:
+            unlink(self.path)            # while still held: nobody else can own this inode
+        finally:
+            os.close(self._fd)
+            self._fd = None
 
 
 def _lock_pid(lock: Path) -> int | None:
-    """The PID a lock holds; None while it is being written (or unreadable)."""
+    """The PID a lock file names; None while it is being written (or unreadable)."""
     try:
         text = lock.read_text(encoding="ascii").strip()
         return int(text) if text else None
@@ -155,10 +164,37 @@ def _lock_pid(lock: Path) -> int | None:
         return None
 
 
-def lock_output(path: Path) -> Path:
-    """Take the lock of output ``path``: ``.NAME.sinscli-lock`` created exclusively, holding
-    this process's PID. A lock whose process is gone (a run killed with SIGKILL) or whose
-    PID was reused is taken over.
+def _try_flock(lock: Path) -> int | None:
+    """An fd holding ``flock(LOCK_EX)`` on the file now at ``lock`` (created if missing),
+    or None when a live process holds it. The kernel drops a dead process's flock, so a
+    lock file a killed run left is simply taken; a file unlinked and made again between
+    our open and our flock (its holder finished) is detected by its inode and retried."""
+    import fcntl
+
+    for _ in range(8):
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            return None
+        except BaseException:
+            os.close(fd)
+            raise
+        try:
+            same = os.fstat(fd).st_ino == os.stat(lock).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            return fd
+        os.close(fd)                     # we locked a file its holder had just removed
+    return None
+
+
+def lock_output(path: Path) -> OutputLock:
+    """Take the lock of output ``path``: ``.NAME.sinscli-lock`` held with ``flock`` and
+    naming this process's PID, until :meth:`OutputLock.release`. A lock left by a killed
+    run holds no flock and is taken over.
 
     Raises
     ------
@@ -166,25 +202,28 @@ def lock_output(path: Path) -> Path:
         Another live run holds it (naming its PID), or the lock cannot be created.
     """
     lock = lock_name(path)
-    for _ in range(2):
-        try:
-            fd = os.open(lock, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-        except FileExistsError:
-            pid = _lock_pid(lock) or 0
-            if pid == 0 and _age_s(lock) < 2.0:
-                pid = -1                 # just created, its PID not yet written: held
-            if pid == -1 or pid > 0 and not _stale(lock, pid):
-                who = f"PID {pid}" if pid > 0 else "just started"
-                raise OutputError(f"{path}: another sinscli run ({who}) is writing it "
-                                  "now; wait for it to finish, or choose another output "
-                                  f"(a lock left by a killed run is {lock.name})") from None
-            unlink(lock)                 # stale (or being written this instant): take over
-            continue
-        except OSError as exc:
-            raise OutputError(f"{path}: cannot write in {folder_of(path)}: "
-                              f"{exc.strerror or exc}") from None
-        with os.fdopen(fd, "w", encoding="ascii") as f:
-            f.write(str(os.getpid()))
-        return lock
-    raise OutputError(f"{path}: another sinscli run is writing it now (its lock "
-                      f"{lock.name} came back); wait for it to finish")
+    try:
+        fd = _try_flock(lock)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write in {folder_of(path)}: "
+                          f"{exc.strerror or exc}") from None
+    if fd is None:
+        pid = _lock_pid(lock)
+        who = f"PID {pid}" if pid else "just started"
+        raise OutputError(f"{path}: another sinscli run ({who}) is writing it now; wait for "
+                          "it to finish, or choose another output")
+    os.ftruncate(fd, 0)
+    os.write(fd, str(os.getpid()).encode("ascii"))
+    return OutputLock(lock, fd)
+
+
+def _remove_if_unheld(lock: Path) -> bool:
+    """Remove a lock file no live process holds (a killed run's); True if removed."""
+    try:
+        fd = _try_flock(lock)
+    except OSError:
+        return False
+    if fd is None:
+        return False
+    OutputLock(lock, fd).release()
+    return True
