@@ -96,6 +96,27 @@ def test_refused_out_of_order_from_another_recording_or_cut_short(tmp_path):
     assert not (tmp_path / "x.parquet").exists() and not (other / "x.parquet").exists()
 
 
+def test_a_later_start_and_segment_one_are_refused_long_updates_are_not(tmp_path):
+    _write(tmp_path)
+    _integrate(tmp_path, "rec.seg1.parquet", "a1.parquet")
+    out = _integrate(tmp_path, "rec.seg2.parquet", "x.parquet", "--continue-from",
+                     tmp_path / "a1.parquet", "--window", "2.0:", code=1)
+    assert "the measured rotation in between would be lost" in out
+    out = _integrate(tmp_path, "rec.seg1.parquet", "x.parquet", "--continue-from",
+                     tmp_path / "a1.parquet", code=1)
+    assert "segment 1, the first" in out
+    # SAKS4h4 updates every 4 samples: its last update may leave 3 unused, not refused
+    res = CliRunner().invoke(cli, ["integrate", str(tmp_path / "rec.seg1.parquet"), "-m",
+                                   "SAKS4h4", "--rate-to-increment", "cubic", "-o",
+                                   str(tmp_path / "b1.parquet")])
+    assert res.exit_code == 0, res.output
+    res = CliRunner().invoke(cli, ["integrate", str(tmp_path / "rec.seg2.parquet"), "-m",
+                                   "SAKS4h4", "--rate-to-increment", "cubic", "--continue-from",
+                                   str(tmp_path / "b1.parquet"), "-o",
+                                   str(tmp_path / "b2.parquet")])
+    assert res.exit_code == 0, res.output
+
+
 def test_not_with_another_initial_attitude(tmp_path):
     _write(tmp_path)
     _integrate(tmp_path, "rec.seg1.parquet", "a1.parquet")

@@ -66,6 +66,9 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
             raise bad(f"was integrated from another {what} ({prev.get(key)!r}, this record's "
                       f"{here[key]!r})")
     k_prev, k = int(prev["segment"]["index"]), int(here["segment"]["index"])
+    if k == 1:
+        raise bad("the record is segment 1, the first: it has no segment before it to "
+                  "continue (give it an initial attitude of its own)")
     if k_prev != k - 1:
         raise bad(f"ends segment {k_prev}, but this record is segment {k} of "
                   f"{here['segment']['count']}: continue from segment {k - 1}'s attitude")
@@ -74,9 +77,17 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
     t = table.data["t"].to_numpy()
     seg_end = float(prev["segment"]["t_end_s"])
     h = float(prev.get("sample_interval_s") or here["sample_interval_s"])
-    if t[-1] < seg_end - END_TOLERANCE_SAMPLES * h - 1e-9:
+    # a method's last update may leave up to one update interval of samples unused
+    slack = float(table.meta.get("update_interval_s") or h) + END_TOLERANCE_SAMPLES * h
+    if t[-1] < seg_end - slack - 1e-9:
         raise bad(f"ends at {t[-1]:g} s, before its segment does ({seg_end:g} s): integrate "
                   "the whole previous segment (every update; no --window)")
+    first = float(here["segment"]["t_start_s"])
+    if t_start > first + 1e-9 * max(1.0, abs(first)):
+        raise bad(f"carries the attitude to where this segment starts ({first:g} s), but the "
+                  f"integration starts at {t_start:g} s: the measured rotation in between "
+                  "would be lost; integrate the segment from its start (no --window or "
+                  "--section)")
     q = table.data[["q0", "q1", "q2", "q3"]].to_numpy()[-1]
     gap = float(t_start - t[-1])
     if not gap > 0:

@@ -36,6 +36,10 @@ def calibration(doc: dict, title: str):
     panels = [("norm", norm)] if np.isfinite(norm).any() else []
     for triad, scale, unit in (("accel", 1.0, "m/s²"), ("gyro", np.degrees(1.0), "deg/s")):
         before, after = values(triad, "mean_error_before"), values(triad, "mean_error_after")
+        units = ((doc.get(triad) or {}).get("units") or {}).get("residuals")
+        if units not in ("m/s^2", "rad/s"):
+            # the errors are in the session's own units (raw counts): not on an SI axis
+            continue
         if np.isfinite(before).any() or np.isfinite(after).any():
             panels.append((triad, (before * scale, after * scale, unit)))
     if not panels:
@@ -63,11 +67,23 @@ def calibration(doc: dict, title: str):
             ax.set_ylabel(f"{kind} mean error, {unit}")
         ax.grid(True, which="both", lw=0.3)
         legend_outside(ax)
-    axs[-1, 0].set_xticks(x, names, rotation=60 if len(names) > 12 else 0, fontsize=8)
+    axs[-1, 0].set_xticks(x, names, rotation=60 if len(names) > 6 else 0, fontsize=8)
     axs[-1, 0].set_xlabel("position")
     axs[0, 0].set_title(f"{title}: method {doc.get('method')}")
     fig.tight_layout()
     return fig
+
+
+def linked(path: Path, name: str, key: str) -> Path:
+    """The file a YAML artefact names under ``key``: as written (the commands store it as
+    given on their command line, relative to where they ran), else beside the YAML."""
+    given = Path(name)
+    for candidate in (given, Path(path).parent / given.name, Path(path).parent / given):
+        if candidate.is_file():
+            return candidate
+    raise ArtefactError(f"its {key} {name!r} is neither at {given} nor beside it "
+                        f"({Path(path).parent / given.name}): move it back, or plot that "
+                        "file itself")
 
 
 def noise_curve(doc: dict, path: Path, title: str):
@@ -78,8 +94,7 @@ def noise_curve(doc: dict, path: Path, title: str):
     name = doc.get("curve_file")
     if not isinstance(name, str):
         raise ArtefactError("the noise analysis names no 'curve_file' to draw")
-    curve = Path(path).parent / name
-    return allan(read_table(curve, "allan_curve"), title)
+    return allan(read_table(linked(path, name, "curve_file"), "allan_curve"), title)
 
 
 def coning_fits(doc: dict, path: Path, title: str):
@@ -93,7 +108,7 @@ def coning_fits(doc: dict, path: Path, title: str):
     name = doc.get("source")
     if not isinstance(name, str):
         raise ArtefactError("the fits name no 'source' sweep to draw")
-    table = read_table(Path(path).parent / name, "coning_sweep")
+    table = read_table(linked(path, name, "source"), "coning_sweep")
     fig = sweep(table, title)
     ax = fig.axes[0]
     d = table.data
@@ -111,7 +126,9 @@ def coning_fits(doc: dict, path: Path, title: str):
             mu = rows["mu"].to_numpy()
             drift = np.abs(model13(mu, m13["k"], m13["N"], m13["g"])) * e["amplitude"] ** 2 \
                 * rows["omega"].to_numpy() * np.degrees(1.0) * 3600
-            ax.loglog(mu, drift, ls=":", lw=1.4, color="k", alpha=0.7,
+            color = next((ln.get_color() for ln in ax.get_lines()
+                          if ln.get_label().startswith(e["method"])), "k")
+            ax.loglog(mu, drift, ls=":", lw=1.6, color=color,
                       label=f"{e['method']} model (13): k {m13['k']:.4g}, N {m13['N']:g}, "
                             f"g {m13['g']:.3g}")
     legend_outside(ax)
