@@ -169,7 +169,12 @@ def _calibrated_for_alignment(rec: Record, calibration, where: str):
 
     meta = rec.meta
     if meta.get("calibrated") is True:
-        done = meta.get("calibration") or {}
+        done = dict(meta.get("calibration") or {})
+        if done.get("digest") is None and done.get("file") and Path(done["file"]).is_file():
+            try:                         # calibrated before digests were recorded
+                done["digest"] = calibration_digest(load_calibration(done["file"]))
+            except SinsError:
+                pass
         if calibration is not None and done.get("digest") is not None:
             digest = calibration_digest(load_calibration(calibration))
             if digest != done["digest"]:

@@ -135,3 +135,10 @@ def test_a_calibrated_record_carries_its_calibration_into_the_alignment(session,
     out = _run("align", tmp_path / "calibrated.parquet", "--calibration", tmp_path / "other.yaml",
                "-o", tmp_path / "b.yaml", "--latitude-deg", 50, code=1)
     assert "whose coefficients differ" in out and not (tmp_path / "b.yaml").exists()
+
+
+def test_an_alignment_whose_window_is_not_in_the_record_is_named(session, tmp_path):
+    _run("simulate", "motion", "--set", "duration=2", "-o", tmp_path / "m.parquet")
+    out = _run("integrate", tmp_path / "m.parquet", "-m", "poisson-rk4", "--alignment",
+               session / "al_raw.yaml", "-o", tmp_path / "a.parquet", code=1)
+    assert "is not in this record" in out or "another record" in out, out

@@ -62,3 +62,26 @@ def test_verbose_says_time_and_memory_on_stderr(tmp_path):
     assert res.exit_code == 0 and res.stdout == ""
     last = res.stderr.strip().splitlines()[-1]
     assert last.startswith("sinscli simulate motion: ") and "peak memory" in last
+
+
+def test_json_keeps_stdout_data_clean_and_reports_group_errors(tmp_path):
+    import yaml
+
+    res = _run("--json", "import", C / "real/example_ferraris_session.csv", "--guess")
+    assert res.exit_code == 0
+    assert yaml.safe_load(res.stdout)["columns"]["gyro"] == ["gyr_x", "gyr_y", "gyr_z"]
+    assert json.loads(res.stderr.strip().splitlines()[-1])["ok"]
+    res = _run("--json", "nosuch")
+    assert res.exit_code == 2
+    body = json.loads(res.stdout)
+    assert not body["ok"] and "No such command 'nosuch'" in body["error"]
+
+
+def test_open_windows_only_where_they_mean_something(tmp_path):
+    _run("simulate", "motion", "--set", "duration=2", "-o", tmp_path / "m.parquet")
+    res = _run("align", tmp_path / "m.parquet", "--window", "1:", "-o", tmp_path / "a.yaml")
+    assert res.exit_code == 2 and "give the end too" in res.output
+    res = _run("integrate", tmp_path / "m.parquet", "--window", "50:", "-o", tmp_path / "x.parquet")
+    assert res.exit_code == 1 and "lies outside the record" in res.output
+    res = _run("integrate", tmp_path / "m.parquet", "--window", "1:", "-o", tmp_path / "x.parquet")
+    assert res.exit_code == 0, res.output

@@ -95,6 +95,8 @@ def test_fill_then_split_the_gaps_left(tmp_path):
     seg1 = sinscli.Record.load(tmp_path / "rec.seg1.parquet")
     seg2 = sinscli.Record.load(tmp_path / "rec.seg2.parquet")
     assert seg1.data["filled"].sum() == 1 and seg2.data["filled"].sum() == 0
+    assert seg1.meta["time_base"]["filled"]["rows"] == 1
+    assert seg2.meta["time_base"]["filled"] == {"max_samples": 2, "gaps": [], "rows": 0}
     assert len(seg1) == 900 and len(seg2) == 2000 - 904
 
 

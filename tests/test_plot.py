@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -12,6 +14,7 @@ from sinscli.io import read_table
 from sinscli.plot import figure_of
 
 C = "configs"
+REPO = Path(__file__).resolve().parents[1]
 
 
 def _run(*argv):
@@ -152,3 +155,17 @@ def test_fits_yaml_draws_its_sweep_with_model_13(made):
             assert np.allclose(y, want, rtol=1e-12)
             drawn += 1
     assert drawn >= 1
+
+
+def test_yaml_links_relative_to_where_the_command_ran(tmp_path, monkeypatch):
+    """`noise -o runs/n.yaml` stores curve_file 'runs/n.curve.parquet' (as given): plot
+    finds it from the folder it ran in, and from inside runs/."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "runs").mkdir()
+    _run("simulate", "calibration", "-c", f"{REPO}/configs/noise/static_mems.yaml", "--set",
+         "positions=[{name: hold, up: '+z', north: '+y', duration_s: 60}]", "--seed", 1,
+         "-o", "runs/s.parquet")
+    _run("noise", "runs/s.parquet", "-o", "runs/n.yaml")
+    assert figure_of("runs/n.yaml") is not None
+    monkeypatch.chdir(tmp_path / "runs")
+    assert figure_of("n.yaml") is not None

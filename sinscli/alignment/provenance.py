@@ -51,9 +51,10 @@ def check_latitude(given: float, meta: dict, where: str, option: str = "latitude
 
 
 def calibration_provenance(cfg: AlignmentConfig, meta: dict, where: str) -> None:
-    """A calibration given to ``align`` (``cfg.calibration``) must be the one the record
-    was corrected with: its standard errors are counted as the biases left on the record,
-    and ``align`` does not apply it. Refused: a record that is not calibrated (metadata
+    """A calibration given to :func:`align_table` (``cfg.calibration``) must be the one
+    the record was corrected with: its standard errors are counted as the biases left on
+    the record, and ``align_table`` does not apply it (``sinscli align`` and
+    :func:`sinscli.align` apply it first, so they always hand it a corrected record). Refused: a record that is not calibrated (metadata
     ``calibrated``), and one calibrated by a calibration whose file is readable and whose
     coefficients differ. Accepted: the same coefficients under another path, and a record
     whose calibration file is no longer readable (nothing to compare with)."""
@@ -65,10 +66,11 @@ def calibration_provenance(cfg: AlignmentConfig, meta: dict, where: str) -> None
         return
     if meta.get("calibrated") is not True:
         raise AlignmentError(
-            f"{where} is not calibrated (metadata 'calibrated' is not true), but align counts "
-            f"{given}'s standard errors as the biases the record keeps, and does not apply it: "
-            f"apply it first (sinscli calibrate apply {given} {where} -o calibrated.parquet) "
-            "and align that, or give no calibration", option="calibration")
+            f"{where} is not calibrated (metadata 'calibrated' is not true), but align_table "
+            f"counts {given}'s standard errors as the biases the record keeps and does not "
+            "apply it: align through sinscli.align (which applies it), or apply it first "
+            f"(sinscli calibrate apply {given} {where} -o calibrated.parquet)",
+            option="calibration")
     done = (meta.get("calibration") or {}).get("file")
     if not isinstance(done, str) or not Path(done).is_file():
         return

@@ -118,8 +118,9 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
     e = result.to_dict()
     acc = e["expected_accuracy_deg"]
     head = "unknown" if acc["heading"] is None else f"{acc['heading']:.3g}°"
-    summary(quiet, f"{output}: yaw {e['euler_deg']['yaw']:.4f}°, pitch "
-                   f"{e['euler_deg']['pitch']:.4f}°, roll {e['euler_deg']['roll']:.4f}° "
+    ang = {k: (0.0 if abs(v) < 5e-5 else v) for k, v in e["euler_deg"].items()}  # no "-0.0000"
+    summary(quiet, f"{output}: yaw {ang['yaw']:.4f}°, pitch "
+                   f"{ang['pitch']:.4f}°, roll {ang['roll']:.4f}° "
                    f"(heading {result.heading}); window {result.window.t_start_s:g}–"
                    f"{result.window.t_end_s:g} s ({result.window.samples} samples, "
                    f"{result.window.found}); expected 1σ roll {acc['roll']:.3g}°, pitch "

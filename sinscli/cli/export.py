@@ -39,6 +39,9 @@ def export(artefact, output, columns, angles, fmt, force, quiet):
 
     cols = [c.strip() for c in columns.split(",") if c.strip()] if columns else None
     if output == "-":
+        from sinscli.cli.main import data_on_stdout
+
+        data_on_stdout()
         pf, spec = plan(artefact, cols, angles)
         write(sys.stdout, pf, spec, fmt or "csv")
         return

@@ -183,11 +183,13 @@ def _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_c
         say(f"  {_bag_line(meta['rosbag'])}")
     if summary(meta["plausibility"]):
         say(f"  {summary(meta['plausibility'])}")
-    filled = meta["time_base"].get("filled")
-    if filled:
-        say(f"  note: filled {len(filled['gaps'])} gap(s) of up to "
-                   f"{filled['max_samples']} sample(s) by interpolation: {filled['rows']} "
-                   "row(s), flagged in column 'filled'")
+    filled = [t.meta["time_base"].get("filled") for t in tables]
+    if any(filled):
+        gaps = sum(len(f["gaps"]) for f in filled if f)
+        rows = sum(f["rows"] for f in filled if f)
+        k = next(f["max_samples"] for f in filled if f)
+        say(f"  note: filled {gaps} gap(s) of up to {k} sample(s) by interpolation: {rows} "
+            "row(s), flagged in column 'filled'")
     cut = meta.get("csv_dialect", {}).get("dropped_partial_last_line")
     if cut:
         where = f"line {cut['line']}" if cut.get("line") else "the last line"
@@ -215,6 +217,9 @@ def _guess(recording, mapping, output):
     if is_bag(recording):
         raise click.UsageError(f"{recording} is a ROS bag, which needs no mapping: sinscli "
                                f"import {recording} -o OUT.parquet")
+    from sinscli.cli.main import data_on_stdout
+
+    data_on_stdout()
     text = guess_mapping(recording).text()
     from sinscli.io.temporaries import TMP_TAG
 

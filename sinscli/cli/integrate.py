@@ -6,6 +6,7 @@ from pathlib import Path
 
 import click
 
+from sinscli.cli.options import open_time_span
 from sinscli.cli.options import complete_method
 from sinscli.cli.options import PARQUET
 from sinscli.cli.options import (force_option, input_argument, output_option, progress,
@@ -60,9 +61,9 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
               help="Turn rate samples into increments over the actual intervals for an "
                    "increment method (error: cubic h^5 w''''·11/720, trapezoid h^3 w''/12).")
 @click.option("--section", default=None, help="Integrate only this section of the record.")
-@click.option("--window", callback=time_span, metavar="T0:T1", default=None,
-              help="Integrate only the samples stamped in this window (s; an increment "
-                   "covers the interval before its stamp).")
+@click.option("--window", callback=open_time_span, metavar="T0:T1", default=None,
+              help="Integrate only the samples stamped in this window (s; T0: runs to the "
+                   "end; an increment covers the interval before its stamp).")
 @click.option("--columns", default=None, metavar="LIST",
               help="Columns to write, comma-separated: groups time, quaternion, euler, dcm "
                    "(raw c00..c22), errors, ref_errors, or single column names [default: "

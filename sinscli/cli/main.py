@@ -175,9 +175,10 @@ def _internal(exc: BaseException) -> InternalFailure:
 @click.version_option(__version__, "--version", prog_name="sinscli")
 @click.option("--debug", is_flag=True, help="Show full tracebacks on errors.")
 @click.option("--json", "as_json", is_flag=True,
-              help="End with one JSON object on stdout: the command, ok, exit code, the "
-                   "outputs it set out to write, its summary lines (instead of on stderr) "
-                   "and the error; `methods` and `info` print their data as JSON.")
+              help="End with one JSON object on stdout (on stderr when the command's data "
+                   "goes to stdout): the command, ok, exit code, the outputs it set out to "
+                   "write, its summary lines (instead of on stderr) and the error; `methods` "
+                   "and `info` print their data as JSON.")
 @click.option("-v", "--verbose", is_flag=True,
               help="After the command, say how long it took and its peak memory (stderr).")
 @click.pass_context
@@ -222,12 +223,22 @@ def _finish(ctx: click.Context, code: int, error: str | None, start: float) -> N
         click.echo(f"sinscli {command}: {elapsed:.3g} s, peak memory "
                    f"{peak_mb:.0f} MB (resident), exit {code}", err=True)
     report = obj.get("json")
+    if report is None and ctx.params.get("as_json"):
+        report = {"outputs": [], "summary": []}      # refused before the group's callback
     if report is None or report.get("done"):
         return
-    body = {"command": command, "ok": code == 0, "exit_code": code,
+    body = {"command": command or None, "ok": code == 0, "exit_code": code,
             "outputs": report["outputs"], "summary": report["summary"], "error": error,
             "elapsed_s": elapsed, "peak_memory_mb": peak_mb}
-    click.echo(json.dumps(body))
+    # a command whose data went to stdout (`export -o -`, `import --guess`) keeps it clean
+    click.echo(json.dumps(body), err=bool(report.get("stdout_data")))
+
+
+def data_on_stdout() -> None:
+    """Say that this run writes its data to stdout: the ``--json`` object goes to stderr."""
+    report = json_report()
+    if report is not None:
+        report["stdout_data"] = True
 
 
 def json_report(ctx: click.Context | None = None) -> dict | None:

@@ -278,8 +278,16 @@ def set_option(example: str):
 
 
 def time_span(ctx, param, value):
-    """click callback for a ``T0:T1`` option (seconds): ``[t0, t1]`` with t1 > t0, or None;
-    ``T0:`` (no end) runs to the end of the record (t1 = inf)."""
+    """click callback for a ``T0:T1`` option (seconds): ``[t0, t1]`` with t1 > t0, or None.
+    (``T0:`` is for :func:`open_time_span`.)"""
+    if value is not None and value.split(":")[-1].strip() == "" and ":" in value:
+        raise click.BadParameter(f"{value!r}: give the end too, T0:T1 (seconds, e.g. 0:60)")
+    return open_time_span(ctx, param, value)
+
+
+def open_time_span(ctx, param, value):
+    """click callback for a ``T0:T1`` option (seconds) that may leave its end open: ``T0:``
+    runs to the end of the record (t1 = inf)."""
     if value is None:
         return None
     try:

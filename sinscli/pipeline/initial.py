@@ -90,6 +90,8 @@ def check_alignment_calibration(alignment, calibration: dict | None, where) -> N
     name = alignment.path or "the alignment"
     mine = (calibration or {}).get("digest")
     theirs = (made or {}).get("digest")
+    if made is not None and theirs is None and calibration is not None:
+        return                  # calibrated, by coefficients not recorded: cannot compare
     if mine == theirs:
         return
     if made is None:

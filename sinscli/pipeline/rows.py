@@ -47,7 +47,8 @@ def window_span(stream, window, option: str, batch_rows: int = BATCH_ROWS) -> sl
             last = row + int(inside[-1])
         end = t[-1]
     step = ends[1] - ends[0] if ends and ends[1] is not None else 0.0
-    if not ends or t0 < ends[0] - tol - step or (t1 > end + tol and math.isfinite(t1)):
+    if not ends or t0 < ends[0] - tol - step or t0 > end + tol or (
+            t1 > end + tol and math.isfinite(t1)):
         lo, hi = (ends[0], end) if ends else (np.nan, np.nan)
         how = "reaches outside" if first is not None else "lies outside"
         raise SinsError(f"{how} the record (time stamps {lo:g} to {hi:g} s); give a window "
@@ -87,19 +88,35 @@ def span_rows(stream, spec, batch_rows: int = BATCH_ROWS):
     if spec.alignment is not None:
         # the alignment's attitude holds on its static window only: with no span given the
         # integration starts there rather than being refused at the record's first stamp
-        t0 = _alignment_start_s(spec.alignment)
-        s = window_span(stream, (t0, np.inf), "alignment", batch_rows)
-        return s.start, s.stop, {"from_alignment_s": t0}
+        w = _alignment_window(spec.alignment)
+        try:
+            s = window_span(stream, (w.t_start_s, np.inf), "alignment", batch_rows)
+        except SinsError as exc:
+            raise alignment_not_here("", w, exc, stream.path) from None
+        return s.start, s.stop, {"from_alignment_s": float(w.t_start_s)}
     return 0, stream.rows, {"whole": True}
 
 
-def _alignment_start_s(alignment) -> float:
-    """The first stamp (s) of the static window of ``alignment`` (a path or an
+def alignment_not_here(made: str, w, exc: SinsError, path=None) -> SinsError:
+    """The error of an alignment whose static window ``w`` lies (partly) outside this
+    record, from ``exc``, the window's refusal (its record's stamps kept)."""
+    import re
+
+    stamps = re.search(r"\(time stamps [^)]*\)", exc.message)
+    return SinsError(f"{made + ': ' if made else ''}its static window {w.t_start_s:g}–"
+                     f"{w.t_end_s:g} s is not in this record"
+                     f"{' ' + stamps.group(0) if stamps else ''}: an alignment belongs to the "
+                     "record it was made from; align this record", option="alignment",
+                     file=path)
+
+
+def _alignment_window(alignment):
+    """The static window of ``alignment`` (a path or an
     :class:`~sinscli.alignment.Alignment`)."""
     from sinscli.alignment import Alignment, read_alignment
 
     a = alignment if isinstance(alignment, Alignment) else read_alignment(alignment)
-    return float(a.window.t_start_s)
+    return a.window
 
 
 def _outputs(stream, calibration, cols, step, accel: bool):

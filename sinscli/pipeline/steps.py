@@ -164,7 +164,12 @@ def alignment_provenance(alignment, name: str, window_data: Callable, h: float) 
                         f"({1 / dt_al:.6g} Hz: {w.samples} samples in {w.duration_s:g} s), "
                         f"this record's is {h:.6g} s ({1 / h:.6g} Hz): an alignment belongs to "
                         "the record it was made from; align this record")
-    rate, accel, _, s = window_data("alignment", (w.t_start_s, w.t_end_s))
+    try:
+        rate, accel, _, s = window_data("alignment", (w.t_start_s, w.t_end_s))
+    except SinsError as exc:
+        from sinscli.pipeline.rows import alignment_not_here
+
+        raise alignment_not_here(made, w, exc) from None
     out = {"sample_interval_s": dt_al, "rows": [s.start, s.stop]}
     if accel is not None and len(accel):
         fa, fr = np.asarray(alignment.accel_mean, float), accel.mean(axis=0)

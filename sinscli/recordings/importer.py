@@ -188,6 +188,11 @@ def assemble(f: FileData, mapping: Mapping, mp: str, split: bool, no_check=(),
                     "segment": {"index": k + 1, "count": count, "first_row": row(int(a)),
                                 "last_row": row(int(b) - 1), "rows": int(b - a),
                                 "t_start_s": float(t[a]), "t_end_s": float(t[b - 1])}}
+        if f.filled is not None:
+            flags = f.filled["flags"][int(a):int(b)]
+            gaps = [g for g in f.filled["gaps"] if t[a] <= g["t_s"] < t[b - 1]]
+            seg_meta["time_base"]["filled"] = {"max_samples": f.filled["max_samples"],
+                                               "gaps": gaps, "rows": int(flags.sum())}
         out.append(Imported(frame.iloc[int(a):int(b)].reset_index(drop=True), units, seg_meta))
     return out
 
