@@ -43,6 +43,12 @@ _SUFFIXES = {
 }
 
 
+def _got(value) -> str:
+    """A value as a message shows it: an empty YAML value (``key:`` or ``--set key=``) is
+    said so, not shown as Python's None."""
+    return "an empty value" if value is None else repr(value)
+
+
 def spec(default: Any = dataclasses.MISSING, *, unit: str | None = None, cyclic: bool = False,
          gt=None, ge=None, lt=None, le=None, choices=None, doc: str = "", factory=None):
     """A dataclass field with validation metadata (see the module docstring)."""
@@ -87,22 +93,22 @@ def _convert(value, tp, key: str, where: str, factor: float = 1.0):
             except ValueError:
                 pass
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ConfigError(f"{where}: key {key!r} must be a number (got {value!r})")
+            raise ConfigError(f"{where}: key {key!r} must be a number (got {_got(value)})")
         out = float(value) * factor
         if not math.isfinite(out):
             raise ConfigError(f"{where}: key {key!r} must be finite (got {value!r})")
         return out
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{where}: key {key!r} must be an integer (got {value!r})")
+            raise ConfigError(f"{where}: key {key!r} must be an integer (got {_got(value)})")
         return value
     if tp is bool:
         if not isinstance(value, bool):
-            raise ConfigError(f"{where}: key {key!r} must be true or false (got {value!r})")
+            raise ConfigError(f"{where}: key {key!r} must be true or false (got {_got(value)})")
         return value
     if tp is str:
         if not isinstance(value, str):
-            raise ConfigError(f"{where}: key {key!r} must be a string (got {value!r})")
+            raise ConfigError(f"{where}: key {key!r} must be a string (got {_got(value)})")
         return value
     if tp is dict or typing.get_origin(tp) is dict:
         if not isinstance(value, dict):

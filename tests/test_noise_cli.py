@@ -130,7 +130,7 @@ def test_window_section_and_detection_choose_the_rows(run, session, tmp_path):
 
 @pytest.mark.parametrize("args,message", [
     (("--window", "5:1"), "T1 must be after T0"),
-    (("--window", "0:10", "--detect"), "exclude each other"),
+    (("--window", "0:10", "--detect"), "give --window or --detect, not both"),
     (("--section", "nope"), "no section named 'nope'"),
     (("--set", "per_octave=0"), "--set per_octave=0"),
 ])

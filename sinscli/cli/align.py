@@ -91,6 +91,14 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
                                f"{heading_mode} asks to {asks}: give one of them")
     if seed is not None:
         raise click.UsageError("--seed applies to --study only (align draws no random numbers)")
+    _check_numbers(latitude_deg, heading_deg, accel_bias_mg, gyro_bias_deg_h)
+    if calibration is not None:
+        for name, value in (("--accel-bias-mg", accel_bias_mg),
+                            ("--gyro-bias-deg-h", gyro_bias_deg_h)):
+            if value is not None:
+                raise click.UsageError(f"{name} is a stated bias counted when no calibration "
+                                       "is given: with --calibration its standard errors are "
+                                       "counted; give one of them")
     from sinscli.alignment import AlignmentConfig
     from sinscli.api import Record, align as level
     from sinscli.cli.options import load_with_set, steps, summary
@@ -125,6 +133,24 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
                    f"{result.window.found}); expected 1σ roll {acc['roll']:.3g}°, pitch "
                    f"{acc['pitch']:.3g}°, heading {head}"
                    + _counted(e.get("expected_accuracy_counts") or {}))
+
+
+def _check_numbers(latitude_deg, heading_deg, accel_bias_mg, gyro_bias_deg_h):
+    """The numeric options' domains, before anything is read (usage errors naming them)."""
+    import math
+
+    if latitude_deg is not None and not (math.isfinite(latitude_deg)
+                                         and -90 <= latitude_deg <= 90):
+        raise click.UsageError(f"--latitude-deg {latitude_deg:g}: must be a latitude in "
+                               "degrees, -90 to 90")
+    if heading_deg is not None and not math.isfinite(heading_deg):
+        raise click.UsageError(f"--heading-deg {heading_deg:g}: must be a finite heading in "
+                               "degrees (clockwise from north)")
+    for name, value in (("--accel-bias-mg", accel_bias_mg),
+                        ("--gyro-bias-deg-h", gyro_bias_deg_h)):
+        if value is not None and not (math.isfinite(value) and value >= 0):
+            raise click.UsageError(f"{name} {value:g}: a stated 1σ bias must be finite and "
+                                   ">= 0")
 
 
 def _counted(counts: dict) -> str:

@@ -37,10 +37,17 @@ def export(artefact, output, columns, angles, fmt, force, quiet):
     from sinscli.io import atomic_path
     from sinscli.io.export import format_of, plan, write
 
-    cols = [c.strip() for c in columns.split(",") if c.strip()] if columns else None
+    cols = [c.strip() for c in columns.split(",") if c.strip()] if columns is not None else None
+    if cols is not None and not cols:
+        raise click.BadParameter(f"{columns!r} names no column (give A,B,...; leave "
+                                 "--columns out for all)", param_hint="'--columns'")
+    twice = sorted({c for c in cols or () if cols.count(c) > 1})
+    if twice:
+        raise click.BadParameter(f"{', '.join(map(repr, twice))} given twice (each column is "
+                                 "written once)", param_hint="'--columns'")
     if output == "-":
         pf, spec = plan(artefact, cols, angles)
-        write(sys.stdout, pf, spec, fmt or "csv")
+        write(sys.stdout, pf, spec, fmt or "csv", artefact)
         return
     fmt = format_of(output, fmt)
     pf, spec = plan(artefact, cols, angles)
@@ -48,5 +55,5 @@ def export(artefact, output, columns, angles, fmt, force, quiet):
 
     prepare_outputs([Path(output)], [artefact], force)
     with atomic_path(output, force) as tmp, open(tmp, "w", encoding="utf-8", newline="") as f:
-        rows = write(f, pf, spec, fmt)
+        rows = write(f, pf, spec, fmt, artefact)
     summary(quiet, f"wrote {output} ({rows} rows, {len(spec)} columns, {fmt})", err=True)

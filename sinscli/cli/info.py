@@ -86,6 +86,8 @@ def _yaml(artefact, show_config, as_json=False):
     from sinscli.io.yaml_io import END_KEY, YAML_KINDS, check_artefact, describe_kind
 
     doc = read_yaml(artefact, error=ArtefactError)
+    if not doc:
+        raise ArtefactError(f"{artefact}: empty (no YAML key in it): not a sinscli artefact")
     unknown = describe_kind(doc)
     if unknown is None:
         check_artefact(doc, YAML_KINDS[doc["kind"]], artefact)   # damaged: one line, exit 1

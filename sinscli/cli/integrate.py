@@ -118,6 +118,11 @@ def integrate(record, output, method, initial, initial_euler_deg, initial_quater
     from sinscli.pipeline.run import PipelineSpec, integrate_file
 
     want = _columns(columns)
+    ctx = click.get_current_context()
+    if coning_compensation is None and ctx.get_parameter_source("coning_window") \
+            is not click.core.ParameterSource.DEFAULT:
+        raise click.UsageError("--coning-window applies with --coning-compensation only (it "
+                               "is the window of the coning estimate)")
     spec = PipelineSpec(method=method, initial=initial, initial_euler_deg=initial_euler_deg,
                         initial_quaternion=initial_quaternion, initial_dcm=initial_dcm,
                         alignment=alignment, continue_from=continue_from,

@@ -66,6 +66,14 @@ def noise(record, output, curve, window, sections, detect, config, overrides, fo
     from sinscli.noise.analysis import load_noise_config
 
     names = [n.strip() for item in sections for n in item.split(",") if n.strip()]
+    if sections and not names:
+        raise click.UsageError(f"--section {sections[0]!r}: no section name in it (give "
+                               "NAME[,NAME...])")
+    chosen = [f for f, v in (("--window", window), ("--section", names), ("--detect", detect))
+              if v]
+    if len(chosen) > 1:
+        raise click.UsageError(f"give {chosen[0]} or {chosen[1]}, not both (each chooses the "
+                               "stretch analysed)")
     given = {k: v for k, v in (("window", window), ("sections", names or None),
                                ("detect", detect or None)) if v is not None}
     cfg = load_with_set(overrides, lambda ov: load_noise_config(config, merge_overrides(ov, given)),

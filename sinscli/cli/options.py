@@ -36,6 +36,9 @@ class OutputFile(click.Path):
     def convert(self, value, param, ctx):
         text = os.fspath(value) if not isinstance(value, str) else value
         files = tuple(s for s in self.suffixes if s != "-")
+        if not text.strip():
+            self.fail(f"{text!r} is an empty file name; give a file name, e.g. "
+                      f"out{files[0] if files else _suffix_hint(param)}", param, ctx)
         if text.endswith(("/", os.sep)):
             self.fail(f"{text!r} names a folder (it ends with '/'); give a file name, e.g. "
                       f"{text}out{files[0] if files else _suffix_hint(param)}",
@@ -195,11 +198,12 @@ def _culprit(items: tuple[str, ...], load, message: str) -> str | None:
         if str(exc) == message:
             return None                              # the config file alone says so
     named = re.findall(r"'([A-Za-z0-9_.\[\]]+)'", message)
-    for item in items:
+    # the last --set of a key is the one in force (parse_set keeps it): look from the end
+    for item in reversed(items):
         set_key = item.split("=", 1)[0].strip()
         if any(_names_key(set_key, k) for k in named):
             return item
-    for item in items:
+    for item in reversed(items):
         try:
             load(parse_set((item,)))
         except ConfigError:
@@ -229,12 +233,17 @@ def load_with_set(items: tuple[str, ...], load, where: Path | str | None):
         return load(overrides)
     except ConfigError as exc:
         message = str(exc)
+        if where is None and message.startswith("options: "):
+            # no config file: the keys come from the defaults, --set and the command's options
+            exc.message = message = "no --config given: " + message[len("options: "):]
+            exc.args = (message,)
         if not items:
             raise
         culprit = _culprit(items, load, message)
         if culprit is None:
             raise
-        for prefix in (f"{where}: " if where is not None else None, "options: "):
+        for prefix in (f"{where}: " if where is not None else None, "options: ",
+                       "no --config given: "):
             if prefix and message.startswith(prefix):
                 message = message[len(prefix):]
                 break

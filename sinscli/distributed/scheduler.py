@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from dataclasses import dataclass
@@ -76,8 +77,9 @@ def connect_timeout() -> float:
         value = float(raw)
     except ValueError:
         value = -1.0
-    if not value > 0:
-        raise DistributedError(f"SINSCLI_SCHEDULER_TIMEOUT={raw!r}: give a number of seconds > 0")
+    if not (value > 0 and math.isfinite(value)):
+        raise DistributedError(f"SINSCLI_SCHEDULER_TIMEOUT={raw!r}: give a number of seconds > 0 "
+                               "(finite)")
     return value
 
 

@@ -57,6 +57,8 @@ def check_output(path: Path | str, force: bool) -> Path:
     path = Path(path)
     parent = folder_of(path)
     if not parent.is_dir():
+        if parent.exists():
+            raise OutputError(f"{path}: output folder {parent} is a file, not a folder")
         raise OutputError(f"{path}: output folder {parent} does not exist")
     if path.is_dir():
         raise OutputError(f"{path}: is a folder, expected a file name")

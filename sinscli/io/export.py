@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sinscli.errors import ArtefactError, UsageError
+from sinscli.errors import UsageError
 
 #: rows per Parquet batch read and written at once
 BATCH_ROWS = 65536
@@ -30,9 +30,14 @@ _DEGREES = {"rad": "deg", "rad/s": "deg/s"}
 def format_of(path: str, fmt: str | None) -> str:
     """The output format: ``fmt`` if given, else from the extension (.csv, .jsonl,
     .ndjson); UsageError naming the option when neither says."""
-    if fmt is not None:
-        return fmt
     suffix = Path(path).suffix.lower()
+    if fmt is not None:
+        says = {".csv": "csv", ".jsonl": "jsonl", ".ndjson": "jsonl"}.get(suffix)
+        if says is not None and says != fmt:
+            raise UsageError(f"option '--format': {fmt} contradicts the output's extension "
+                             f"{suffix} ({path!r} says {says}): give a name ending in "
+                             f"{'.jsonl' if fmt == 'jsonl' else '.csv'}, or leave --format out")
+        return fmt
     if suffix == ".csv":
         return "csv"
     if suffix in (".jsonl", ".ndjson"):
@@ -61,8 +66,9 @@ def plan(path, columns=None, angles: str = "rad"):
     try:
         pf = pq.ParquetFile(path)
     except (pa.ArrowInvalid, pa.ArrowException, OSError) as exc:
-        raise ArtefactError(f"{path}: not a readable Parquet file "
-                            f"({str(exc).splitlines()[0]})") from None
+        from sinscli.io.parquet import unreadable
+
+        raise unreadable(path, exc) from None
     units = sinscli_metadata(pf.schema_arrow, path).get("units", {})
     names = list(pf.schema_arrow.names)
     chosen = names if not columns else list(columns)
@@ -102,13 +108,17 @@ def _json(v):
     return v
 
 
-def write(stream, pf, cols, fmt: str) -> int:
-    """Write the rows of ``pf`` (the plan's columns) to the text ``stream``; the row count."""
+def write(stream, pf, cols, fmt: str, path=None) -> int:
+    """Write the rows of ``pf`` (the plan's columns) to the text ``stream``; the row count.
+    ``path``: the Parquet file's name, for the message when its data do not decode."""
     names = [c for c, _, _ in cols]
     rows = 0
     if fmt == "csv":
         stream.write(",".join(n for _, n, _ in cols) + "\n")
-    for batch in pf.iter_batches(batch_size=BATCH_ROWS, columns=names):
+    from sinscli.io.parquet import guarded
+
+    for batch in guarded(path or "the artefact",
+                         pf.iter_batches(batch_size=BATCH_ROWS, columns=names)):
         arrays = []
         for (c, _, degrees), arr in zip(cols, batch.columns):
             a = arr.to_numpy(zero_copy_only=False)

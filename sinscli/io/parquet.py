@@ -211,6 +211,67 @@ def sinscli_metadata(arrow_schema, path) -> dict:
     return meta
 
 
+def unreadable(path, exc=None, row_group: int | None = None) -> ArtefactError:
+    """The error for a file pyarrow cannot read, saying what the file is (empty, cut short,
+    garbled, a PNG, text, ...) rather than pyarrow's words; ``row_group`` when it failed
+    while its data were read (the footer read fine)."""
+    return ArtefactError(f"{path}: not a readable Parquet file ({_what_it_is(path, row_group)})")
+
+
+def guarded(path, batches, row_group: int | None = None):
+    """The batches (or row groups) of a Parquet file read lazily by pyarrow, a failure to
+    decode one an :class:`ArtefactError` naming the file (not an OSError a writer would take
+    for its own)."""
+    import pyarrow as pa
+
+    it = iter(batches)
+    while True:
+        try:
+            item = next(it)
+        except StopIteration:
+            return
+        except (pa.ArrowException, OSError) as exc:
+            raise unreadable(path, exc, row_group) from None
+        yield item
+
+
+def _what_it_is(path, row_group) -> str:
+    try:
+        size = Path(path).stat().st_size
+        with open(path, "rb") as f:
+            head = f.read(512)
+            f.seek(max(size - 4, 0))
+            tail = f.read(4)
+    except OSError as exc:
+        return f"cannot read it: {exc.strerror or exc}"
+    if size == 0:
+        return "it is empty: 0 bytes"
+    if head.startswith(b"PAR1"):
+        if tail != b"PAR1":
+            return (f"a Parquet file cut short: {size} bytes without the footer that ends "
+                    "one; copy or write it again")
+        where = f"row group {row_group} does" if row_group is not None else "its data do"
+        return f"a damaged Parquet file: {where} not decode (garbled bytes); copy or " \
+               "write it again"
+    for magic, kind in ((b"\x89PNG", "a PNG image"), (b"%PDF", "a PDF document"),
+                        (b"\x1f\x8b", "a gzip-compressed file"),
+                        (b"PK\x03\x04", "a zip archive (an .npz?)"),
+                        (b"<svg", "an SVG image"), (b"<?xml", "an XML file")):
+        if head.startswith(magic):
+            return f"it is {kind}"
+    try:
+        text = head.decode("utf-8")
+    except UnicodeDecodeError:
+        return "no Parquet signature: an unknown binary file"
+    first = text.lstrip("\ufeff").splitlines()[0] if text.strip() else ""
+    if first.startswith(("kind:", "#", "---")) or ": " in first:
+        return "it is text, a YAML file by its look: give the Parquet artefact"
+    if "," in first or ";" in first or "\t" in first:
+        return ("it is text, a CSV file by its look: `sinscli import FILE --map MAPPING` "
+                "makes an IMU Parquet of a recording")
+    return "it is a text file, not Parquet"
+
+
 def read_table(path: Path | str, schema: Schema | str | None = None) -> Table:
     """Read and validate a sinscli Parquet table (``schema`` None: take it from the file)."""
     import pyarrow as pa
@@ -220,7 +281,7 @@ def read_table(path: Path | str, schema: Schema | str | None = None) -> Table:
     try:
         table = pq.read_table(path)
     except (pa.ArrowInvalid, pa.ArrowException, OSError) as exc:
-        raise ArtefactError(f"{path}: not a readable Parquet file ({str(exc).splitlines()[0]})") from None
+        raise unreadable(path, exc) from None
     meta = sinscli_metadata(table.schema, path)
     if schema is None:
         try:

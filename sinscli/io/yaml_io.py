@@ -152,6 +152,22 @@ _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
                                  _unique_mapping)
 
 
+def _binary_kind(path) -> str:
+    """``: it is a Parquet file`` (or a PNG, ...) by the file's first bytes, else ""."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(8)
+    except OSError:
+        return ""
+    for magic, kind in ((b"PAR1", "a Parquet file (`sinscli info` shows what it holds)"),
+                        (b"\x89PNG", "a PNG image"), (b"%PDF", "a PDF document"),
+                        (b"\x1f\x8b", "a gzip-compressed file"),
+                        (b"PK\x03\x04", "a zip archive (an .npz?)")):
+        if head.startswith(magic):
+            return f": it is {kind}, expected a YAML file"
+    return ""
+
+
 def read_yaml(path: Path | str, error=ConfigError) -> dict:
     """Parse a YAML mapping; any failure raises ``error`` naming the file (and line)."""
     path = require_file(path, "a YAML file", error)
@@ -159,7 +175,7 @@ def read_yaml(path: Path | str, error=ConfigError) -> dict:
         text = path.read_text(encoding="utf-8")
         data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a safe loader
     except UnicodeDecodeError:
-        raise error(f"{path}: not a text (UTF-8) file") from None
+        raise error(f"{path}: not a text (UTF-8) file{_binary_kind(path)}") from None
     except OSError as exc:
         raise error(f"{path}: cannot read: {exc.strerror or exc}") from None
     except yaml.YAMLError as exc:
@@ -203,6 +219,12 @@ def read_yaml_artefact(path: Path | str, kind: str, max_version: int | None = No
         from sinscli.io.yaml_kinds import refuse_wrong_kind
 
         refuse_wrong_kind(path, doc, kind, ArtefactError)     # what the file is instead
+        if not doc:
+            raise ArtefactError(f"{path}: empty (no YAML key in it), expected a {kind} "
+                                "artefact with 'kind: " + kind + "'")
+        if "kind" not in doc:
+            raise ArtefactError(f"{path}: no 'kind' key, expected a {kind} artefact (kind: "
+                                f"{kind}); it has keys {', '.join(map(str, list(doc)[:6]))}")
         raise ArtefactError(f"{path}: kind is {doc.get('kind')!r}, expected {kind!r}")
     declared = YAML_KINDS.get(kind)
     if max_version is None:

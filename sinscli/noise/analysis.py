@@ -57,6 +57,9 @@ class NoiseConfig:
                                                   "the noise measured on the record, at most")
 
     def __post_init__(self):
+        for key, choices in (("sensors", "gyro, accel or both"), ("terms", ", ".join(TERM_NAMES))):
+            if not getattr(self, key):
+                raise ConfigError(f"key {key!r} is empty: give at least one of {choices}")
         chosen = [k for k, v in (("window", self.window), ("sections", self.sections),
                                  ("detect", self.detect)) if v]
         if len(chosen) > 1:

@@ -51,8 +51,9 @@ class ChunkedImu:
         try:
             self._file = pq.ParquetFile(self.path)
         except (pa.ArrowInvalid, pa.ArrowException, OSError) as exc:
-            raise ArtefactError(f"{self.path}: not a readable Parquet file "
-                                f"({str(exc).splitlines()[0]})") from None
+            from sinscli.io.parquet import unreadable
+
+            raise unreadable(self.path, exc) from None
         meta = sinscli_metadata(self._file.schema_arrow, self.path)
         if meta.get("schema") != "imu":
             raise ArtefactError(f"{self.path}: schema is {meta.get('schema')!r}, expected 'imu'")
@@ -92,6 +93,8 @@ class ChunkedImu:
         data : dict
             Column -> ndarray (float64; the section column as object strings).
         """
+        import pyarrow as pa
+
         stop = self.n_rows if stop is None else min(stop, self.n_rows)
         wanted = [T, *GYRO] + [c for c in columns if c not in (T, *GYRO)]
         missing = [c for c in wanted if c not in self.columns]
@@ -111,7 +114,12 @@ class ChunkedImu:
             # one row group at a time: its column chunks are read whole (a batch iterator
             # over the file keeps every group it has read, ~ the file's size); sinscli's
             # writer makes groups of at most 2^20 rows
-            group = self._file.read_row_group(i, columns=wanted)
+            try:
+                group = self._file.read_row_group(i, columns=wanted)
+            except (pa.ArrowException, OSError) as exc:
+                from sinscli.io.parquet import unreadable
+
+                raise unreadable(self.path, exc, i) from None
             for off in range(0, n_group, rows):
                 lo, hi = max(start - pos - off, 0), min(stop - pos - off, rows, n_group - off)
                 if hi <= lo:

@@ -99,6 +99,14 @@ class PipelineSpec:
                 raise UsageError(f"give {n} numbers", option=name)
         if self.initial_euler_deg is not None and not np.all(np.isfinite(self.initial_euler_deg)):
             raise UsageError("angles must be finite", option="initial_euler_deg")
+        if self.mounting_euler_deg is not None and not np.all(np.isfinite(self.mounting_euler_deg)):
+            raise UsageError("angles must be finite", option="mounting_euler_deg",
+                             value=tuple(float(v) for v in self.mounting_euler_deg))
+        for name in ("initial_quaternion", "initial_dcm"):
+            v = getattr(self, name)
+            if v is not None and not np.all(np.isfinite(v)):
+                raise UsageError("elements must be finite", option=name,
+                                 value=tuple(float(x) for x in v))
         for name in ("bias_window", "estimate_mounting", "window"):
             _check_span(name, getattr(self, name))
         if self.alignment_bias and self.alignment is None:
@@ -130,6 +138,9 @@ class PipelineSpec:
             raise UsageError("must be a positive number of seconds", option="coning_window_s")
         comp = self.coning_compensation
         if comp is not None:
+            if comp != "law" and Path(comp).is_dir():
+                raise UsageError(f"{comp}: is a folder, expected a coning-fits YAML",
+                                 option="coning_compensation")
             if comp != "law" and not Path(comp).is_file():
                 raise UsageError(f"{comp}: no such file", option="coning_compensation")
             if self.initial == "reference" or self.estimate_mounting is not None:

@@ -43,6 +43,15 @@ class ColumnMap:
             if names is not None and len(names) not in (1, 3):
                 raise ValueError(f"columns.{key} needs 3 column names (or one array name "
                                  f"of an .npz), got {len(names)}")
+        seen: dict[str, str] = {}
+        for key in ("gyro", "accel", "time", "section"):
+            names = getattr(self, key)
+            for k, name in enumerate((names,) if isinstance(names, str) else names or ()):
+                where = f"columns.{key}" + (f"[{k}]" if not isinstance(names, str) else "")
+                if name in seen:
+                    raise ValueError(f"{where} names {name!r}, which {seen[name]} names "
+                                     "already: each quantity needs its own column")
+                seen[name] = where
 
 
 @dataclass(frozen=True)

@@ -41,8 +41,9 @@ class TableStream:
             # and decoding is faster (0.55 s instead of 0.8 s of CPU on the 1-hour record)
             self._file = pq.ParquetFile(self.path, buffer_size=1 << 20, pre_buffer=False)
         except (pa.ArrowInvalid, pa.ArrowException, OSError) as exc:
-            raise ArtefactError(f"{self.path}: not a readable Parquet file "
-                                f"({str(exc).splitlines()[0]})") from None
+            from sinscli.io.parquet import unreadable
+
+            raise unreadable(self.path, exc) from None
         arrow = self._file.schema_arrow
         self.meta = sinscli_metadata(arrow, self.path)
         self.schema = get_schema(schema)
@@ -63,6 +64,7 @@ class TableStream:
         columns read are checked as the whole-table reader checks them (finite, NaN only where the schema allows
         it; the time column strictly increasing, across batches too), naming the row.
         """
+        from sinscli.io.parquet import guarded
         from sinscli.stream.prepare import non_finite
 
         stop = self.rows if stop is None else min(stop, self.rows)
@@ -79,8 +81,9 @@ class TableStream:
                 row0 += n_g
                 continue
             at = row0
-            for batch in self._file.iter_batches(batch_size=batch_rows, row_groups=[g],
-                                                 columns=columns, use_threads=False):
+            for batch in guarded(self.path, self._file.iter_batches(
+                    batch_size=batch_rows, row_groups=[g], columns=columns,
+                    use_threads=False), g):
                 n = batch.num_rows
                 a, b = max(lo, at), min(hi, at + n)
                 if a < b:
