@@ -43,6 +43,10 @@ SESSION_BYTES_PER_SAMPLE = 400
 #: a coning estimate over one window holding the whole span: its stamps and rates, and
 #: the least-squares fit's work arrays (the streamed integration needs no per-sample estimate)
 CONING_BYTES_PER_SAMPLE = 200
+#: `calibrate`: bytes per sample of the session read whole (measured 400-460 B for
+#: six_position sessions of 0.36-1.08 M samples, 320 B for spatial ones of 0.58 M: the
+#: peak less that of a 36 k-sample run), with a margin
+CALIBRATE_BYTES_PER_SAMPLE = 600
 #: `sweep-coning`: bytes per gyro sample of the largest case (data of every method kept)
 SWEEP_BYTES_PER_SAMPLE = 800
 #: `calibrate --study`: bytes per row of the per-run table (runs x methods x cases)
@@ -228,6 +232,22 @@ def motion_bytes(samples: int, quadrature_nodes: int = 0) -> float:
 def session_bytes(samples: int) -> float:
     """Peak memory of `simulate calibration` for a session of ``samples`` samples."""
     return samples * SESSION_BYTES_PER_SAMPLE
+
+
+def calibrate_bytes(samples: int) -> float:
+    """Peak memory of `calibrate` on a session of ``samples`` samples."""
+    return samples * CALIBRATE_BYTES_PER_SAMPLE
+
+
+def parquet_rows(path) -> int | None:
+    """The row count in a Parquet file's footer, or None when it cannot be read (its
+    reader then says why)."""
+    try:
+        import pyarrow.parquet as pq
+
+        return int(pq.ParquetFile(path).metadata.num_rows)
+    except Exception:                   # noqa: BLE001 - any failure: the reader names it
+        return None
 
 
 def sweep_bytes(samples_per_case: float) -> float:

@@ -725,10 +725,11 @@ def env_cases():
                     env={"SINSCLI_MEMORY_LIMIT": "1K"}, check=_wrote("o.yaml")))
     out.append(Case("export:memory-limit-tiny-streamed-fine", BASE["export"], 0, "",
                     env={"SINSCLI_MEMORY_LIMIT": "1K"}, check=_wrote("e.csv")))
-    out.append(Case("calibrate:memory-limit-tiny", BASE["calibrate"], 1, "memory",
-                    env={"SINSCLI_MEMORY_LIMIT": "1K"},
-                    xfail="calibrate reads the session whole without a memory estimate (no "
-                          "measured bytes-per-sample figure for the estimators yet)"))
+    out.append(Case("calibrate:memory-limit-tiny", BASE["calibrate"], 1,
+                    "session.parquet: 1.8e+03 samples read whole: the run needs about",
+                    env={"SINSCLI_MEMORY_LIMIT": "1K"}))
+    out.append(Case("calibrate:memory-limit-ample-fine", BASE["calibrate"], 0, "",
+                    env={"SINSCLI_MEMORY_LIMIT": "1G"}, check=_wrote("o.yaml")))
     for name, v in TIMEOUT_VALUES.items():
         frag = (f"SINSCLI_SCHEDULER_TIMEOUT={v!r}: give a number of seconds > 0" if v else
                 "--scheduler tcp://127.0.0.1:9: no Dask scheduler answered within 10 s")

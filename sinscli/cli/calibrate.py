@@ -150,6 +150,11 @@ def calibrate(session, output, method, schedule, no_static_check, g_sensitivity,
     from sinscli.plausibility.base import summary as checks_summary
 
     prepare_outputs([output], [session, schedule], force)
+    from sinscli.memory import calibrate_bytes, parquet_rows, require_memory
+
+    rows = parquet_rows(session)
+    if rows is not None:                  # the session is read whole: refused before reading
+        require_memory(calibrate_bytes(rows), f"{session}: {rows:.3g} samples read whole")
     cal = estimate(session, method=method, schedule=schedule, check_static=not no_static_check,
                    no_check=no_check, g_sensitivity=g_sensitivity)
     cal.save(output, force=force, meta={"command": "calibrate", "session": str(session)})
