@@ -498,6 +498,103 @@ YAML_INPUTS = [
                                 "{F}", "-o", OUT), "sweep.fits.yaml", None),
 ]
 
+def _setkey(path: str, value):
+    """An edit setting the dotted ``path`` (``a.b[0]``) of a YAML document to ``value``
+    (:data:`_DROP`: removing it)."""
+    def edit(doc):
+        parts = re.findall(r"[^.\[\]]+|\[\d+\]", path)
+        node = doc
+        for part in parts[:-1]:
+            node = node[int(part[1:-1])] if part.startswith("[") else node[part]
+        last = parts[-1]
+        key = int(last[1:-1]) if last.startswith("[") else last
+        if value is _DROP:
+            node.pop(key)
+        else:
+            node[key] = value
+    return edit
+
+
+_DROP = object()
+NAN = float("nan")
+EYE2 = [[1.0, 0.0], [0.0, 1.0]]
+ZERO3 = [[0.0] * 3 for _ in range(3)]
+
+#: keys of YAML artefacts and configs missing or of the wrong type: (input of YAML_INPUTS,
+#: case name, dotted key, value or _DROP, fragment of the message)
+KEY_EDITS = [
+    ("integrate-calibration", "gyro-bias-missing", "gyro.bias", _DROP, "gyro.bias"),
+    ("integrate-calibration", "gyro-bias-text", "gyro.bias", "abc", "gyro.bias"),
+    ("integrate-calibration", "gyro-bias-two", "gyro.bias", [0.0, 0.0], "gyro.bias"),
+    ("integrate-calibration", "gyro-bias-nan", "gyro.bias", [NAN, 0.0, 0.0], "gyro.bias"),
+    ("integrate-calibration", "gyro-matrix-singular", "gyro.matrix", ZERO3, "gyro.matrix"),
+    ("integrate-calibration", "gyro-matrix-2x2", "gyro.matrix", EYE2, "gyro.matrix"),
+    ("align-calibration", "accel-bias-text", "accel.bias", "abc", "accel.bias"),
+    ("integrate-calibration", "units-unknown", "units.gyro", "furlong/s", "furlong/s"),
+    ("integrate-calibration", "kind-missing", "kind", _DROP, "kind"),
+    ("integrate-calibration", "version-text", "version", "one", "version"),
+    ("integrate-calibration", "version-newer", "version", 99, "version 99"),
+    ("calibrate-apply-cal", "accel-matrix-text", "accel.matrix", "identity", "accel.matrix"),
+    ("calibrate-apply-cal", "accel-bias-inf", "accel.bias", [float("inf"), 0.0, 0.0],
+     "accel.bias"),
+    ("integrate-alignment", "quaternion-missing", "quaternion", _DROP, "quaternion"),
+    ("integrate-alignment", "quaternion-three", "quaternion", [1.0, 0.0, 0.0], "quaternion"),
+    ("integrate-alignment", "quaternion-not-unit", "quaternion", [2.0, 0.0, 0.0, 0.0],
+     "quaternion"),
+    ("integrate-alignment", "quaternion-text", "quaternion", "abc", "quaternion"),
+    ("integrate-alignment", "quaternion-nan", "quaternion", [NAN, 0.0, 0.0, 0.0], "quaternion"),
+    ("integrate-alignment", "latitude-text", "latitude_deg", "north", "latitude_deg"),
+    ("integrate-alignment", "latitude-100", "latitude_deg", 100.0, "latitude_deg"),
+    ("integrate-alignment", "window-missing", "window", _DROP, "window"),
+    ("integrate-alignment", "frame-unknown", "frame", "xyz", "frame"),
+    ("integrate-coning-model", "fits-missing", "fits", _DROP, "fits"),
+    ("integrate-coning-model", "fits-empty", "fits", {}, "fits"),
+    ("integrate-coning-model", "fits-text", "fits", "abc", "fits"),
+    ("advise-environment", "components-empty", "components", [], "components"),
+    ("advise-environment", "components-text", "components", "abc", "components"),
+    ("advise-environment", "frequency-negative", "components[0].frequency_hz", -12.0,
+     "frequency_hz"),
+    ("advise-environment", "theta-text", "components[0].theta_deg", "big", "theta_deg"),
+    ("advise-environment", "budget-negative", "budget_deg_h", -1.0, "budget_deg_h"),
+    ("advise-environment", "budget-nan", "budget_deg_h", NAN, "budget_deg_h"),
+    ("advise-environment", "rates-empty", "rates_hz", [], "rates_hz"),
+    ("advise-environment", "rates-text", "rates_hz", ["fast"], "rates_hz"),
+    ("advise-environment", "costs-missing-file", "costs", "nope.yaml", "nope.yaml"),
+    ("advise-costs", "ns-per-sample-missing", "ns_per_sample", _DROP, "ns_per_sample"),
+    ("advise-costs", "ns-per-sample-text", "ns_per_sample", "abc", "ns_per_sample"),
+    ("advise-costs", "compensation-negative", "compensation_ns_per_sample", -1.0,
+     "compensation_ns_per_sample"),
+    ("simulate-stand-config", "duration-text", "segments[0].duration_s", "long", "duration_s"),
+    ("simulate-stand-config", "rate-two", "segments[1].rate_deg_s", [0, 90], "rate_deg_s"),
+    ("simulate-stand-config", "kind-unknown", "segments[1].kind", "wobble", "wobble"),
+    ("simulate-stand-config", "rate-text", "sample_rate_hz", "fast", "sample_rate_hz"),
+]
+
+
+def key_cases():
+    inputs = {cmd: (argv, src) for cmd, argv, src, _ in YAML_INPUTS}
+    out = [
+        # a calibration of one triad is one (an accelerometer study's); info describes a
+        # YAML without checking its coefficients (the commands that apply it do)
+        Case("align-calibration:key-gyro-missing-accel-only-fine",
+             tuple(a.replace("{F}", "{case}/k.yaml") for a in inputs["align-calibration"][0]),
+             0, "", yaml_edit("cal.yaml", "k.yaml", _setkey("gyro", _DROP)),
+             check=_wrote("o.yaml")),
+        Case("align-calibration:key-gyro-and-accel-missing",
+             tuple(a.replace("{F}", "{case}/k.yaml") for a in inputs["align-calibration"][0]),
+             1, "k.yaml: damaged calibration artefact: missing key 'accel' or 'gyro'",
+             yaml_edit("cal.yaml", "k.yaml", lambda d: (d.pop("gyro"), d.pop("accel")))),
+        Case("info-yaml:key-gyro-bias-missing-shown", ("info", "{case}/k.yaml"), 0,
+             "kind 'calibration'", yaml_edit("cal.yaml", "k.yaml", _setkey("gyro.bias", _DROP))),
+    ]
+    for cmd, name, key, value, frag in KEY_EDITS:
+        argv, src = inputs[cmd]
+        out.append(Case(f"{cmd}:key-{name}",
+                        tuple(a.replace("{F}", "{case}/k.yaml") for a in argv), 1, frag,
+                        yaml_edit(src, "k.yaml", _setkey(key, value))))
+    return out
+
+
 # ------------------------------------------------------------------ 4. recordings that lie
 IMPORT = ("import", "{case}/rec.csv", "--map", "{case}/map.yaml", "-o", OUT)
 
@@ -552,9 +649,6 @@ def _map(**changes):
             else:
                 m[k] = v
     return edit
-
-
-_DROP = object()
 
 RECORDING_CASES = [
     Case("import:csv-semicolon-sniffed-fine", IMPORT, 0, "",
@@ -928,7 +1022,7 @@ EXTRA_OUTPUT_CASES = [
 ]
 
 #: the whole campaign
-CASES: list[Case] = (option_cases() + VECTOR_CASES + set_cases() + file_cases()
+CASES: list[Case] = (option_cases() + VECTOR_CASES + set_cases() + file_cases() + key_cases()
                      + RECORDING_CASES + env_cases() + CONTRADICTION_CASES + output_cases()
                      + EXTRA_OUTPUT_CASES)
 

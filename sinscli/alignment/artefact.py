@@ -154,9 +154,12 @@ def _vector(doc: dict, key: str, shape: tuple) -> np.ndarray:
         v = np.asarray(doc[key], dtype=float)
     except (TypeError, ValueError):
         raise ArtefactError(f"key {key!r} does not hold numbers") from None
-    if v.shape != shape or not np.all(np.isfinite(v)):
-        raise ArtefactError(f"key {key!r} must be {'x'.join(map(str, shape))} finite "
-                            f"numbers (got shape {v.shape})")
+    want = "a finite number" if shape == () else \
+        f"{'x'.join(map(str, shape))} finite numbers"
+    if v.shape != shape:
+        raise ArtefactError(f"key {key!r} must be {want} (got shape {v.shape})")
+    if not np.all(np.isfinite(v)):
+        raise ArtefactError(f"key {key!r} must be {want} (it has NaN or infinite values)")
     return v
 
 
@@ -196,9 +199,12 @@ def from_dict(doc: dict) -> Alignment:
     if not isinstance(w, dict) or any(k not in w for k in ("t_start_s", "t_end_s", "samples")):
         raise ArtefactError("key 'window' must hold t_start_s, t_end_s, samples")
     acc = doc.get("expected_accuracy_deg") or {}
+    latitude = float(_vector(doc, "latitude_deg", ()))
+    if not -90.0 <= latitude <= 90.0:
+        raise ArtefactError(f"key 'latitude_deg' is {latitude:g}: not a latitude (-90 to 90)")
     return Alignment(
         dcm=c, quaternion=q, euler=euler, frame=frame,
-        latitude=float(np.radians(float(doc["latitude_deg"]))),
+        latitude=float(np.radians(latitude)),
         height_m=float(doc.get("height_m") or 0.0),
         window=Window(float(w["t_start_s"]), float(w["t_end_s"]), int(w["samples"]),
                       float(w.get("duration_s", w["t_end_s"] - w["t_start_s"])),

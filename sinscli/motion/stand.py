@@ -81,7 +81,8 @@ class SegmentSpec:
 
     def __post_init__(self):
         if len(self.rate) != 3:
-            raise ConfigError("a segment's 'rate' needs 3 values")
+            raise ConfigError(f"a segment's 'rate_deg_s' (or 'rate') needs 3 values, got "
+                              f"{len(self.rate)}")
 
 
 @dataclass(frozen=True)

@@ -136,20 +136,34 @@ def check_document(doc: dict, path) -> dict:
     if not found:
         raise ArtefactError(f"{path}: no 'gyro' or 'accel' coefficients")
     for triad in found:
-        try:
-            b = np.asarray(doc[triad]["bias"], dtype=float)
-            k = np.asarray(doc[triad]["matrix"], dtype=float)
-        except (KeyError, TypeError, ValueError):
-            raise ArtefactError(f"{path}: key '{triad}' needs numeric 'bias' and 'matrix'") from None
-        if b.shape != (3,) or k.shape != (3, 3) or not (np.all(np.isfinite(b))
-                                                         and np.all(np.isfinite(k))):
-            raise ArtefactError(f"{path}: key '{triad}': bias must be 3 and matrix 3 x 3 finite "
-                                f"numbers (got {b.shape} and {k.shape})")
+        _coefficients(doc[triad], triad, "bias", (3,), path)
+        k = _coefficients(doc[triad], triad, "matrix", (3, 3), path)
         cond = float(np.linalg.cond(k))
         if not cond < 1e8:
             raise ArtefactError(f"{path}: key '{triad}.matrix' is singular (condition number "
                                 f"{cond:.3g})")
     return doc
+
+
+def _coefficients(block: dict, triad: str, key: str, shape: tuple, path) -> np.ndarray:
+    """``block[key]`` as an array of ``shape`` finite numbers (ArtefactError naming the key
+    ``triad.key`` and what is wrong with it)."""
+    name = f"{triad}.{key}"
+    want = "3 numbers" if shape == (3,) else "3 rows of 3 numbers"
+    if key not in block:
+        raise ArtefactError(f"{path}: missing key '{name}' ({want})")
+    try:
+        a = np.asarray(block[key], dtype=float)
+    except (TypeError, ValueError):
+        raise ArtefactError(f"{path}: key '{name}' must be {want} (got "
+                            f"{block[key]!r:.40})") from None
+    if a.shape != shape:
+        raise ArtefactError(f"{path}: key '{name}' must be {want} (got shape "
+                            f"{'x'.join(map(str, a.shape)) or 'a scalar'})")
+    if not np.all(np.isfinite(a)):
+        raise ArtefactError(f"{path}: key '{name}' has {int(np.sum(~np.isfinite(a)))} NaN or "
+                            "infinite value(s)")
+    return a
 
 
 def check_compatible(doc: dict, path: Path | str, meta: dict, where: str) -> dict:
