@@ -56,6 +56,8 @@ class Case:
     env: dict = field(default_factory=dict)
     check: Callable | None = None          # check(out_dir, result, inputs) for exit 0
     xfail: str | None = None
+    patch: Callable | None = None          # patch(monkeypatch, out_dir): a fault injected
+    leaves: tuple[str, ...] = ()           # outputs a refusal writes by design (documented)
 
 
 # ------------------------------------------------------------------ shared valid inputs
@@ -964,9 +966,41 @@ OUTPUT_COMMANDS = [
 ]
 
 
+def unwritable(mp, out_dir):
+    """The output folder may not be written (root ignores permission bits: os.access is
+    patched, as the catalogue does)."""
+    import os
+
+    real = os.access
+
+    def access(path, mode, *a, **k):
+        if (mode & os.W_OK) and Path(path).resolve() == out_dir.resolve():
+            return False
+        return real(path, mode, *a, **k)
+    mp.setattr(os, "access", access)
+
+
+def disk_full(mp, out_dir):
+    """Every Parquet and text write fails as on a full disk (after its temporary exists)."""
+    import errno
+
+    def full(*a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device")
+    mp.setattr("pyarrow.parquet.write_table", full)
+    mp.setattr("pyarrow.parquet.ParquetWriter.write_table", full)
+    mp.setattr(Path, "write_text", full)
+
+
 def output_cases():
     out = []
+    for cmd, argv, ext, _ in OUTPUT_COMMANDS:
+        if cmd not in ("sweep-coning", "export", "plot"):  # the catalogue's; streamed text
+            out.append(Case(f"{cmd}:disk-full", (*argv, "-o", f"{{out}}/o{ext}"), 1,
+                            "No space left on device", patch=disk_full))
     for cmd, argv, ext, an_input in OUTPUT_COMMANDS:
+        if cmd != "simulate-motion":                       # the catalogue's
+            out.append(Case(f"{cmd}:output-folder-unwritable", (*argv, "-o", f"{{out}}/o{ext}"),
+                            1, "output folder {out} is not writable", patch=unwritable))
         out.append(Case(f"{cmd}:output-wrong-extension", (*argv, "-o", "{out}/o.txt"), 2,
                         "o.txt"))
         out.append(Case(f"{cmd}:output-no-extension", (*argv, "-o", "{out}/o"), 2, "{out}/o"))
@@ -1021,10 +1055,90 @@ EXTRA_OUTPUT_CASES = [
                                        "jsonl", "--columns", "t"), 0, '{{"t_s": 0.01}}'),
 ]
 
+# ------------------------------------------------------------------ 8. what a command takes
+KIND_CASES = [
+    Case("plot:calibration-yaml", ("plot", "{in}/cal.yaml", "-o", "{out}/f.png"), 1, "cal.yaml"),
+    Case("plot:stand-states", ("plot", "{in}/session.stand.parquet", "-o", "{out}/f.png"), 1,
+         "session.stand.parquet"),
+    Case("plot:csv-recording", ("plot", "{in}/rec.csv", "-o", "{out}/f.png"), 1, "rec.csv"),
+    Case("plot:allan-curve-fine", ("plot", "{in}/noise.curve.parquet", "-o", "{out}/f.svg"), 0,
+         "", check=_wrote("f.svg")),
+    Case("plot:empty-title-fine", (*BASE["plot"], "--title", ""), 0, "", check=_wrote("f.png")),
+    Case("export:calibration-yaml", ("export", "{in}/cal.yaml", "-o", "{out}/e.csv"), 1,
+         "cal.yaml"),
+    Case("export:csv-recording", ("export", "{in}/rec.csv", "-o", "{out}/e.csv"), 1, "rec.csv"),
+    Case("export:degrees-fine", ("export", "{in}/imu.parquet", "-o", "{out}/e.csv", "--angles",
+                                 "deg", "--columns", "t,gyro_x"), 0, "",
+         check=lambda out, res, inp: _header(out / "e.csv", "t_s,gyro_x_deg")),
+    Case("info:csv-recording", ("info", "{in}/rec.csv"), 1, "rec.csv"),
+    Case("info:npz-archive", ("info", "{repo}/configs/real/vqf_imu_data.npz"), 1,
+         "vqf_imu_data.npz"),
+    Case("info:config-yaml-fine", ("info", FIG5), 0, "no 'kind' key"),
+    Case("info:json-yaml-fine", ("info", "--json", "{in}/cal.yaml"), 0, '"kind": "calibration"'),
+    Case("info:show-config-yaml-without-config", ("info", "--show-config", "{in}/costs.yaml"), 1,
+         "costs.yaml"),
+    Case("methods:json-equation-fine", ("methods", "--json", "--equation", "bortz"), 0,
+         '"equation": "bortz"'),
+    Case("report:empty-run-folder-fine", ("report", "{case}", "-o", "{out}/r"), 0, "",
+         check=_wrote("r/index.html")),
+    # README (report): the index is written, listing the item and why; exit 1 names it
+    Case("report:item-missing-inputs", (*BASE["report"], "--item", "fig4_yaw_error"), 1,
+         "1 report item(s) not built: fig4_yaw_error (missing)", leaves=("r",)),
+    Case("report:output-is-an-input-file", ("report", "{in}", "-o", "{in}/imu.parquet"), 2,
+         "imu.parquet"),
+    Case("report:item-twice", (*BASE["report"], "--item", "nope", "--item", "nope"), 1, "nope"),
+    # a session with time gaps between its holds: one hold, or several pooled, is uniform
+    Case("noise:section-of-a-gapped-session-fine", ("noise", "{in}/session.parquet",
+                                                    "--section", "z_p", "-o", OUTY), 0, "",
+         check=_wrote("o.yaml")),
+    Case("noise:sections-pooled-gapped-session-fine", ("noise", "{in}/session.parquet",
+                                                       "--section", "z_p,x_p", "-o", OUTY), 0,
+         "", check=_wrote("o.yaml")),
+    Case("noise:window-across-a-gap", ("noise", "{in}/session.parquet", "--window", "0:400",
+                                       "-o", OUTY), 1, "column 't' steps by 30.2 s at row 300"),
+    Case("noise:whole-gapped-session", ("noise", "{in}/session.parquet", "-o", OUTY), 1,
+         "column 't' steps by"),
+    Case("noise:attitude-not-a-record", ("noise", "{in}/att.parquet", "-o", OUTY), 1,
+         "schema is 'attitude', expected 'imu'"),
+    Case("align:attitude-not-a-record", ("align", "{in}/att.parquet", "-o", OUTY), 1,
+         "schema is 'attitude', expected 'imu'"),
+    Case("align:moving-record-no-window", ("align", "{in}/imu.parquet", "--latitude-deg", "50",
+                                           "-o", OUTY), 1, "imu.parquet"),
+    Case("calibrate:record-without-sections", ("calibrate", "{in}/imu.parquet", "-o", OUTY), 1,
+         "imu.parquet"),
+    Case("calibrate:schedule-is-a-calibration", (*BASE["calibrate"], "--schedule",
+                                                 "{in}/cal.yaml"), 1, "cal.yaml"),
+    Case("calibrate:schedule-missing", (*BASE["calibrate"], "--schedule", "{case}/s.yaml"), 1,
+         "s.yaml: no such file"),
+    Case("calibrate:method-against-schedule", (*BASE["calibrate"], "--method", "spatial"), 1,
+         "[with -m/--method spatial on schedule six_position, whose method is six_position]"),
+    Case("calibrate:ferraris-on-six-position", (*BASE["calibrate"], "--method", "ferraris"), 1,
+         "[with -m/--method ferraris on schedule six_position"),
+    Case("sweep-coning:config-is-a-mapping", ("sweep-coning", "-c", "{in}/map.yaml", "-o", OUT),
+         1, "map.yaml"),
+    Case("simulate-motion:config-is-a-stand-session", ("simulate", "motion", "-c",
+                                                       "{in}/st.yaml", "-o", OUT), 1,
+         "st.yaml"),
+    Case("simulate-calibration:config-is-fig5", ("simulate", "calibration", "-c", FIG5, "-o",
+                                                 OUT), 1, "fig5.yaml"),
+    Case("calibrate-study:config-is-a-schedule", ("calibrate", "--study", "-c", SIX, "-o", OUT),
+         1, "six_position.yaml"),
+    Case("align-study:config-is-navigation", ("align", "--study", "-c", NAV, "-o", OUTY), 1,
+         "navigation.yaml"),
+    Case("noise:config-is-fig5", (*BASE["noise"], "-c", FIG5), 1, "fig5.yaml"),
+    Case("advise:environment-is-costs", ("advise", "-e", "{in}/costs.yaml", "-o", OUTY), 1,
+         "costs.yaml"),
+]
+
+
+def _header(path, first):
+    assert path.read_text().splitlines()[0] == first
+
+
 #: the whole campaign
 CASES: list[Case] = (option_cases() + VECTOR_CASES + set_cases() + file_cases() + key_cases()
                      + RECORDING_CASES + env_cases() + CONTRADICTION_CASES + output_cases()
-                     + EXTRA_OUTPUT_CASES)
+                     + EXTRA_OUTPUT_CASES + KIND_CASES)
 
 
 def _snapshot(folder: Path) -> dict:
@@ -1054,6 +1168,8 @@ def run_case(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
     before = _snapshot(out), _snapshot(case_dir), _snapshot(inputs)
     for key, value in case.env.items():
         monkeypatch.setenv(key, value)
+    if case.patch is not None:
+        case.patch(monkeypatch, out)
     res = CliRunner().invoke(cli, argv, catch_exceptions=False)
     monkeypatch.undo()
     return res, before, (out, case_dir), subst
@@ -1095,11 +1211,14 @@ def test_campaign(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
             case.check(out, res, inputs)
         return
     err = [line for line in res.stderr.splitlines() if line.strip()]
-    if case.code == 2:
-        err = err[-1:]                       # after click's Usage / Try lines
+    if case.code == 2 or case.leaves:
+        err = err[-1:]                       # after click's Usage lines (or report's list)
     assert len(err) == 1 and err[0].startswith("Error: "), res.output
     assert fragment in err[0], err[0]
     assert "Error" not in res.stdout
-    assert _snapshot(out) == before[0]       # nothing new, nothing half-written, nothing lost
+    after = _snapshot(out)
+    for name in case.leaves:                 # written on purpose beside the refusal
+        after = {k: v for k, v in after.items() if k != name and not k.startswith(name + "/")}
+    assert after == before[0]                # nothing new, nothing half-written, nothing lost
     assert _snapshot(case_dir) == before[1]  # no temporary, no lock beside an input
     assert _snapshot(inputs) == before[2]

@@ -198,12 +198,20 @@ def calibrate_table(table, where: str, method: str | None = None,
         obs, sections = session_observations(table, schedule, check_static)
     except SinsError as exc:
         raise exc.located(where)
-    design = Design.from_schedule(schedule, obs.duration_s, where, name)
-    est = m.estimate(obs, design)
-    if g_sensitivity:
-        _hold_g_sensitivity(est, obs, design, where)
-    plausibility.update(enforce(located([scale_factor_check(est, table.meta)], where),
-                                no_check))
+    try:
+        design = Design.from_schedule(schedule, obs.duration_s, where, name)
+        est = m.estimate(obs, design)
+        if g_sensitivity:
+            _hold_g_sensitivity(est, obs, design, where)
+        plausibility.update(enforce(located([scale_factor_check(est, table.meta)], where),
+                                    no_check))
+    except SinsError as exc:
+        if method is not None and method != schedule.method:
+            # the method asked for is not the schedule's: say so beside what failed
+            exc.message += (f" [with <<method>> {method} on schedule {schedule.spec.name}, "
+                            f"whose method is {schedule.method}]")
+            exc.args = (exc.message,)
+        raise
     units = table.units
     gyro, accel, dt = signals(table)
     arrays = {"gyro": gyro, "accel": accel}

@@ -83,8 +83,11 @@ class ChunkedImu:
         validate(frame, self.meta, IMU, str(self.path))
 
     def chunks(self, columns, start: int = 0, stop: int | None = None,
-               rows: int = CHUNK_ROWS) -> Iterator[tuple[int, dict[str, np.ndarray]]]:
-        """Rows ``start:stop`` of ``columns``, a batch at a time.
+               rows: int = CHUNK_ROWS, uniform: bool = True
+               ) -> Iterator[tuple[int, dict[str, np.ndarray]]]:
+        """Rows ``start:stop`` of ``columns``, a batch at a time; ``uniform``: refuse a time
+        step other than the sample interval among them (False to locate a stretch in a
+        record with gaps elsewhere).
 
         Yields
         ------
@@ -129,7 +132,8 @@ class ChunkedImu:
                 frame.index = np.arange(first, first + len(frame))
                 self._check(frame)
                 t = frame[T].to_numpy(float)
-                self._check_steps(t, last_t, first)
+                if uniform:
+                    self._check_steps(t, last_t, first)
                 last_t = t[-1]
                 yield first, {c: frame[c].to_numpy(object if c == SECTION else float)
                               for c in wanted}

@@ -48,7 +48,7 @@ def time_window(record, t_start: float, t_end: float) -> list[Stretch]:
         raise SinsError(f"window {t_start:g}:{t_end:g} s is empty (end must exceed start)")
     first = last = t_first = t_last = None
     lo = hi = None
-    for pos, data in record.chunks([]):
+    for pos, data in record.chunks([], uniform=False):     # the stretch is checked when read
         t = data[T]
         lo = float(t[0]) if lo is None else lo
         hi = float(t[-1]) if len(t) else hi
@@ -76,7 +76,7 @@ def sections(record, names) -> list[Stretch]:
     runs: list[list] = []
     seen: set[str] = set()
     prev_in, prev_label = False, None
-    for pos, data in record.chunks([SECTION]):
+    for pos, data in record.chunks([SECTION], uniform=False):  # each run checked when read
         lab = data[SECTION].astype(str)
         t = data[T]
         for i in np.flatnonzero(np.isin(lab, list(names))):
