@@ -1131,6 +1131,37 @@ KIND_CASES = [
 ]
 
 
+KIND_CASES += [
+    Case("align-study:latitude-with-study", (*BASE["align-study"], "--latitude-deg", "50"), 2,
+         "--latitude-deg does not apply to --study"),
+    Case("align-study:window-with-study", (*BASE["align-study"], "--window", "0:10"), 2,
+         "--window does not apply to --study"),
+    Case("align-study:calibration-with-study", (*BASE["align-study"], "--calibration",
+                                                "{in}/cal.yaml"), 2,
+         "--calibration does not apply to --study"),
+    Case("align-study:seed-negative", (*BASE["align-study"], "--seed", "-1"), 2, "--seed"),
+    Case("align-study:set-runs-one", ("align", "--study", "-c", ASTUDY, "--set", "runs=1", "-o",
+                                      OUTY), 1, "--set runs=1: key 'runs' must be >= 2"),
+    Case("align-study:output-parquet", ("align", "--study", "-c", ASTUDY, "--set", "runs=2",
+                                        "-o", OUT), 2, "o.parquet"),
+    Case("align-study:output-exists", (*BASE["align-study"],), 1, "o.yaml: output exists",
+         previous("o.yaml")),
+    Case("align-study:config-missing", ("align", "--study", "-c", "{case}/no.yaml", "-o", OUTY),
+         1, "no.yaml: no such file"),
+    Case("report:output-empty-folder-fine", (*BASE["report"],), 0, "",
+         lambda c, o, i: (o / "r").mkdir(), check=_wrote("r/index.html")),
+    Case("report:output-holds-files", (*BASE["report"],), 1, "r",
+         lambda c, o, i: ((o / "r").mkdir(), (o / "r" / "notes.txt").write_text("mine"))),
+    Case("report:output-empty-name", ("report", "{in}", "-o", ""), 2, "empty folder name"),
+    Case("report:item-known-and-unknown", (*BASE["report"], "--item", "fig4_yaw_error",
+                                           "--item", "nope"), 1, "unknown report item(s) ['nope']"),
+    Case("report:output-dash", ("report", "{in}", "-o", "-"), 2, "'-'"),
+    Case("methods:equation-empty", ("methods", "--equation", ""), 2, "--equation"),
+    Case("methods:unknown-option", ("methods", "--all"), 2, "--all"),
+    Case("methods:json-twice-fine", ("methods", "--json", "--json"), 0, '"name": '),
+]
+
+
 def _header(path, first):
     assert path.read_text().splitlines()[0] == first
 

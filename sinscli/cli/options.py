@@ -92,9 +92,26 @@ def output_option(required: bool = True, help: str = "Artefact to write.",
                         required=required, help=help)
 
 
+class OutputFolder(click.Path):
+    """A folder to write: ``-`` (standard output) and an empty name are refused (click's
+    Path would take ``-`` as a folder named '-')."""
+
+    def __init__(self):
+        super().__init__(file_okay=False, path_type=Path)
+
+    def convert(self, value, param, ctx):
+        text = os.fspath(value) if not isinstance(value, str) else value
+        if text == "-":
+            self.fail("'-' (standard output): this writes a folder of files, which cannot go "
+                      "to a stream; give a folder name", param, ctx)
+        if not text.strip():
+            self.fail(f"{text!r} is an empty folder name; give a folder name", param, ctx)
+        return super().convert(value, param, ctx)
+
+
 def output_dir_option(required: bool = True, help: str = "Folder to write."):
-    return click.option("-o", "--output", "output", type=click.Path(file_okay=False, path_type=Path),
-                        required=required, help=help)
+    return click.option("-o", "--output", "output", type=OutputFolder(), required=required,
+                        help=help)
 
 
 force_option = click.option("--force", is_flag=True, help="Overwrite an existing output.")
