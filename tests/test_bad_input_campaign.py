@@ -836,6 +836,18 @@ def env_cases():
 
 
 # ------------------------------------------------------------------ 6. contradictions, arguments
+def _imported_static(case, out, inp):
+    """{case}/o.parquet: a static 20 s recording (100 Hz) imported from a CSV."""
+    rows = [f"{k * 10},0.001,0.002,0,0,0,1.0" for k in range(2000)]
+    (case / "s.csv").write_text(CSV_HEADER + "\n" + "\n".join(rows) + "\n")
+    (case / "m.yaml").write_text(yaml.safe_dump({
+        "columns": {"gyro": ["gx", "gy", "gz"], "accel": ["ax", "ay", "az"], "time": "time_ms"},
+        "gyro_unit": "deg/s", "accel_unit": "g", "time_unit": "ms"}))
+    res = CliRunner().invoke(cli, ["import", str(case / "s.csv"), "--map", str(case / "m.yaml"),
+                                   "-o", str(case / "o.parquet"), "-q"], catch_exceptions=False)
+    assert res.exit_code == 0, res.output
+
+
 CONTRADICTION_CASES = [
     Case("integrate:window-and-section", ("integrate", "{in}/session.parquet", "--window",
                                           "0:1", "--section", "x_p", "-o", OUT), 2,
@@ -869,7 +881,17 @@ CONTRADICTION_CASES = [
     Case("align:study-without-config", ("align", "--study", "-o", OUTY), 2, "--config"),
     Case("align:no-record", ("align", "-o", OUTY), 2, "RECORD"),
     Case("align:calibration-and-bias", (*BASE["align"], "--calibration", "{in}/cal.yaml",
-                                        "--accel-bias-mg", "1"), 2, "--accel-bias-mg"),
+                                        "--accel-bias-mg", "1"), 2,
+         "--accel-bias-mg 1: not counted: the expected accuracy counts"),
+    # the stand session carries its sensors' error levels: a stated bias is not counted
+    Case("align:stated-bias-on-a-stand-record", (*BASE["align"], "--gyro-bias-deg-h", "10"), 2,
+         "--gyro-bias-deg-h 10: not counted: the expected accuracy counts record error levels"),
+    # a recording with no sensor errors in it (imported): the stated bias is what counts
+    Case("align:stated-bias-on-an-imported-record-fine", ("align", "{case}/o.parquet",
+                                                          "--latitude-deg", "50",
+                                                          "--gyro-bias-deg-h", "10", "-o",
+                                                          "{out}/a.yaml"), 0, "",
+         _imported_static, check=lambda out, res, inp: _stated_gyro(out / "a.yaml")),
     Case("calibrate:study-and-session", ("calibrate", "{in}/session.parquet", "--study", "-c",
                                          AKS, "-o", OUT), 2, "--study"),
     Case("calibrate:no-session", ("calibrate", "-o", OUTY), 2, "SESSION"),
@@ -935,6 +957,11 @@ CONTRADICTION_CASES = [
     Case("export:stdout-fine", ("export", "{in}/att.parquet", "-o", "-", "--columns", "t"), 0,
          "t_s\n0.0\n"),
 ]
+
+
+def _stated_gyro(path):
+    doc = yaml.safe_load(path.read_text())
+    assert "stated gyro bias 10 °/h" in yaml.safe_dump(doc, allow_unicode=True)
 
 
 def _columns_are(path, cols):

@@ -92,13 +92,6 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
     if seed is not None:
         raise click.UsageError("--seed applies to --study only (align draws no random numbers)")
     _check_numbers(latitude_deg, heading_deg, accel_bias_mg, gyro_bias_deg_h)
-    if calibration is not None:
-        for name, value in (("--accel-bias-mg", accel_bias_mg),
-                            ("--gyro-bias-deg-h", gyro_bias_deg_h)):
-            if value is not None:
-                raise click.UsageError(f"{name} is a stated bias counted when no calibration "
-                                       "is given: with --calibration its standard errors are "
-                                       "counted; give one of them")
     from sinscli.alignment import AlignmentConfig
     from sinscli.api import Record, align as level
     from sinscli.cli.options import load_with_set, steps, summary
@@ -118,6 +111,7 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
         rec = Record.load(record)
         advance("read")
         result = level(rec, config=cfg)
+        _stated_not_counted(result, accel_bias_mg, gyro_bias_deg_h)
         advance("aligned")
         meta = {"command": "align", "config_file": str(config) if config else None,
                 "config": to_dict(cfg)}
@@ -133,6 +127,22 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
                    f"{result.window.found}); expected 1σ roll {acc['roll']:.3g}°, pitch "
                    f"{acc['pitch']:.3g}°, heading {head}"
                    + _counted(e.get("expected_accuracy_counts") or {}))
+
+
+def _stated_not_counted(result, accel_bias_mg, gyro_bias_deg_h):
+    """A stated bias given but not what the expected accuracy counts for its triad (the
+    calibration's standard errors are, or the error levels of the config or the record):
+    a usage error naming what is counted instead, before anything is written."""
+    counts = result.to_dict().get("expected_accuracy_counts") or {}
+    for triad, flag, value in (("accel", "--accel-bias-mg", accel_bias_mg),
+                               ("gyro", "--gyro-bias-deg-h", gyro_bias_deg_h)):
+        if value is None:
+            continue
+        counted = counts.get(f"{triad}_bias") or counts.get(triad) or ""
+        if not str(counted).startswith("stated"):
+            raise click.UsageError(f"{flag} {value:g}: not counted: the expected accuracy "
+                                   f"counts {counted or 'no ' + triad + ' bias'} for the "
+                                   f"{triad}; leave {flag} out")
 
 
 def _check_numbers(latitude_deg, heading_deg, accel_bias_mg, gyro_bias_deg_h):
