@@ -1189,6 +1189,28 @@ KIND_CASES += [
 ]
 
 
+ROS = "{repo}/configs/ros/example_imu.bag"
+KIND_CASES += [
+    Case("import:bag-unknown-topic", ("import", ROS, "--topic", "/nope", "-o", OUT), 1, "/nope"),
+    Case("import:bag-with-a-csv-mapping", ("import", ROS, "--map", "{in}/map.yaml", "-o", OUT), 1,
+         "map.yaml: key 'accel_unit' does not apply to a ROS bag"),
+    Case("import:bag-not-a-bag", ("import", "{case}/x.bag", "-o", OUT), 1, "x.bag",
+         text("x.bag", "not a bag\n")),
+    Case("import:bag-empty", ("import", "{case}/x.bag", "-o", OUT), 1, "x.bag",
+         text("x.bag", b"")),
+    Case("import:db3-not-sqlite", ("import", "{case}/x.db3", "-o", OUT), 1, "x.db3",
+         text("x.db3", b"garbage" * 10)),
+    Case("import:bag-folder-empty", ("import", "{case}/bagdir", "-o", OUT), 1,
+         "bagdir: is a folder without metadata.yaml, not a ROS 2 bag folder", folder("bagdir")),
+    Case("import:split-gaps-without-gaps-fine", (*BASE["import"], "--split-gaps"), 0, "",
+         check=lambda out, res, inp: _rows(out / "o.seg1.parquet", 40)
+         if (out / "o.seg1.parquet").exists() else _rows(out / "o.parquet", 40)),
+    Case("import:guess-npz-fine", ("import", "{repo}/configs/real/vqf_imu_data.npz", "--guess"),
+         0, "columns"),
+    Case("import:no-recording-guess", ("import", "--guess"), 2, "RECORDING"),
+]
+
+
 def _header(path, first):
     assert path.read_text().splitlines()[0] == first
 

@@ -93,6 +93,13 @@ def import_cmd(recording, mapping, guess, topic, output, sort, split_gaps, fill_
     from sinscli.recordings.importer import memory_needed, recording_files
     from sinscli.recordings.mapping import is_bag
 
+    if mapping is None and recording is not None and Path(recording).is_dir() \
+            and not is_bag(recording):              # no mapping: a bag's folder was meant
+        from sinscli.errors import ArtefactError
+
+        raise ArtefactError(f"{recording}: is a folder without metadata.yaml, not a ROS 2 bag "
+                            "folder (a recording is a CSV, .npz, .bag, .db3 or .mcap file, "
+                            "or a ROS 2 bag's folder)")
     if mapping is None and not is_bag(recording):
         raise click.UsageError("Missing option '--map' (give a mapping, or --guess to have "
                                "one proposed for RECORDING; only a ROS bag needs none).")
