@@ -436,7 +436,17 @@ def file_cases():
     for cmd, argv, src, other in PARQUET_INPUTS:
         for kind, name, make in parquet_kinds(src):
             code = 2 if kind in ("folder",) else 1
-            frag = name if kind != "missing" or cmd not in () else name
+            # what the file is, in the message's own words (not pyarrow's)
+            frag = name + {"missing": ": no such file",
+                           "empty": ": not a readable Parquet file (it is empty: 0 bytes)",
+                           "truncated": ": not a readable Parquet file (a Parquet file cut "
+                                        "short",
+                           "garbled": ": not a readable Parquet file (a damaged Parquet "
+                                      "file: ",
+                           "png": ": not a readable Parquet file (it is a PNG image)",
+                           "csv": ": not a readable Parquet file (it is text, a CSV file",
+                           "yaml": ": not a readable Parquet file (it is text, a YAML "
+                                   "file"}.get(kind, "")
             out.append(Case(f"{cmd}:input-{kind}",
                             tuple(a.replace("{F}", "{case}/" + name) for a in argv), code, frag,
                             make))
@@ -447,6 +457,12 @@ def file_cases():
     for cmd, argv, src, frag_kind in YAML_INPUTS:
         for kind, name, make in yaml_kinds(src):
             code, frag = (2 if kind == "folder" else 1), name
+            if kind == "parquet":
+                frag += ": not a text (UTF-8) file: it is a Parquet file"
+            elif kind == "png":
+                frag += ": not a text (UTF-8) file: it is a PNG image"
+            elif kind == "empty" and cmd in EMPTY_ARTEFACT:
+                frag += ": empty (no YAML key in it)"
             if cmd == "info-yaml" and kind == "other-kind":
                 code, frag = 0, "kind 'noise_terms', version 1"     # info shows any kind
             if cmd == "integrate-coning-model" and kind == "missing":
@@ -480,6 +496,11 @@ def yaml_kinds(src: str):
     kinds.append(("other-kind", "k.yaml", copied(wrong[src], "k.yaml")))
     return kinds
 
+
+#: the YAML inputs that are artefacts (a kind: key), not configs: an empty one is said so
+EMPTY_ARTEFACT = {"info-yaml", "calibrate-apply-cal", "integrate-calibration",
+                  "integrate-alignment", "align-calibration", "advise-costs",
+                  "integrate-coning-model"}
 
 YAML_INPUTS = [
     ("info-yaml", ("info", "{F}"), "cal.yaml", None),
@@ -1234,7 +1255,8 @@ LEAKS = ("np.float64(", "np.int64(", "np.str_(", "Error tokenizing data", "C err
          "array must not contain infs or NaNs", "dtype", "pandas", "numpy", "ArrowInvalid",
          "pyarrow.lib", "KeyError", "TypeError", "ValueError", "AttributeError",
          "IndexError", "object has no attribute", "NoneType", "<class ", "internal error",
-         "Traceback", "could not convert string to float")
+         "Traceback", "could not convert string to float", "magic bytes", "thrift",
+         "snappy", "Could not open Parquet input source", "PosixPath(", "(got None)")
 
 
 def run_case(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
