@@ -36,6 +36,9 @@ class OutputFile(click.Path):
     def convert(self, value, param, ctx):
         text = os.fspath(value) if not isinstance(value, str) else value
         files = tuple(s for s in self.suffixes if s != "-")
+        if not text.strip():
+            self.fail(f"{text!r} is an empty file name; give a file name, e.g. "
+                      f"out{files[0] if files else _suffix_hint(param)}", param, ctx)
         if text.endswith(("/", os.sep)):
             self.fail(f"{text!r} names a folder (it ends with '/'); give a file name, e.g. "
                       f"{text}out{files[0] if files else _suffix_hint(param)}",
@@ -89,9 +92,26 @@ def output_option(required: bool = True, help: str = "Artefact to write.",
                         required=required, help=help)
 
 
+class OutputFolder(click.Path):
+    """A folder to write: ``-`` (standard output) and an empty name are refused (click's
+    Path would take ``-`` as a folder named '-')."""
+
+    def __init__(self):
+        super().__init__(file_okay=False, path_type=Path)
+
+    def convert(self, value, param, ctx):
+        text = os.fspath(value) if not isinstance(value, str) else value
+        if text == "-":
+            self.fail("'-' (standard output): this writes a folder of files, which cannot go "
+                      "to a stream; give a folder name", param, ctx)
+        if not text.strip():
+            self.fail(f"{text!r} is an empty folder name; give a folder name", param, ctx)
+        return super().convert(value, param, ctx)
+
+
 def output_dir_option(required: bool = True, help: str = "Folder to write."):
-    return click.option("-o", "--output", "output", type=click.Path(file_okay=False, path_type=Path),
-                        required=required, help=help)
+    return click.option("-o", "--output", "output", type=OutputFolder(), required=required,
+                        help=help)
 
 
 force_option = click.option("--force", is_flag=True, help="Overwrite an existing output.")
@@ -209,11 +229,12 @@ def _culprit(items: tuple[str, ...], load, message: str) -> str | None:
         if str(exc) == message:
             return None                              # the config file alone says so
     named = re.findall(r"'([A-Za-z0-9_.\[\]]+)'", message)
-    for item in items:
+    # the last --set of a key is the one in force (parse_set keeps it): look from the end
+    for item in reversed(items):
         set_key = item.split("=", 1)[0].strip()
         if any(_names_key(set_key, k) for k in named):
             return item
-    for item in items:
+    for item in reversed(items):
         try:
             load(parse_set((item,)))
         except ConfigError:
@@ -243,12 +264,17 @@ def load_with_set(items: tuple[str, ...], load, where: Path | str | None):
         return load(overrides)
     except ConfigError as exc:
         message = str(exc)
+        if where is None and message.startswith("options: "):
+            # no config file: the keys come from the defaults, --set and the command's options
+            exc.message = message = "no --config given: " + message[len("options: "):]
+            exc.args = (message,)
         if not items:
             raise
         culprit = _culprit(items, load, message)
         if culprit is None:
             raise
-        for prefix in (f"{where}: " if where is not None else None, "options: "):
+        for prefix in (f"{where}: " if where is not None else None, "options: ",
+                       "no --config given: "):
             if prefix and message.startswith(prefix):
                 message = message[len(prefix):]
                 break
