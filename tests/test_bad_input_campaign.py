@@ -1105,7 +1105,10 @@ EXTRA_OUTPUT_CASES = [
 
 # ------------------------------------------------------------------ 8. what a command takes
 KIND_CASES = [
-    Case("plot:calibration-yaml", ("plot", "{in}/cal.yaml", "-o", "{out}/f.png"), 1, "cal.yaml"),
+    Case("plot:calibration-yaml-fine", ("plot", "{in}/cal.yaml", "-o", "{out}/f.png"), 0,
+         "", check=_wrote("f.png")),
+    Case("plot:alignment-yaml", ("plot", "{in}/al.yaml", "-o", "{out}/f.png"), 1,
+         "of kind 'alignment' has no figure"),
     Case("plot:stand-states", ("plot", "{in}/session.stand.parquet", "-o", "{out}/f.png"), 1,
          "session.stand.parquet"),
     Case("plot:csv-recording", ("plot", "{in}/rec.csv", "-o", "{out}/f.png"), 1, "rec.csv"),

@@ -81,9 +81,10 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.io import atomic_set, write_yaml_artefact
 
-    def echo(text):                    # -q: nothing printed, the files hold it all
-        if not quiet:
-            say(text)
+    said: list[str] = []
+
+    def echo(text):                    # said once the files are written (or none is)
+        said.append(text)
 
     prepare_outputs([output, table, figure], [environment, record, costs], force)
     env, ests = resolve_environment(environment, record, budget_deg_h, rates_hz)
@@ -167,6 +168,9 @@ def advise(environment, record, budget_deg_h, rates_hz, costs, no_compensation, 
             from sinscli.advise.report import figure as draw
 
             draw(figure, adv, f"budget {env.budget_deg_h:.3g} deg/h")
+    if not quiet:                      # -q: nothing printed, the files hold it all
+        for line in said:
+            say(line)
     written = [str(p) for p in (output, table, figure) if p]
     if written:
         summary(quiet, "wrote " + ", ".join(written), err=True)
