@@ -26,10 +26,10 @@ def _rates(t):
     return w
 
 
-def _write(folder, name="rec", n=600):
+def _write(folder, name="rec", n=600, bias=None):
     t = np.arange(n) * H
     keep = (t < 1.1) | (t >= 1.3)                 # the gap lies inside the rest
-    w = _rates(t)
+    w = _rates(t) if bias is None else np.zeros((n, 3)) + bias
     lines = ["t_s,gx,gy,gz,ax,ay,az"]
     lines += [",".join(repr(float(v)) for v in (t[i], *w[i])) + ",0,0,9.81"
               for i in np.flatnonzero(keep)]
@@ -123,3 +123,15 @@ def test_not_with_another_initial_attitude(tmp_path):
     out = _integrate(tmp_path, "rec.seg2.parquet", "x.parquet", "--continue-from",
                      tmp_path / "a1.parquet", "--initial", "level", code=2)
     assert "not both" in out
+
+
+def test_the_bias_segment_one_removed_is_removed_from_segment_two(tmp_path):
+    """A body at rest whose gyro reads a bias: segment 1 removes it (--bias-window), and
+    segment 2, continued, stays level too (it would turn 0.02 rad/s x 1.7 s otherwise)."""
+    _write(tmp_path, bias=[0.0, 0.0, 0.02])
+    _integrate(tmp_path, "rec.seg1.parquet", "a1.parquet", "--bias-window", "0:1")
+    _integrate(tmp_path, "rec.seg2.parquet", "a2.parquet", "--continue-from",
+               tmp_path / "a1.parquet")
+    att = Attitude.load(tmp_path / "a2.parquet")
+    assert np.abs(att.dcm - np.eye(3)).max() < 1e-12
+    assert att.meta["gyro_bias"]["source"].startswith("carried from")

@@ -96,3 +96,21 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
     return c, (f"carried from {path} (segment {k_prev}'s last attitude, t = {t[-1]:g} s) "
                f"across the {gap:.6g} s gap unchanged: the rotation during the gap is not "
                "measured")
+
+
+def carried_bias(path: Path | str):
+    """(bias rad/s (3,), info) the previous segment's integration removed (its metadata
+    ``gyro_bias``), for the next segment to remove too; None when it removed none. The
+    bias of one run of a sensor does not change across a logger's gap; a ``--bias-window``
+    of this segment overrides it."""
+    from sinscli.io.parquet import read_table
+
+    info = read_table(path, "attitude").meta.get("gyro_bias")
+    if not isinstance(info, dict) or info.get("bias_rad_s") is None:
+        return None
+    b = np.asarray(info["bias_rad_s"], dtype=float)
+    if b.shape != (3,) or not np.all(np.isfinite(b)):
+        return None
+    return b, {"source": f"carried from {path} ({info.get('source')})",
+               "note": info.get("note", ""), "bias_rad_s": b.tolist(),
+               "needs_attitude": False}

@@ -98,6 +98,12 @@ def gyro_bias(spec, alignment, window_data: Callable, h: float):
         return b, {"source": f"alignment {alignment_name(spec)}", "note": note,
                    "bias_rad_s": b.tolist(), "needs_attitude": False}
     if spec.bias_window is None:
+        if spec.continue_from is not None:
+            from sinscli.pipeline.carry import carried_bias
+
+            carried = carried_bias(spec.continue_from)
+            if carried is not None:
+                return carried
         return np.zeros(3), None
     rate, accel, t, s = window_data("bias_window", spec.bias_window)
     from sinscli.earth import normal_gravity
