@@ -119,3 +119,25 @@ def test_bad_counts_are_refused_by_the_option(tmp_path, bad):
     _write(tmp_path, [100])
     out = _import(tmp_path, "--fill-gaps", bad, code=2)
     assert "--fill-gaps" in out
+
+
+def test_align_warns_when_its_window_holds_filled_rows(tmp_path):
+    rng = np.random.default_rng(3)
+    n = 4000
+    t = np.arange(n) * H
+    keep = np.ones(n, dtype=bool)
+    keep[[1000, 2000, 2001]] = False
+    w = rng.normal(0, 0.002, (n, 3))
+    f = np.array([0.0, 0.0, 9.81]) + rng.normal(0, 0.01, (n, 3))
+    lines = ["t_ms,gx,gy,gz,ax,ay,az"] + [
+        f"{t[i] * 1e3:.3f}," + ",".join(repr(float(v)) for v in (*w[i], *f[i]))
+        for i in np.flatnonzero(keep)]
+    (tmp_path / "rec.csv").write_text("\n".join(lines) + "\n")
+    (tmp_path / "map.yaml").write_text(
+        "columns: {time: t_ms, gyro: [gx, gy, gz], accel: [ax, ay, az]}\n"
+        "gyro_unit: rad/s\naccel_unit: m/s^2\ntime_unit: ms\n")
+    _import(tmp_path, "--fill-gaps", "2")
+    res = CliRunner().invoke(cli, ["align", str(tmp_path / "rec.parquet"), "--latitude-deg",
+                                   "50", "--window", "0:19", "-o", str(tmp_path / "a.yaml")])
+    assert res.exit_code == 0, res.output
+    assert "warning: 3 of the window's" in res.stderr and "--fill-gaps" in res.stderr

@@ -112,6 +112,7 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
         advance("read")
         result = level(rec, config=cfg)
         _stated_not_counted(result, accel_bias_mg, gyro_bias_deg_h)
+        made_up = _filled_rows(rec, result.window)
         advance("aligned")
         meta = {"command": "align", "config_file": str(config) if config else None,
                 "config": to_dict(cfg)}
@@ -128,6 +129,11 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
                    f"{result.window.found}); expected 1σ roll {acc['roll']:.3g}°, pitch "
                    f"{acc['pitch']:.3g}°, heading {head}"
                    + _counted(e.get("expected_accuracy_counts") or {}))
+    if made_up:
+        click.echo(f"warning: {made_up} of the window's {result.window.samples} samples were "
+                   "interpolated by `import --fill-gaps` (column 'filled'): they lower the "
+                   "noise the expected accuracy counts; give a --window without them",
+                   err=True)
 
 
 def _stated_not_counted(result, accel_bias_mg, gyro_bias_deg_h):
@@ -162,6 +168,15 @@ def _check_numbers(latitude_deg, heading_deg, accel_bias_mg, gyro_bias_deg_h):
         if value is not None and not (math.isfinite(value) and value >= 0):
             raise click.UsageError(f"{name} {value:g}: a stated 1σ bias must be finite and "
                                    ">= 0")
+
+
+def _filled_rows(rec, window) -> int:
+    """Rows of the alignment's window that `import --fill-gaps` made up (column 'filled')."""
+    if "filled" not in rec.data.columns:
+        return 0
+    t = rec.data["t"].to_numpy()
+    inside = (t >= window.t_start_s) & (t <= window.t_end_s)
+    return int(rec.data["filled"].to_numpy()[inside].sum())
 
 
 def _counted(counts: dict) -> str:
