@@ -169,3 +169,15 @@ def test_yaml_links_relative_to_where_the_command_ran(tmp_path, monkeypatch):
     assert figure_of("runs/n.yaml") is not None
     monkeypatch.chdir(tmp_path / "runs")
     assert figure_of("n.yaml") is not None
+
+
+def test_a_record_that_turns_throughout_has_no_static_window(tmp_path):
+    """The ROS example turns at 0.5 rad/s (28.6 °/s) about the vertical the whole second:
+    the detector, judging against the record's own (turning) rest, would call it static;
+    the figure must not."""
+    r = CliRunner().invoke(cli, ["import", f"{REPO}/configs/ros/example_imu.bag", "-o",
+                                 str(tmp_path / "ros.parquet"), "-q"])
+    assert r.exit_code == 0, r.output
+    fig = figure_of(tmp_path / "ros.parquet")
+    assert np.degrees(read_table(tmp_path / "ros.parquet").data["gyro_z"]).mean() > 20
+    assert not [p for ax in fig.axes for p in ax.patches]

@@ -18,6 +18,10 @@ from sinscli.errors import SinsError, UsageError
 
 #: formats matplotlib writes that a user asks for by extension
 FORMATS = (".png", ".svg", ".pdf")
+#: a window turning faster than this (deg/s, any axis) is not drawn static whatever the
+#: detector says: the largest zero-rate offset of a consumer MEMS gyro's datasheet
+#: (InvenSense MPU-6050, ±20 °/s), so an uncalibrated one at rest still counts as at rest
+MAX_REST_RATE_DEG_S = 20.0
 #: errors below this many degrees are drawn in arcseconds
 ARCSEC_BELOW_DEG = 0.05
 
@@ -136,6 +140,12 @@ def imu(table, title):
         runs = static_intervals(d[list(GYRO)].to_numpy(float), a, 1.0 / dt)
     except SinsError:              # a record the detector cannot judge: no shading
         runs = []
+    if gunit in ("rad", "rad/s"):
+        # the detector judges a window against the record's own rest; in a record that
+        # never rests (a constant turn) that "rest" turns too: no window whose mean rate
+        # exceeds any gyro's zero-rate offset is shown static
+        runs = [(a0, b0) for a0, b0 in runs
+                if np.abs(g[a0:b0].mean(axis=0)).max() <= MAX_REST_RATE_DEG_S]
     for ax in axes:
         _spans(ax, t, runs, "C2", "static (detector)")
         ax.grid(True, lw=0.3)
