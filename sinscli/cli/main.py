@@ -71,7 +71,10 @@ class LazyGroup(click.Group):
         if spec is None:
             return None
         module = importlib.import_module(spec[0])
-        return getattr(module, spec[1])
+        cmd = getattr(module, spec[1])
+        # the last command resolved is the one run: flag_of spells its options
+        ctx.find_root().meta["sinscli.command"] = cmd
+        return cmd
 
     def format_commands(self, ctx, formatter):
         rows = [(name, spec[2]) for name, spec in sorted(self.lazy_commands.items())]
@@ -151,10 +154,20 @@ FLAGS = {"method": "-m/--method", "coning_window_s": "--coning-window", "section
 
 
 def flag_of(option: str) -> str:
-    """The command-line flag of a library parameter name: click derives a parameter's name
-    from its long flag (``--bias-window`` -> ``bias_window``), so this inverts it, except
-    for the names of :data:`FLAGS`."""
-    return FLAGS.get(option) or "--" + option.replace("_", "-")
+    """The command-line flag of a library parameter name: the running command's own
+    option of that name (``calibrate --method``, ``integrate -m/--method``), else the name
+    of :data:`FLAGS`, else ``--`` and the name with ``_`` -> ``-`` (click derives a
+    parameter's name from its long flag, so this inverts it)."""
+    ctx = click.get_current_context(silent=True)
+    cmd = ctx.find_root().meta.get("sinscli.command") if ctx is not None else None
+    want = FLAGS.get(option)
+    for p in getattr(cmd, "params", ()):
+        if isinstance(p, click.Option) and p.name == option:
+            if want and all(part in p.opts for part in want.split("/")):
+                return want
+            longs = [o for o in p.opts if o.startswith("--")]
+            return longs[0] if longs else p.opts[0]
+    return want or "--" + option.replace("_", "-")
 
 
 def _one_line(text: str) -> str:
