@@ -47,6 +47,10 @@ CONING_BYTES_PER_SAMPLE = 200
 #: six_position sessions of 0.36-1.08 M samples, 320 B for spatial ones of 0.58 M: the
 #: peak less that of a 36 k-sample run), with a margin
 CALIBRATE_BYTES_PER_SAMPLE = 600
+#: `align`: bytes per sample of the record read whole (measured 286 B on a six_position
+#: session of 1.08 M samples, whole-record detection: its peak less a 108 k-sample run's),
+#: with a margin
+ALIGN_BYTES_PER_SAMPLE = 450
 #: `sweep-coning`: bytes per gyro sample of the largest case (data of every method kept)
 SWEEP_BYTES_PER_SAMPLE = 800
 #: `calibrate --study`: bytes per row of the per-run table (runs x methods x cases)
@@ -237,6 +241,11 @@ def session_bytes(samples: int) -> float:
 def calibrate_bytes(samples: int) -> float:
     """Peak memory of `calibrate` on a session of ``samples`` samples."""
     return samples * CALIBRATE_BYTES_PER_SAMPLE
+
+
+def align_bytes(samples: int) -> float:
+    """Peak memory of `align` on a record of ``samples`` samples."""
+    return samples * ALIGN_BYTES_PER_SAMPLE
 
 
 def parquet_rows(path) -> int | None:

@@ -847,6 +847,9 @@ def env_cases():
                     env={"SINSCLI_MEMORY_LIMIT": "1K"}))
     out.append(Case("calibrate:memory-limit-ample-fine", BASE["calibrate"], 0, "",
                     env={"SINSCLI_MEMORY_LIMIT": "1G"}, check=_wrote("o.yaml")))
+    out.append(Case("align:memory-limit-tiny", BASE["align"], 1,
+                    "samples read whole: the run needs about",
+                    env={"SINSCLI_MEMORY_LIMIT": "1K"}))
     for name, v in TIMEOUT_VALUES.items():
         frag = (f"SINSCLI_SCHEDULER_TIMEOUT={v!r}: give a number of seconds > 0" if v else
                 "--scheduler tcp://127.0.0.1:9: no Dask scheduler answered within 10 s")

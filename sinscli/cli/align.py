@@ -107,6 +107,12 @@ def align(record, output, config, overrides, latitude_deg, window, heading_deg, 
     cfg = load_with_set(overrides, lambda ov: load_config(config, AlignmentConfig,
                                                           merge_overrides(ov, given)), config)
     prepare_outputs([output], [record, config, calibration], force)
+    from sinscli.memory import align_bytes, parquet_rows, require_memory
+
+    rows = parquet_rows(record)
+    if rows is not None:
+        require_memory(align_bytes(rows), f"{record}: {rows:.3g} samples read whole",
+                       "align on a shorter record (the static stretch cut out)")
     with steps(quiet, "align", 3) as advance:
         rec = Record.load(record)
         advance("read")
