@@ -29,7 +29,6 @@ case's folder (no new file, no hidden temporary, no lock).
 from __future__ import annotations
 
 import gzip
-import hashlib
 import re
 import shutil
 from dataclasses import dataclass, field
@@ -42,6 +41,7 @@ import yaml
 from click.testing import CliRunner
 
 from sinscli.cli.main import cli
+from tests.bad_input_makers import both, previous, snapshot, text, yaml_edit
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -103,13 +103,6 @@ def inputs(tmp_path_factory) -> Path:
 
 
 # ------------------------------------------------------------------ bad-input writers
-def text(name: str, content: str | bytes):
-    def make(case, out, inp):
-        p = case / name
-        (p.write_bytes if isinstance(content, bytes) else p.write_text)(content)
-    return make
-
-
 def copied(src: str, name: str, edit: Callable[[bytes], bytes] | None = None):
     """A copy of a shared input ``src`` as {case}/``name``, its bytes edited."""
     def make(case, out, inp):
@@ -118,32 +111,9 @@ def copied(src: str, name: str, edit: Callable[[bytes], bytes] | None = None):
     return make
 
 
-def previous(name: str, content: bytes = b"precious"):
-    def make(case, out, inp):
-        (out / name).write_bytes(content)
-    return make
-
-
 def folder(name: str):
     def make(case, out, inp):
         (case / name).mkdir()
-    return make
-
-
-def both(*makers):
-    def make(case, out, inp):
-        for m in makers:
-            if m is not None:
-                m(case, out, inp)
-    return make
-
-
-def yaml_edit(src: str, name: str, edit):
-    """A YAML of the shared inputs, parsed, ``edit(doc)``, dumped to {case}/``name``."""
-    def make(case, out, inp):
-        doc = yaml.safe_load((inp / src).read_text())
-        edit(doc)
-        (case / name).write_text(yaml.safe_dump(doc, sort_keys=False))
     return make
 
 
@@ -1248,14 +1218,6 @@ CASES: list[Case] = (option_cases() + VECTOR_CASES + set_cases() + file_cases() 
                      + EXTRA_OUTPUT_CASES + KIND_CASES)
 
 
-def _snapshot(folder: Path) -> dict:
-    out = {}
-    for p in sorted(folder.rglob("*")):
-        rel = str(p.relative_to(folder))
-        out[rel] = "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
-    return out
-
-
 #: text of numpy, pandas, pyarrow or python internals that a message must never show
 LEAKS = ("np.float64(", "np.int64(", "np.str_(", "Error tokenizing data", "C error",
          "array must not contain infs or NaNs", "dtype", "pandas", "numpy", "ArrowInvalid",
@@ -1273,7 +1235,7 @@ def run_case(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
         case.make(case_dir, out, inputs)
     subst = {"in": str(inputs), "repo": str(REPO), "case": str(case_dir), "out": str(out)}
     argv = [a.format(**subst) for a in case.argv]
-    before = _snapshot(out), _snapshot(case_dir), _snapshot(inputs)
+    before = snapshot(out), snapshot(case_dir), snapshot(inputs)
     for key, value in case.env.items():
         monkeypatch.setenv(key, value)
     if case.patch is not None:
@@ -1324,9 +1286,9 @@ def test_campaign(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
     assert len(err) == 1 and err[0].startswith("Error: "), res.output
     assert fragment in err[0], err[0]
     assert "Error" not in res.stdout
-    after = _snapshot(out)
+    after = snapshot(out)
     for name in case.leaves:                 # written on purpose beside the refusal
         after = {k: v for k, v in after.items() if k != name and not k.startswith(name + "/")}
     assert after == before[0]                # nothing new, nothing half-written, nothing lost
-    assert _snapshot(case_dir) == before[1]  # no temporary, no lock beside an input
-    assert _snapshot(inputs) == before[2]
+    assert snapshot(case_dir) == before[1]  # no temporary, no lock beside an input
+    assert snapshot(inputs) == before[2]

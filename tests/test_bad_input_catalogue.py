@@ -18,7 +18,6 @@ To add a case, append a ``Case`` to :data:`CASES` (or to a list that ``CASES`` s
 from __future__ import annotations
 
 import errno
-import hashlib
 import os
 import shutil
 from dataclasses import dataclass, field
@@ -31,6 +30,7 @@ import yaml
 from click.testing import CliRunner
 
 from sinscli.cli.main import cli
+from tests.bad_input_makers import both, previous, snapshot, text, yaml_edit
 from tests.conftest import imu_frame, write_raw_parquet
 
 REPO = Path(__file__).resolve().parents[1]
@@ -83,36 +83,6 @@ def parquet(df_edit=None, meta_edit=None, name="bad.parquet", meta=True):
         if meta_edit:
             m = meta_edit(m)
         write_raw_parquet(case / name, df, m if meta else None)
-    return make
-
-
-def text(name: str, content: str | bytes):
-    def make(case, out, inp):
-        p = case / name
-        (p.write_bytes if isinstance(content, bytes) else p.write_text)(content)
-    return make
-
-
-def previous(name: str, content: bytes = b"precious"):
-    """A previous output in the output folder (must stay as it is)."""
-    def make(case, out, inp):
-        (out / name).write_bytes(content)
-    return make
-
-
-def both(*makers):
-    def make(case, out, inp):
-        for m in makers:
-            m(case, out, inp)
-    return make
-
-
-def edited_yaml(src: str, name: str, edit):
-    """A YAML artefact from the shared inputs, parsed, edited and written to {case}."""
-    def make(case, out, inp):
-        doc = yaml.safe_load((inp / src).read_text())
-        edit(doc)
-        (case / name).write_text(yaml.safe_dump(doc, sort_keys=False))
     return make
 
 
@@ -237,11 +207,11 @@ ARTEFACT_CASES = [
          cut_yaml("sweep.fits.yaml", "f.fits.yaml", 2)),
     Case("yaml-missing-key", ("info", "{case}/f.fits.yaml"), 1,
          "damaged coning_fits artefact: missing key 'fits.poisson-picard-s3n4[0].points_used'",
-         edited_yaml("sweep.fits.yaml", "f.fits.yaml",
+         yaml_edit("sweep.fits.yaml", "f.fits.yaml",
                      lambda d: d["fits"][next(iter(d["fits"]))][0].pop("points_used"))),
     Case("yaml-missing-top-key", ("info", "{case}/f.fits.yaml"), 1,
          "damaged coning_fits artefact: missing key 'source'",
-         edited_yaml("sweep.fits.yaml", "f.fits.yaml", lambda d: d.pop("source"))),
+         yaml_edit("sweep.fits.yaml", "f.fits.yaml", lambda d: d.pop("source"))),
     Case("yaml-unknown-kind", ("info", "{case}/f.yaml"), 0,
          "kind 'mystery' is unknown to this sinscli",
          text("f.yaml", "kind: mystery\nversion: 1\nanswer: 42\n")),
@@ -834,14 +804,6 @@ CASES: list[Case] = (ARTEFACT_CASES + CONFIG_CASES + SET_CASES + OUTPUT_CASES + 
                      + RECORDING_CASES + DISTRIBUTED_CASES + INTEGRATE_CASES)
 
 
-def _snapshot(folder: Path) -> dict:
-    out = {}
-    for p in sorted(folder.rglob("*")):
-        rel = str(p.relative_to(folder))
-        out[rel] = "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
-    return out
-
-
 def test_catalogue_is_large_and_unique():
     assert len(CASES) >= 40
     ids = [c.id for c in CASES]
@@ -863,7 +825,7 @@ def test_bad_input(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
         case.make(case_dir, out, inputs)
     subst = {"in": str(inputs), "repo": str(REPO), "case": str(case_dir), "out": str(out)}
     argv = [a.format(**subst) for a in case.argv]
-    before_out, before_in = _snapshot(out), _snapshot(inputs)
+    before_out, before_in = snapshot(out), snapshot(inputs)
     for key, value in case.env.items():
         monkeypatch.setenv(key, value)
     if case.patch is not None:
@@ -884,8 +846,8 @@ def test_bad_input(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
         assert len(err) == 1 and err[0].startswith("Error: "), res.output
         assert fragment in err[0], err[0]
         assert "Error" not in res.stdout
-    assert _snapshot(out) == before_out          # nothing new, nothing half-written, nothing lost
-    assert _snapshot(inputs) == before_in
+    assert snapshot(out) == before_out          # nothing new, nothing half-written, nothing lost
+    assert snapshot(inputs) == before_in
     for path in case.absent:
         assert not Path(path.format(**subst)).exists()
 

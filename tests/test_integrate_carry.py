@@ -44,8 +44,8 @@ def _write(folder, name="rec", n=600, bias=None):
     return t
 
 
-def _integrate(folder, record, out, *extra, code=0):
-    res = CliRunner().invoke(cli, ["integrate", str(folder / record), "-m", "poisson-rk4-hold",
+def _integrate(folder, record, out, *extra, code=0, method="poisson-rk4-hold"):
+    res = CliRunner().invoke(cli, ["integrate", str(folder / record), "-m", method,
                                    "-o", str(folder / out), *map(str, extra)])
     assert res.exit_code == code, res.output
     return res.output
@@ -106,15 +106,10 @@ def test_a_later_start_and_segment_one_are_refused_long_updates_are_not(tmp_path
                      tmp_path / "a1.parquet", code=1)
     assert "segment 1, the first" in out
     # SAKS4h4 updates every 4 samples: its last update may leave 3 unused, not refused
-    res = CliRunner().invoke(cli, ["integrate", str(tmp_path / "rec.seg1.parquet"), "-m",
-                                   "SAKS4h4", "--rate-to-increment", "cubic", "-o",
-                                   str(tmp_path / "b1.parquet")])
-    assert res.exit_code == 0, res.output
-    res = CliRunner().invoke(cli, ["integrate", str(tmp_path / "rec.seg2.parquet"), "-m",
-                                   "SAKS4h4", "--rate-to-increment", "cubic", "--continue-from",
-                                   str(tmp_path / "b1.parquet"), "-o",
-                                   str(tmp_path / "b2.parquet")])
-    assert res.exit_code == 0, res.output
+    cubic = ("--rate-to-increment", "cubic")
+    _integrate(tmp_path, "rec.seg1.parquet", "b1.parquet", *cubic, method="SAKS4h4")
+    _integrate(tmp_path, "rec.seg2.parquet", "b2.parquet", *cubic, "--continue-from",
+               tmp_path / "b1.parquet", method="SAKS4h4")
 
 
 def test_not_with_another_initial_attitude(tmp_path):
