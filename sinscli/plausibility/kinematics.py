@@ -57,34 +57,20 @@ MAX_PAIRS = 40
 _XYZ = "xyz"
 
 
-def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton products of (M, 4) quaternions, scalar first."""
-    a0, a1, a2, a3 = a.T
-    b0, b1, b2, b3 = b.T
-    return np.stack([a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-                     a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
-                     a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
-                     a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0], axis=1)
-
-
 def rotation(phi: np.ndarray) -> np.ndarray:
     """The rotation matrix of the ordered product of the rotation-vector increments ``phi``
     (M, 3), rad: ``v_first = R v_last`` (a pairwise tree product, O(M))."""
-    ang = np.linalg.norm(phi, axis=1)
-    half = 0.5 * ang
-    k = np.where(ang > 1e-12, np.sin(half) / np.where(ang > 1e-12, ang, 1.0), 0.5)
-    q = np.column_stack([np.cos(half), phi * k[:, None]])
-    if len(q) == 0:
+    from sinscli.attitude import dcm_from_quat, quat_from_rotvec, quat_multiply
+
+    if len(phi) == 0:
         return np.eye(3)
+    q = quat_from_rotvec(phi)
     while len(q) > 1:
         if len(q) % 2:
             q = np.vstack([q, [1.0, 0.0, 0.0, 0.0]])
-        q = _qmul(q[0::2], q[1::2])
+        q = quat_multiply(q[0::2], q[1::2])
         q /= np.linalg.norm(q, axis=1)[:, None]
-    w, x, y, z = q[0]
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return dcm_from_quat(q[0])
 
 
 def _angle(u: np.ndarray, v: np.ndarray) -> float:
