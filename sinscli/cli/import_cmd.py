@@ -85,17 +85,17 @@ def import_cmd(recording, mapping, guess, topic, output, sort, split_gaps, fill_
       sinscli import configs/real/example_ferraris_session.csv --guess
     """
     if guess:
-        with _from_stdin(recording, None) as recording:
-            return _guess(recording, mapping, output)
+        with _from_stdin(recording, None) as path:
+            return _guess(path, mapping, output, piped=path != recording)
     if output is None:
         raise click.UsageError("Missing option '-o' / '--output'.")
     if recording is not None and str(recording) == "-":
         from sinscli.cli.outputs import prepare_outputs
 
         prepare_outputs([output], [mapping], force)
-    with _from_stdin(recording, output) as recording:
-        _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_check,
-                force, quiet)
+    with _from_stdin(recording, output) as path:
+        _import(path, mapping, topic, output, sort, split_gaps, fill_gaps, no_check, force,
+                quiet, piped=path != recording)
 
 
 @contextlib.contextmanager
@@ -127,7 +127,7 @@ def _from_stdin(recording, output):
 
 
 def _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_check, force,
-            quiet):
+            quiet, piped=False):
     from sinscli.cli.checks import warn_overrides
     from sinscli.cli.outputs import prepare_outputs, sibling
     from sinscli.io import atomic_set, write_table
@@ -159,9 +159,7 @@ def _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_c
     tables = import_recording(recording, mapping, no_check=no_check, sort=sort,
                               split_gaps=split_gaps, fill_gaps=fill_gaps, topic=topic)
     tables = tables if isinstance(tables, list) else [tables]
-    from sinscli.io.temporaries import TMP_TAG
-
-    if recording is not None and TMP_TAG in Path(recording).name:
+    if piped:
         from sinscli.recordings.stdin_spool import STDIN_NAME
 
         for table in tables:                 # not the spool's name, gone after the run
@@ -210,7 +208,7 @@ def _import(recording, mapping, topic, output, sort, split_gaps, fill_gaps, no_c
                        f"({', '.join(s['columns'])}), flagged in the metadata", err=True)
 
 
-def _guess(recording, mapping, output):
+def _guess(recording, mapping, output, piped=False):
     """--guess: the proposed mapping on stdout, nothing written."""
     from sinscli.recordings.guess import guess_mapping
 
@@ -228,9 +226,7 @@ def _guess(recording, mapping, output):
 
     data_on_stdout()
     text = guess_mapping(recording).text()
-    from sinscli.io.temporaries import TMP_TAG
-
-    if TMP_TAG in Path(recording).name:      # piped in: the proposal cannot name a file
+    if piped:                                # the proposal cannot name the spool
         text = (text.replace(f'source: "{Path(recording).name}"\n', "")
                 .replace(f"source: {Path(recording).name}\n", "")
                 .replace(str(recording), "-"))

@@ -47,12 +47,14 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
         before, or ending before its segment does.
     """
     from sinscli.attitude import dcm_from_quat
-    from sinscli.io.parquet import read_table
+    from sinscli.pipeline.rows import read_rows
+    from sinscli.stream.source import TableStream
 
     def bad(text):
         return SinsError(text, option="continue_from", value=str(path))
 
-    table = read_table(path, "attitude")
+    # the metadata and the last row only: an hour's attitude is not read to carry one
+    table = TableStream(path, "attitude")
     prev = table.meta.get("record") or {}
     here = record_identity(record_meta)
     if here["segment"] is None:
@@ -74,13 +76,14 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
                   f"{here['segment']['count']}: continue from segment {k - 1}'s attitude")
     if table.meta.get("frame") != conv:
         raise bad(f"is in frame {table.meta.get('frame')!r}, the record in {conv!r}")
-    t = table.data["t"].to_numpy()
+    last = read_rows(table, ["t", "q0", "q1", "q2", "q3"], table.rows - 1, table.rows)
+    t_last = float(last["t"][0])
     seg_end = float(prev["segment"]["t_end_s"])
     h = float(prev.get("sample_interval_s") or here["sample_interval_s"])
     # a method's last update may leave up to one update interval of samples unused
     slack = float(table.meta.get("update_interval_s") or h) + END_TOLERANCE_SAMPLES * h
-    if t[-1] < seg_end - slack - 1e-9:
-        raise bad(f"ends at {t[-1]:g} s, before its segment does ({seg_end:g} s): integrate "
+    if t_last < seg_end - slack - 1e-9:
+        raise bad(f"ends at {t_last:g} s, before its segment does ({seg_end:g} s): integrate "
                   "the whole previous segment (every update; no --window)")
     first = float(here["segment"]["t_start_s"])
     if t_start > first + 1e-9 * max(1.0, abs(first)):
@@ -88,12 +91,12 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
                   f"integration starts at {t_start:g} s: the measured rotation in between "
                   "would be lost; integrate the segment from its start (no --window or "
                   "--section)")
-    q = table.data[["q0", "q1", "q2", "q3"]].to_numpy()[-1]
-    gap = float(t_start - t[-1])
+    q = np.array([last[c][0] for c in ("q0", "q1", "q2", "q3")], dtype=float)
+    gap = float(t_start - t_last)
     if not gap > 0:
-        raise bad(f"ends at {t[-1]:g} s, not before this segment starts ({t_start:g} s)")
+        raise bad(f"ends at {t_last:g} s, not before this segment starts ({t_start:g} s)")
     c = dcm_from_quat(q / np.linalg.norm(q))
-    return c, (f"carried from {path} (segment {k_prev}'s last attitude, t = {t[-1]:g} s) "
+    return c, (f"carried from {path} (segment {k_prev}'s last attitude, t = {t_last:g} s) "
                f"across the {gap:.6g} s gap unchanged: the rotation during the gap is not "
                "measured")
 
@@ -103,9 +106,9 @@ def carried_bias(path: Path | str):
     ``gyro_bias``), for the next segment to remove too; None when it removed none. The
     bias of one run of a sensor does not change across a logger's gap; a ``--bias-window``
     of this segment overrides it."""
-    from sinscli.io.parquet import read_table
+    from sinscli.stream.source import TableStream
 
-    info = read_table(path, "attitude").meta.get("gyro_bias")
+    info = TableStream(path, "attitude").meta.get("gyro_bias")
     if not isinstance(info, dict) or info.get("bias_rad_s") is None:
         return None
     b = np.asarray(info["bias_rad_s"], dtype=float)
