@@ -45,7 +45,7 @@ def calibration(doc: dict, title: str):
     if not panels:
         raise ArtefactError("the calibration's positions hold no residuals to draw")
     plt = pyplot()
-    fig, axs = plt.subplots(len(panels), 1, figsize=(max(7.0, 0.35 * len(names) + 3.0),
+    fig, axs = plt.subplots(len(panels), 1, figsize=(max(10.0, 0.35 * len(names) + 6.0),
                                                      2.6 * len(panels) + 0.8),
                             sharex=True, squeeze=False)
     for ax, (kind, data) in zip(axs[:, 0], panels):
