@@ -55,6 +55,10 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
 
     # the metadata and the last row only: an hour's attitude is not read to carry one
     table = TableStream(path, "attitude")
+    if table.rows == 0:
+        raise bad("holds no attitude to carry (0 rows)")
+    # read before judging the metadata: a damaged file is named as damaged first
+    last = read_rows(table, ["t", "q0", "q1", "q2", "q3"], table.rows - 1, table.rows)
     prev = table.meta.get("record") or {}
     here = record_identity(record_meta)
     if here["segment"] is None:
@@ -76,7 +80,6 @@ def carried_attitude(path: Path | str, conv: str, t_start: float, record_meta: d
                   f"{here['segment']['count']}: continue from segment {k - 1}'s attitude")
     if table.meta.get("frame") != conv:
         raise bad(f"is in frame {table.meta.get('frame')!r}, the record in {conv!r}")
-    last = read_rows(table, ["t", "q0", "q1", "q2", "q3"], table.rows - 1, table.rows)
     t_last = float(last["t"][0])
     seg_end = float(prev["segment"]["t_end_s"])
     h = float(prev.get("sample_interval_s") or here["sample_interval_s"])
