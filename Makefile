@@ -16,28 +16,39 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
-venv: $(STAMP)
+# The kernels compiled ahead of time (sinscli/compiled): rebuilt when a kernel's source, the
+# builder or the install changes, so that no command compiles on its first call.
+KERNELS     := sinscli/compiled/_kernels.json
+KERNEL_SRCS := sinscli/compiled/__init__.py sinscli/compiled/build.py sinscli/compiled/guard.py \
+               sinscli/stream/prepare_kernels.py sinscli/integrators/picard_kernel.py \
+               sinscli/integrators/kernels.py sinscli/stream/fused_kernel.py \
+               sinscli/noise/allan_kernel.py sinscli/drift/jets_kernel.py
+
+$(KERNELS): $(STAMP) $(KERNEL_SRCS)
+	$(BIN)/python -m sinscli.compiled.build
+
+venv: $(STAMP) $(KERNELS)
 
 # `make test` = lint, then the fast tier: unit and contract tests, two at a time (pytest-xdist;
 # a test file stays on one worker, so its module fixtures are built once).
 # `make test-all` (and CI, .ci/run) = lint, then every test: also the `slow` ones, which
 # start processes, send signals, start Dask clusters or take seconds (tests/conftest.py).
 PYTEST := $(BIN)/python -m pytest -q -n 2 --dist loadfile
-test: lint
+test: lint $(KERNELS)
 	$(PYTEST) -m "not slow"
 
-test-all: lint
+test-all: lint $(KERNELS)
 	$(PYTEST)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
 
-bench: $(STAMP)
+bench: $(STAMP) $(KERNELS)
 	$(BIN)/python benchmarks/run.py
 
 # `make reproduce` rebuilds every thesis artefact that is out of date, then the report.
 include reproduce.mk
-reproduce: $(STAMP) reproduce-all
+reproduce: $(STAMP) $(KERNELS) reproduce-all
 
 clean:
-	rm -rf $(VENV) $(RUNS) .pytest_cache .hypothesis build *.egg-info
+	rm -rf $(VENV) $(RUNS) sinscli/compiled/_kernels* .pytest_cache .hypothesis build *.egg-info

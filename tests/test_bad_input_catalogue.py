@@ -854,9 +854,11 @@ def test_bad_input(case: Case, inputs: Path, tmp_path: Path, monkeypatch):
 
 # ------------------------------------------------------------------ environment faults
 def _copy_package(dest: Path) -> Path:
-    """A copy of the sinscli package without any compiled cache."""
+    """A copy of the sinscli package without any compiled cache, nor the ahead-of-time
+    build (sinscli.compiled): its kernels run on numba's JIT, whose cache is the subject."""
     shutil.copytree(REPO / "sinscli", dest / "sinscli",
-                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", "*.pyc"))
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc", "*.pyc",
+                                                  "_kernels*"))
     return dest
 
 

@@ -22,7 +22,8 @@ from scipy.spatial.transform import Rotation
 import sinscli.attitude as att
 from sinscli.attitude import dcm_from_euler, dcm_from_quat, orthonormalize, quat_from_dcm
 from sinscli.integrators.attitude_table import attitude_columns, error_columns
-from sinscli.stream.fused import COLUMNS, _polar, attitude_outputs
+from sinscli.stream.fused import COLUMNS, attitude_outputs
+from sinscli.stream.fused_kernel import _polar
 
 EXTENDED = np.finfo(np.longdouble).eps < 1e-18          # x86 80-bit long double
 #: one ulp of 1, the scale of a rotation matrix's and a unit quaternion's elements (each is a

@@ -3,6 +3,7 @@ process's first kernel call), and numba's own linear algebra still works afterwa
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -26,8 +27,10 @@ print("scipy.linalg:", scipy.linalg.det(np.eye(2) * 2))
 
 
 def test_first_kernel_call_skips_scipy_linalg_and_blas_still_works():
+    # the JIT path (the fallback when no ahead-of-time build serves: sinscli.compiled)
+    env = {**os.environ, "SINSCLI_KERNELS": "jit"}
     res = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True,
-                         timeout=300)
+                         timeout=300, env=env)
     assert res.returncode == 0, res.stderr
     assert "after first kernel call: False" in res.stdout
     assert "np.dot in a kernel: 5.0" in res.stdout

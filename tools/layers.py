@@ -32,7 +32,8 @@ from __future__ import annotations
 #: layer name -> the top-level packages and modules in it (``sinscli`` is the __init__)
 LAYERS: dict[str, tuple[str, ...]] = {
     "base": ("sinscli", "sinscli.errors", "sinscli.units", "sinscli.memory",
-             "sinscli.numba_cache", "sinscli.statics", "sinscli.static_intervals"),
+             "sinscli.numba_cache", "sinscli.compiled", "sinscli.statics",
+             "sinscli.static_intervals"),
     "io": ("sinscli.io", "sinscli.distributed"),
     "domain": ("sinscli.attitude", "sinscli.earth", "sinscli.config", "sinscli.sensors",
                "sinscli.motion", "sinscli.integrators", "sinscli.stream", "sinscli.drift",
@@ -49,6 +50,8 @@ LAYERS: dict[str, tuple[str, ...]] = {
 #: importlib when asked (dependency inversion by design): module -> what the registry is.
 #: A string reference to a higher layer from any other module is an upward edge.
 REGISTRIES: dict[str, str] = {
+    "sinscli.compiled.build": "the modules whose kernels it compiles ahead of time "
+                              "(KERNEL_MODULES)",
     "sinscli": "the public API's names, loaded from API_MODULE on first use (so that "
                "`import sinscli` stays cheap)",
     "sinscli.io.schemas": "the table schemas registered by the modules that write them "

@@ -37,16 +37,16 @@ def info(artefact, show_config, as_json):
     if artefact.suffix.lower() in (".yaml", ".yml"):
         _yaml(artefact, show_config, as_json)
         return
-    from sinscli.io import read_table
+    from sinscli.stream.source import checked_table
 
-    table = read_table(artefact)
+    table = checked_table(artefact)
     meta = dict(table.meta)
     if as_json:
         units = meta.pop("units", {})
         click.echo(_dumps({"path": str(artefact), "schema": meta.pop("schema", None),
                            "version": meta.pop("schema_version", None),
-                           "rows": len(table.data),
-                           "columns": {c: units.get(c) for c in table.data.columns},
+                           "rows": table.rows,
+                           "columns": {c: units.get(c) for c in table.columns},
                            "metadata": meta}))
         return
     if show_config:
@@ -54,8 +54,8 @@ def info(artefact, show_config, as_json):
         return
     units = meta.pop("units")
     click.echo(f"{artefact}: schema {meta.pop('schema')} v{meta.pop('schema_version')}, "
-               f"{len(table.data)} rows")
-    for col in table.data.columns:
+               f"{table.rows} rows")
+    for col in table.columns:
         click.echo(f"  {col:<14} [{units.get(col, '?')}]")
     for key, value in meta.items():
         click.echo(f"{key}: {_summary(key, value)}")

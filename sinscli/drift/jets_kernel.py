@@ -10,15 +10,15 @@ bench_costs prints advise's time).
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from sinscli.compiled import kernel
 from sinscli.numba_cache import cache_setting
 
 _JIT = dict(cache=cache_setting(__file__), nogil=True)
 
 
-@nb.njit(**_JIT)
+@kernel(("f8[:,:,:,::1]", "f8[:,:,:,::1]", "i8[::1]", "i8[::1]", "i8"), **_JIT)
 def cauchy33(a, b, ia, ib, last):
     """Σ_{i+j=r} a_i b_j for r ≤ ``last``: ``a`` (Ja, N, 3, 3), ``b`` (Jb, N, 3, 3)
     float64, ``ia``/``ib`` the indices of their nonzero coefficients (ascending);

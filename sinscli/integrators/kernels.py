@@ -10,10 +10,10 @@ as a constant left factor.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
 from sinscli.integrators.picard_kernel import _is_identity, poisson_picard_into
+from sinscli.compiled import kernel
 from sinscli.numba_cache import cache_setting
 
 # cache=True where numba can write its cache (a read-only install or home folder falls back
@@ -21,7 +21,7 @@ from sinscli.numba_cache import cache_setting
 _JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract", "arcp", "nsz"})
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _poly_coeffs(v, L, c):
     """c[m] = Σ_i L[m, i] v[i] (rate polynomial per unit of normalised time)."""
     p, s = L.shape
@@ -43,9 +43,9 @@ def poisson_picard(v, L, n):
     are plain Python functions: compiled code calls ``picard_kernel.poisson_picard_blocks``
     (same results), and a caller with a buffer to reuse ``poisson_picard_into``.
     """
-    v = np.ascontiguousarray(v)         # the kernel reads the data flat
+    v = _c(v)                           # the kernel reads the data flat
     out = np.empty((v.shape[0], 3, 3))
-    poisson_picard_into(v, L, n, _EYE, _EYE, False, out)
+    poisson_picard_into(v, _c(L), int(n), _EYE, _EYE, False, out)
     return out
 
 
@@ -54,16 +54,21 @@ def poisson_picard_chain(v, L, n, c0, left):
     C_{k+1} = left (C_k A_k), the chain fused into the compiled pass (see
     :func:`poisson_picard`). Bit for bit the same however the record is cut into calls,
     when each call's c0 is the previous call's last attitude."""
-    v = np.ascontiguousarray(v)
+    v = _c(v)
     out = np.empty((v.shape[0] + 1, 3, 3))
-    poisson_picard_into(v, L, n, c0, left, True, out)
+    poisson_picard_into(v, _c(L), int(n), _c(c0), _c(left), True, out)
     return out
 
 
 _EYE = np.eye(3)
 
 
-@nb.njit(**_JIT)
+def _c(a):
+    # the built kernel takes C-contiguous float64 only (sinscli.compiled.guard)
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+@kernel(**_JIT)
 def _qmul_pure(a, c, out):
     """out = a ⊗ [0, c] for a quaternion a (scalar first) and a vector c."""
     out[0] = -(a[1] * c[0] + a[2] * c[1] + a[3] * c[2])
@@ -72,7 +77,7 @@ def _qmul_pure(a, c, out):
     out[3] = a[0] * c[2] + a[1] * c[1] - a[2] * c[0]
 
 
-@nb.njit(**_JIT)
+@kernel(("f8[:,:,::1]", "f8[:,::1]", "i8"), **_JIT)
 def quat_picard(v, L, n):
     """Picard's approximations for dq/dx = ½ q ⊗ ω̃(x): a = Σ_{j≤n} Q_j(1),
     Q_j(x) = ∫₀ˣ Q_{j−1} ⊗ ½ω̃. v: (M, s, 3) rad; returns (M, 4)."""
@@ -109,7 +114,7 @@ def quat_picard(v, L, n):
     return out
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _cross_poly(a, da, b, db, out, f):
     """out += f · (a × b) for vector polynomials a (degree da), b (degree db)."""
     for i in range(da + 1):
@@ -119,7 +124,7 @@ def _cross_poly(a, da, b, db, out, f):
             out[i + j, 2] += f * (a[i, 0] * b[j, 1] - a[i, 1] * b[j, 0])
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _integrate_poly(src, deg, dst):
     """dst(x) = ∫₀ˣ src: dst[d+1] = src[d]/(d+1), dst[0] = 0."""
     dst[0, :] = 0.0
@@ -128,7 +133,7 @@ def _integrate_poly(src, deg, dst):
             dst[d + 1, q] = src[d, q] / (d + 1)
 
 
-@nb.njit(**_JIT)
+@kernel(("f8[:,:,::1]", "f8[:,::1]", "i8"), **_JIT)
 def bortz_picard(v, L, n):
     """Picard's method for the Bortz equation, graded by amplitude order (n ≤ 4):
 
@@ -186,7 +191,7 @@ def bortz_picard(v, L, n):
     return out
 
 
-@nb.njit(**_JIT)
+@kernel(("f8[:,:,::1]", "f8[:,::1]"), **_JIT)
 def coning_rotvec(v, K):
     """φ = Σ_i v_i + Σ_{i<j} K[i, j] v_i × v_j (multi-sample coning algorithms)."""
     M, s = v.shape[0], v.shape[1]
@@ -206,7 +211,7 @@ def coning_rotvec(v, K):
     return out
 
 
-@nb.njit(**_JIT)
+@kernel(("f8[:,::1]", "f8[:,:,::1]", "f8[:,::1]"), **_JIT)
 def chain_dcm(c0, A, B):
     """C_0 = c0, C_{k+1} = B C_k A_k (the product with B skipped when B = I).
     A: (M, 3, 3); returns (M + 1, 3, 3)."""
@@ -230,7 +235,7 @@ def chain_dcm(c0, A, B):
     return out
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _qmul(p, q, out):
     out[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3]
     out[1] = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2]
@@ -238,7 +243,7 @@ def _qmul(p, q, out):
     out[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0]
 
 
-@nb.njit(**_JIT)
+@kernel(("f8[::1]", "f8[:,::1]", "f8[::1]"), **_JIT)
 def chain_quat(q0, a, b):
     """q_0 = q0, q_{k+1} = b ⊗ q_k ⊗ a_k. a: (M, 4); returns (M + 1, 4)."""
     M = a.shape[0]

@@ -33,9 +33,9 @@ benchmarks/bench_kernel.py prints the check), and equal to rounding in any case.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from sinscli.compiled import kernel
 from sinscli.numba_cache import cache_setting
 
 _JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract", "arcp", "nsz"})
@@ -47,7 +47,7 @@ _JIT = dict(cache=cache_setting(__file__), nogil=True, fastmath={"contract", "ar
 _B = 64
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _right_skew(P, pr, cf, m, f, N, nr, first):
     """N[nr:nr+9] (=, or += when not ``first``) P[pr:pr+9] @ [(f c_m)×] for a block.
 
@@ -95,7 +95,7 @@ def _right_skew(P, pr, cf, m, f, N, nr, first):
             Y[8 * _B + b] += a0 * c1 - a1 * c0
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _right_skew2(P, pr, cf, m, f, N, nr, first):
     """Two terms of one degree at once, accumulated in registers in the order of
     :func:`_right_skew` (so bit for bit the same as two calls):
@@ -129,7 +129,7 @@ def _right_skew2(P, pr, cf, m, f, N, nr, first):
             Y[o + 2 * _B] = y2 + (e0 * d1 - e1 * d0)
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _add9(A, N, e):
     """A[0:9] += N[e:e+9] (flat rows of _B lanes)."""
     Y = N[e * _B:]
@@ -138,7 +138,7 @@ def _add9(A, N, e):
             A[q * _B + b] += Y[q * _B + b]
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _axpy9(acc, f, g, h, k, P, d, first):
     """acc[0:9] (=, or += when not ``first``) f P_d + g P_{d+1} + h P_{d+2}, the first
     k ≤ 3 terms, accumulated in registers in order (flat rows of _B lanes, P_d at 9d)."""
@@ -154,7 +154,7 @@ def _axpy9(acc, f, g, h, k, P, d, first):
             acc[o] = y
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _block(vt, L, n, rec, cf, P, N, acc, A):
     """Transitions of one block: A (9 rows of _B lanes) = Σ_{j≤n} P_j(1) from the data
     vt (3s rows: v_i component q in row 3i + q).
@@ -235,7 +235,7 @@ def _block(vt, L, n, rec, cf, P, N, acc, A):
             _right_skew(acc, 0, cf, m, 1.0, A, 0, False)
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _load(vf, w, start, nb_, vt):
     """Row k = 3i + q of vt, lane b = datum k of update start + b, for b < nb_, zero
     beyond (an exact copy: how it is done cannot change a bit). vf: the data flat, w = 3s
@@ -254,7 +254,7 @@ def _load(vf, w, start, nb_, vt):
                 X[b] = src[b * w]
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def poisson_picard_blocks(v, L, n, c0, left, chain):
     """Allocating form of :func:`poisson_picard_into`."""
     out = np.empty((v.shape[0] + 1, 3, 3)) if chain else np.empty((v.shape[0], 3, 3))
@@ -262,7 +262,8 @@ def poisson_picard_blocks(v, L, n, c0, left, chain):
     return out
 
 
-@nb.njit(**_JIT)
+@kernel(("f8[:,:,::1]", "f8[:,::1]", "i8", "f8[:,::1]", "f8[:,::1]", "b1", "f8[:,:,::1]"),
+        **_JIT)
 def poisson_picard_into(v, L, n, c0, left, chain, out):
     """Poisson Picard transitions, or their chain, for M updates.
 
@@ -346,7 +347,7 @@ def poisson_picard_into(v, L, n, c0, left, chain, out):
             o[2, 0], o[2, 1], o[2, 2] = k20, k21, k22
 
 
-@nb.njit(**_JIT)
+@kernel(**_JIT)
 def _is_identity(m):
     for r in range(3):
         for q in range(3):

@@ -32,30 +32,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
+
+from sinscli.noise.allan_kernel import _second_difference_sums
 
 #: ``L``: an averaging factor ``m ≥ 2L`` is evaluated on the integral kept every ``D``
 #: samples, ``L ≤ m/D < 2L``
 RESOLUTION = 64
-
-_JIT = dict(cache=True, nogil=True)
-
-
-@nb.njit(**_JIT)
-def _second_difference_sums(z, start, ms, sums, counts):
-    """Add Σ (z[e] − 2 z[e−m] + z[e−2m])² over e ≥ max(start, 2m), for every m of ``ms``."""
-    n = z.shape[0]
-    for j in range(ms.shape[0]):
-        m = ms[j]
-        first = max(start, 2 * m)
-        acc = 0.0
-        for e in range(first, n):
-            d = z[e] - 2.0 * z[e - m] + z[e - 2 * m]
-            acc += d * d
-        sums[j] += acc
-        if n > first:
-            counts[j] += n - first
 
 
 def decimation(m: int, resolution: int | None = RESOLUTION) -> int:

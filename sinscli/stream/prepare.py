@@ -5,29 +5,9 @@ second from rates, times each sample's own interval from increments.
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
-from sinscli.numba_cache import cache_setting
-
-_JIT = dict(cache=cache_setting(__file__), nogil=True)
-
-
-@nb.njit(**_JIT)
-def _gyro_samples(gx, gy, gz, t, t_before, bias, increments, out):
-    prev = t_before
-    b0, b1, b2 = bias[0], bias[1], bias[2]
-    for k in range(gx.shape[0]):
-        if increments:
-            step = t[k] - prev
-            prev = t[k]
-            out[k, 0] = gx[k] - b0 * step
-            out[k, 1] = gy[k] - b1 * step
-            out[k, 2] = gz[k] - b2 * step
-        else:
-            out[k, 0] = gx[k] - b0
-            out[k, 1] = gy[k] - b1
-            out[k, 2] = gz[k] - b2
+from sinscli.stream.prepare_kernels import _first_bad, _gyro_samples, _step_figures
 
 
 def gyro_samples(gx, gy, gz, t, t_before: float, bias, increments: bool) -> np.ndarray:
@@ -38,24 +18,11 @@ def gyro_samples(gx, gy, gz, t, t_before: float, bias, increments: bool) -> np.n
     (rad/s) lose ``bias``. With a zero bias the samples are the columns' values exactly.
     """
     out = np.empty((len(gx), 3))
-    _gyro_samples(np.asarray(gx, dtype=float), np.asarray(gy, dtype=float),
-                  np.asarray(gz, dtype=float), np.asarray(t, dtype=float), float(t_before),
-                  np.asarray(bias, dtype=float), bool(increments), out)
+    f8 = np.float64
+    _gyro_samples(np.ascontiguousarray(gx, dtype=f8), np.ascontiguousarray(gy, dtype=f8),
+                  np.ascontiguousarray(gz, dtype=f8), np.ascontiguousarray(t, dtype=f8),
+                  float(t_before), np.ascontiguousarray(bias, dtype=f8), bool(increments), out)
     return out
-
-
-@nb.njit(**_JIT)
-def _first_bad(x, nan_ok):
-    """(count, first index) of the non-finite values of x (infinite only, ``nan_ok``)."""
-    count, first = 0, -1
-    for k in range(x.shape[0]):
-        v = x[k]
-        bad = (v == np.inf or v == -np.inf) if nan_ok else not np.isfinite(v)
-        if bad:
-            if first < 0:
-                first = k
-            count += 1
-    return count, first
 
 
 def non_finite(x: np.ndarray, nan_ok: bool) -> tuple[int, int]:
@@ -63,25 +30,6 @@ def non_finite(x: np.ndarray, nan_ok: bool) -> tuple[int, int]:
     (infinite only when NaN means "not available"); (0, −1) when there are none. One
     compiled pass with no temporaries (numpy's ``isfinite`` makes a mask the batch's size)."""
     return _first_bad(np.ascontiguousarray(x, dtype=np.float64), bool(nan_ok))
-
-
-@nb.njit(**_JIT)
-def _step_figures(t, before, h, intercept, first_row, grid):
-    """Σ(step − h)², max |step − h| and where, max |t − grid| and where (see timebase)."""
-    sum_sq, max_step, k_step, max_off, k_off = 0.0, 0.0, -1, 0.0, -1
-    prev = before
-    for k in range(t.shape[0]):
-        if k > 0 or not np.isnan(before):
-            e = (t[k] - prev) - h
-            sum_sq += e * e
-            if abs(e) > max_step or k_step < 0:
-                max_step, k_step = abs(e), k
-        prev = t[k]
-        if grid:
-            r = t[k] - (intercept + h * (first_row + k))
-            if abs(r) > max_off or k_off < 0:
-                max_off, k_off = abs(r), k
-    return sum_sq, max_step, k_step, max_off, k_off
 
 
 def step_figures(t, before: float, h: float, intercept: float, first_row: int, grid: bool):

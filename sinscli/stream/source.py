@@ -26,7 +26,7 @@ class TableStream:
     rows : int, number of rows.
     """
 
-    def __init__(self, path: Path | str, schema: str):
+    def __init__(self, path: Path | str, schema: str | None):
         import pyarrow as pa
         import pyarrow.parquet as pq
 
@@ -46,7 +46,10 @@ class TableStream:
             raise unreadable(self.path, exc) from None
         arrow = self._file.schema_arrow
         self.meta = sinscli_metadata(arrow, self.path)
-        self.schema = get_schema(schema)
+        try:
+            self.schema = get_schema(self.meta.get("schema", "?") if schema is None else schema)
+        except ArtefactError as exc:
+            raise ArtefactError(f"{self.path}: {exc}") from None
         validate_columns({f.name: arrow_kind(f.type) for f in arrow}, self.meta, self.schema,
                          str(self.path))
         self.columns = tuple(arrow.names)
@@ -57,10 +60,11 @@ class TableStream:
         return all(n in self.columns for n in names)
 
     def batches(self, columns, start: int = 0, stop: int | None = None,
-                batch_rows: int = BATCH_ROWS) -> Iterator[tuple[int, dict]]:
+                batch_rows: int = BATCH_ROWS, text: bool = True) -> Iterator[tuple[int, dict]]:
         """Yield (first row, {column: (n,) array}) over rows ``start`` … ``stop`` − 1.
 
-        Numeric columns come as float64 (text columns as object arrays). The values of the
+        Numeric columns come as float64, text columns as object arrays (as Arrow arrays,
+        decoded but not converted, with ``text`` False). The values of the
         columns read are checked as the whole-table reader checks them (finite, NaN only where the schema allows
         it; the time column strictly increasing, across batches too), naming the row.
         """
@@ -97,8 +101,10 @@ class TableStream:
                                 raise ArtefactError(
                                     f"{where}: column {name!r} has {bad} NaN or infinite "
                                     f"value(s), first at row {a + at0}")
-                        else:
+                        elif text:
                             x = np.asarray(arr.to_pylist(), dtype=object)
+                        else:
+                            x = arr
                         out[name] = x
                     if time_col in out:
                         t = out[time_col]
@@ -109,6 +115,17 @@ class TableStream:
                 if at >= hi:
                     break
             row0 += n_g
+
+
+def checked_table(path: Path | str) -> TableStream:
+    """A sinscli Parquet table of the schema its metadata names, every column read once
+    and checked as :func:`sinscli.io.read_table` checks it (columns, units, finite values,
+    time order; a damaged row group named), a batch at a time and without pandas: what
+    ``sinscli info`` shows is then known to be readable. ArtefactError naming the file."""
+    stream = TableStream(path, None)
+    for _ in stream.batches(stream.columns, text=False):
+        pass
+    return stream
 
 
 def _numbers(arr) -> np.ndarray:
