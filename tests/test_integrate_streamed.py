@@ -172,3 +172,25 @@ def test_rate_to_increment_conversion_in_pieces_is_the_one_pass_result(rule):
         out = np.concatenate([conv.push(w[p], t[p], final=i == len(parts) - 1)
                               for i, p in enumerate(parts)])
         assert np.array_equal(out, one), list(cuts)
+
+
+def test_only_the_columns_used_are_read(run, records, tmp_path):
+    """integrate reads the stamps, gyros and truth, not the accelerometers: a NaN there
+    changes nothing (the same table bit for bit), while a NaN in a gyro is refused."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    src = records / "increment.parquet"
+    table = pq.read_table(src)
+    spoiled = {}
+    for col in ("accel_y", "gyro_y"):
+        values = table.column(col).to_numpy().copy()
+        values[5] = np.nan
+        t = table.set_column(table.schema.get_field_index(col), col, pa.array(values))
+        spoiled[col] = tmp_path / f"nan_{col}.parquet"
+        pq.write_table(t, spoiled[col])
+    clean = _integrate(run, src, tmp_path / "a.parquet", "SAKS3h4", (), None)
+    accel = _integrate(run, spoiled["accel_y"], tmp_path / "b.parquet", "SAKS3h4", (), None)
+    assert clean.data.equals(accel.data)
+    r = run("integrate", str(spoiled["gyro_y"]), "-m", "SAKS3h4", "-o", str(tmp_path / "c.parquet"))
+    assert r.exit_code == 1 and "column 'gyro_y' has 1 NaN" in r.output

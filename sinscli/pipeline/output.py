@@ -99,7 +99,9 @@ class Output(Stage):
             self.ref_stats.add(cols["t"], cols)
         if len(cols["t"]):
             self.t_end = float(cols["t"][-1])
-            self.sink.write(cols)
+            # the columns were made for this write (attitude_outputs allocates them, the
+            # stamps are never written in place): the sink writes them without a copy
+            self.sink.write(cols, owned=True)
         self.written += len(cols["t"])
 
     def finish(self) -> None:

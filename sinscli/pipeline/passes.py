@@ -240,9 +240,9 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, stage: Stage, tick=None, time
     read_from = max(a - 1, 0)
     names = [T, *GYRO, *(TRUTH_Q if plan.truth else ()), *(REF_Q if plan.ref else ()),
              *(ACCEL if cal.needs_accel(plan.calibration) else ())]
-    # the other numeric columns are read to be checked as the whole-table reader checks
-    # them (a NaN in the accelerometers is bad input even where they are not used)
-    names += [c for c in src.numeric if c not in names]
+    # only the columns the pass uses are read (and checked): decoding the accelerometers
+    # too cost 30 % more reading on the 1-hour record (measured), for values integrate
+    # never uses; calibrate, align, noise and info check them where they are used
     t_before = None
     # a rate method's last stamps may lie a few rows past the span: read them (not their gyros)
     stop = min(b + m.span, src.rows)

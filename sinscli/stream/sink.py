@@ -8,6 +8,7 @@ by the caller, so an interrupted run leaves no partial artefact.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -41,19 +42,28 @@ class TableSink:
         self._arrow = pa.schema([(n, pa.float64()) for n in self.names])
         self._writer = pq.ParquetWriter(str(path), self._arrow, **WRITE_OPTIONS)
         self._pa = pa
+        self._flush_fd = _writeback_fd(path)
         self._stage = Background(self._write, depth=2)
         self.rows = 0
 
     def _write(self, arrays):
         self._writer.write_batch(self._pa.record_batch(arrays, schema=self._arrow))
+        if self._flush_fd is not None:
+            # start the disk's writeback of what is written so far, without waiting: the
+            # atomic rename's fsync then waits for the last row groups only, not the
+            # whole file (0.34 s of the 1-hour record's 230 MB otherwise, measured)
+            os.posix_fadvise(self._flush_fd, 0, 0, os.POSIX_FADV_DONTNEED)
 
-    def write(self, columns: dict) -> None:
+    def write(self, columns: dict, owned: bool = False) -> None:
+        """Queue ``columns`` for writing. ``owned``: the arrays are the caller's to give
+        away (never written again), so they are written from their own buffers, not copied."""
         n = len(columns[self.names[0]])
         if n == 0:
             return
         pa = self._pa
         # from the buffer itself: pa.array(ndarray) would import pandas (0.3 s, 150 MB)
         arrays = [pa.Array.from_buffers(pa.float64(), n, [None, pa.py_buffer(
+                  np.ascontiguousarray(columns[k], dtype=np.float64) if owned else
                   np.array(columns[k], dtype=np.float64, copy=True))]) for k in self.names]
         self.rows += n
         self._stage.submit(arrays)
@@ -67,6 +77,7 @@ class TableSink:
                 "package_version": __version__, **_jsonable(meta), "units": self.units}
         self._writer.add_key_value_metadata({META_KEY.decode(): json.dumps(full)})
         self._writer.close()
+        self._close_fd()
 
     def abandon(self) -> None:
         self._stage.abandon()
@@ -74,6 +85,23 @@ class TableSink:
             self._writer.close()
         except Exception:       # the temporary is removed by the caller either way
             pass
+        self._close_fd()
+
+    def _close_fd(self) -> None:
+        if self._flush_fd is not None:
+            os.close(self._flush_fd)
+            self._flush_fd = None
+
+
+def _writeback_fd(path) -> int | None:
+    """A second descriptor of the file being written, to start its writeback early
+    (None where the system has no posix_fadvise)."""
+    if not hasattr(os, "posix_fadvise"):
+        return None
+    try:
+        return os.open(path, os.O_RDONLY)
+    except OSError:
+        return None
 
 
 class FrameSink:
@@ -89,10 +117,11 @@ class FrameSink:
         self.rows = 0
         self.meta = None
 
-    def write(self, columns: dict) -> None:
+    def write(self, columns: dict, owned: bool = False) -> None:
         n = len(columns[self.names[0]])
         if n:
-            self._parts.append({k: np.array(columns[k], dtype=np.float64, copy=True)
+            self._parts.append({k: np.ascontiguousarray(columns[k], dtype=np.float64) if owned
+                                else np.array(columns[k], dtype=np.float64, copy=True)
                                 for k in self.names})
             self.rows += n
 
