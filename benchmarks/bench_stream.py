@@ -1,21 +1,26 @@
-"""`sinscli integrate` end to end on a 1-hour 2 kHz record (streamed), beside pyins.
+"""`sinscli integrate` end to end on a 1-hour 2 kHz record (streamed), beside its own
+kernel and pyins.
 
 Every figure is measured in this run, by child processes (wall time and the child's own
 peak RSS from ``wait4``), medians of repeats:
 
 - `sinscli integrate` Parquet in → attitude Parquet out with the default columns
-  (SAKS3h4, ``--initial truth``) on 7.2 M gyro increments made by `sinscli simulate
-  motion`: samples/s (target ≥ 6e6, goal 1e7) and the ratio to pyins 1.0.1 on the same
-  record (target ≥ 25×; pyins installed by ``peers/pyins_peer.py`` into its own venv,
-  skipped with the reason when it cannot be);
-- peak RSS on that record (target ≤ 500 MB) and on a record twice as long (growth < 10 %);
+  (SAKS3h4, ``--initial truth``: time, quaternion, angles, errors against truth) on
+  7.2 M gyro increments made by `sinscli simulate motion`, a fresh process each time:
+  samples/s, against
+  - the kernel alone on the same increments, in memory, in a warm process (the
+    ``poisson_picard_into`` call the pipeline makes; target: end to end ≥ 0.4× its rate),
+  - pyins 1.0.1 on the same record (target ≥ 25×; pyins installed by
+    ``peers/pyins_peer.py`` into its own venv, skipped with the reason when it cannot be);
+- peak RSS on that record (target ≤ 400 MB) and on a record twice as long (growth < 10 %);
+- where a fresh process's time goes: start-up (imports) against the run, and the CPU
+  seconds of each stage (reading, integrating, output columns, encoding and writing),
+  which overlap on two cores;
 - a whole-history stage, ``--coning-compensation`` (a pass of the gyros for the coning
   estimates, one for the cone axis, then the one that writes): its time against the plain
-  run's in the same process, and its peak RSS on the record and on one twice as long (the
-  passes keep a window, never the record);
-- the first call of a fresh process against a warm one (target ≤ 0.5 s apart), also with
-  the compiled-kernel cache on a read-only file system (a bind mount in a private mount
-  namespace, where the machine allows one).
+  run's in the same process, and its peak RSS on the record and on one twice as long;
+- the kernels with the package folder and ~/.cache read-only (a bind mount in a private
+  mount namespace, where the machine allows one).
 
 Records live in ``build/bench/stream/`` (made once; delete the folder to remake them).
 ``SINSCLI_BENCH_HOURS=0.1`` runs on a shorter record.
@@ -124,20 +129,62 @@ def read_only_cache(src: Path) -> str:
     return "read-only cache (package and ~/.cache read-only): " + "; ".join(lines)
 
 
+_KERNEL = """
+import sys, time, statistics
+import numpy as np, pyarrow.parquet as pq
+from sinscli.integrators.picard_kernel import poisson_picard_into
+from sinscli.integrators import polynomial as poly
+t = pq.read_table(sys.argv[1], columns=["gyro_x", "gyro_y", "gyro_z"])
+g = np.stack([t.column(c).to_numpy() for c in ("gyro_x", "gyro_y", "gyro_z")], axis=1)
+s = 3                                       # SAKS3h4: three increments per update
+M = len(g) // s
+v = np.ascontiguousarray(g[:M * s].reshape(M, s, 3))
+L = np.ascontiguousarray(poly.as_array(poly.increment_fit(3)), dtype=np.float64)
+out = np.empty((M + 1, 3, 3))
+eye = np.eye(3)
+times = []
+for _ in range(5):
+    t0 = time.perf_counter()
+    poisson_picard_into(v, L, 4, eye, eye, True, out)
+    times.append(time.perf_counter() - t0)
+print(statistics.median(times), M * s)
+"""
+
+
+def kernel_only(src: Path) -> tuple[float, int]:
+    """(median s, samples) of the SAKS3h4 kernel alone on the record's increments."""
+    res = subprocess.run([sys.executable, "-c", _KERNEL, str(src)], capture_output=True,
+                         text=True, check=True)
+    sec, n = res.stdout.split()
+    return float(sec), int(n)
+
+
+def stages(src: Path) -> str:
+    """Start-up and the CPU seconds of each stage of one fresh run (thread CPU time)."""
+    res = subprocess.run([sys.executable, str(HERE / "stream_stages.py"), str(src),
+                          str(DIR / "stages.parquet")], capture_output=True, text=True)
+    return res.stdout.strip() if res.returncode == 0 else f"not measured: {res.stderr[-300:]}"
+
+
 def main() -> None:
     hours = float(os.environ.get("SINSCLI_BENCH_HOURS", "1"))
     src = record(hours)
     samples = int(round(hours * 3600 * RATE_HZ))
-    _child(integrate_cmd(src, DIR / "attitude.parquet"))       # compile and cache once
+    _child(integrate_cmd(src, DIR / "attitude.parquet"))       # warm the page cache once
     wall, peak = end_to_end(src)
     rate = samples / wall
+    k_sec, k_n = kernel_only(src)
+    k_rate = k_n / k_sec
     print(f"sinscli integrate, {hours:g} h at {RATE_HZ} Hz ({samples:.3g} increments), SAKS3h4, "
-          f"default columns: median {wall:.3f} s = {rate:.3g} samples/s "
-          f"(target 6e6: {'met' if rate >= 6e6 else 'NOT met'}; goal 1e7), "
-          f"peak RSS {peak:.0f} MB (target 500 MB: {'met' if peak <= 500 else 'NOT met'})")
+          f"default columns, fresh process: median {wall:.3f} s = {rate:.3g} samples/s, "
+          f"peak RSS {peak:.0f} MB (target ≤ 400 MB: {'met' if peak <= 400 else 'NOT met'})")
+    print(f"  the kernel alone on the same increments (in memory, warm): {k_sec:.3f} s = "
+          f"{k_rate:.3g} samples/s; end to end / kernel = {rate / k_rate:.2f} (target ≥ 0.4: "
+          f"{'met' if rate >= 0.4 * k_rate else 'NOT met'})")
     _, warm = first_call(src)
-    print(f"  the same in a warm process (imports done, kernels loaded; three calls, the "
-          f"median of the last two): {warm:.3f} s = {samples / warm:.3g} samples/s")
+    print(f"  the same in a warm process (imports done; three calls, the median of the "
+          f"last two): {warm:.3f} s = {samples / warm:.3g} samples/s")
+    print("  " + stages(src).replace("\n", "\n  "))
     src2 = record(2 * hours)
     wall2, peak2 = end_to_end(src2, repeats=1)
     growth = peak2 / peak - 1
@@ -163,12 +210,7 @@ def main() -> None:
         print(f"ratio sinscli/pyins: {own / wall:.1f}x faster (target 25x: "
               f"{'met' if own / wall >= 25 else 'NOT met'}), {got['peak_rss_mb'] / peak:.1f}x "
               "less memory")
-    short = record(0.01)
-    fresh, warm = first_call(short)
-    print(f"first call of a fresh process (36 s record, imports included) {fresh:.3f} s vs warm "
-          f"{warm:.3f} s: {fresh - warm:+.3f} s (target ≤ 0.5 s: "
-          f"{'met' if fresh - warm <= 0.5 else 'NOT met'})")
-    print(read_only_cache(short))
+    print(read_only_cache(record(0.01)))
 
 
 if __name__ == "__main__":

@@ -232,10 +232,14 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, stage: Stage, tick=None, time
         rows.drop_before(base + state["next"] * m.span)
 
     def add(step):
+        # emit leaves nothing behind but the updates past the rows read: usually none,
+        # and then the step's arrays are taken as they are, not copied
         if len(step.dcm):
-            state["dcm"] = np.concatenate([state["dcm"], step.dcm])
+            state["dcm"] = np.concatenate([state["dcm"], step.dcm]) if len(state["dcm"]) \
+                else step.dcm
             if step.quat is not None:
-                state["quat"] = np.concatenate([state["quat"], step.quat])
+                state["quat"] = np.concatenate([state["quat"], step.quat]) \
+                    if len(state["quat"]) else step.quat
 
     read_from = max(a - 1, 0)
     names = [T, *GYRO, *(TRUTH_Q if plan.truth else ()), *(REF_Q if plan.ref else ()),
@@ -259,11 +263,14 @@ def run_pass(plan: Plan, bias, c_init, frame_rate, stage: Stage, tick=None, time
                 continue
             if timebase is not None:
                 timebase.add(t)
-            v = gyro_samples(*g, t, t_before, bias, plan.increments)
+            if convert is None:           # written straight after the samples held
+                gyro_samples(*g, t, t_before, bias, plan.increments, out=engine.reserve(len(t)))
+                step = engine.push(None, final=False)
+            else:                         # N rates to N − 1 increments, over the actual stamps
+                v = gyro_samples(*g, t, t_before, bias, plan.increments)
+                step = engine.push(convert.push(v, t), final=False)
             t_before = float(t[-1])
-            if convert is not None:       # N rates to N − 1 increments, over the actual stamps
-                v = convert.push(v, t)
-            add(engine.push(v, final=False))
+            add(step)
             emit(final=False)
             if tick is not None:
                 tick(first + len(cols[T]) - read_from)

@@ -66,6 +66,7 @@ class AttitudeStream:
         self._left_quat = frame_step(frame_rate, T, "quat")
         self.q = None if method.output == "dcm" else quat_from_dcm(self.c)
         self._buf = np.empty((0, 3))
+        self._reserved = None
         self._previous = None            # the last window used (a transition may read it)
         self.updates = 0                 # updates completed so far (the initial one not counted)
         nodes = np.asarray(method.nodes)
@@ -77,14 +78,29 @@ class AttitudeStream:
             return n // m.span
         return (n - 1 - self._reach) // m.span + 1 if n > self._reach else 0
 
-    def push(self, samples: np.ndarray, final: bool = False) -> Step:
-        """Add gyro ``samples`` (n, 3); return the updates they complete (all the rest of
-        the record's updates when ``final``)."""
+    def reserve(self, n: int) -> np.ndarray:
+        """A buffer (n, 3) for the next ``n`` samples, to be filled and then pushed with
+        ``push(None)``: the samples held from the last push already stand before it, so
+        the batch is not copied again to join them."""
+        held = len(self._buf)
+        whole = np.empty((held + n, 3))
+        whole[:held] = self._buf
+        self._reserved = whole
+        return whole[held:]
+
+    def push(self, samples: np.ndarray | None, final: bool = False) -> Step:
+        """Add gyro ``samples`` (n, 3) — None: those written into :meth:`reserve`'s
+        buffer — and return the updates they complete (all the rest of the record's
+        updates when ``final``)."""
         from sinscli.integrators.integrate import advance, windows
 
         m = self.method
-        buf = np.concatenate([self._buf, np.asarray(samples, dtype=float)]) if len(self._buf) \
-            else np.asarray(samples, dtype=float)
+        if samples is None:
+            buf, self._reserved = self._reserved, None
+        elif len(self._buf):
+            buf = np.concatenate([self._buf, np.asarray(samples, dtype=float)])
+        else:
+            buf = np.asarray(samples, dtype=float)
         k = self._windows_in(len(buf))
         if not final:
             k -= k % BLOCK

@@ -10,14 +10,17 @@ import numpy as np
 from sinscli.stream.prepare_kernels import _first_bad, _gyro_samples, _step_figures
 
 
-def gyro_samples(gx, gy, gz, t, t_before: float, bias, increments: bool) -> np.ndarray:
+def gyro_samples(gx, gy, gz, t, t_before: float, bias, increments: bool,
+                 out: np.ndarray | None = None) -> np.ndarray:
     """Gyro samples (n, 3) from columns ``gx, gy, gz`` (n,) less ``bias`` (3,) rad/s.
 
     Increments (rad) lose ``bias·(t_k − t_{k−1})``, the bias over each row's own interval
     (``t_before`` s: the stamp before ``t[0]``, ``t[0] − h`` at the record's start); rates
     (rad/s) lose ``bias``. With a zero bias the samples are the columns' values exactly.
+    ``out``: a C-contiguous (n, 3) float64 buffer to fill (returned), else allocated.
     """
-    out = np.empty((len(gx), 3))
+    if out is None:
+        out = np.empty((len(gx), 3))
     f8 = np.float64
     _gyro_samples(np.ascontiguousarray(gx, dtype=f8), np.ascontiguousarray(gy, dtype=f8),
                   np.ascontiguousarray(gz, dtype=f8), np.ascontiguousarray(t, dtype=f8),
