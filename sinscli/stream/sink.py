@@ -23,6 +23,9 @@ from sinscli.stream.threads import Background
 WRITE_OPTIONS = dict(compression="none", use_dictionary=False, write_statistics=False,
                      store_schema=False)
 
+#: bytes of column data written between two flushes to disk (see ``TableSink._write``)
+SYNC_BYTES = 32 << 20
+
 
 class TableSink:
     """Write float64 columns ``names`` of schema ``schema`` to ``path`` (a temporary).
@@ -43,16 +46,20 @@ class TableSink:
         self._writer = pq.ParquetWriter(str(path), self._arrow, **WRITE_OPTIONS)
         self._pa = pa
         self._flush_fd = _writeback_fd(path)
+        self._unsynced = 0
         self._stage = Background(self._write, depth=2)
         self.rows = 0
 
     def _write(self, arrays):
         self._writer.write_batch(self._pa.record_batch(arrays, schema=self._arrow))
-        if self._flush_fd is not None:
-            # start the disk's writeback of what is written so far, without waiting: the
-            # atomic rename's fsync then waits for the last row groups only, not the
-            # whole file (0.34 s of the 1-hour record's 230 MB otherwise, measured)
-            os.posix_fadvise(self._flush_fd, 0, 0, os.POSIX_FADV_DONTNEED)
+        self._unsynced += 8 * len(arrays) * len(arrays[0])
+        if self._flush_fd is not None and self._unsynced >= SYNC_BYTES:
+            # flush to disk as it goes, in this thread, beside the computation: the atomic
+            # rename's fsync then waits for the last few MB only, not the whole file
+            # (0.3–0.4 s of the 1-hour record's 230 MB otherwise, on the critical path;
+            # measured). posix_fadvise(DONTNEED) was tried: ext4 did not start writeback.
+            _datasync(self._flush_fd)
+            self._unsynced = 0
 
     def write(self, columns: dict, owned: bool = False) -> None:
         """Queue ``columns`` for writing. ``owned``: the arrays are the caller's to give
@@ -94,14 +101,19 @@ class TableSink:
 
 
 def _writeback_fd(path) -> int | None:
-    """A second descriptor of the file being written, to start its writeback early
-    (None where the system has no posix_fadvise)."""
-    if not hasattr(os, "posix_fadvise"):
-        return None
+    """A second descriptor of the file being written, to flush it early (None if the file
+    cannot be opened again: the rename's fsync then does it all)."""
     try:
         return os.open(path, os.O_RDONLY)
     except OSError:
         return None
+
+
+def _datasync(fd: int) -> None:
+    try:
+        (getattr(os, "fdatasync", None) or os.fsync)(fd)
+    except OSError:          # a failure to flush is the final fsync's to report
+        pass
 
 
 class FrameSink:
