@@ -193,7 +193,8 @@ def _internal(exc: BaseException) -> InternalFailure:
                    "write, its summary lines (instead of on stderr) and the error; `methods` "
                    "and `info` print their data as JSON.")
 @click.option("-v", "--verbose", is_flag=True,
-              help="After the command, say how long it took and its peak memory (stderr).")
+              help="After the command, say how long it took, its peak memory and whether its "
+                   "kernels ran from the ahead-of-time build or on numba's JIT (stderr).")
 @click.pass_context
 def cli(ctx: click.Context, debug: bool, as_json: bool, verbose: bool) -> None:
     """Strapdown inertial attitude toolchain: simulate, import, calibrate, integrate and
@@ -215,6 +216,19 @@ def cli(ctx: click.Context, debug: bool, as_json: bool, verbose: bool) -> None:
         memory_limit_setting()          # a malformed SINSCLI_MEMORY_LIMIT, named, whatever runs
 
 
+def _kernels_used() -> str:
+    """How the compiled kernels ran, when any did: '' if none were loaded."""
+    import sys
+
+    if "sinscli.compiled" not in sys.modules or not sys.modules["sinscli.compiled"].REGISTRY:
+        return ""
+    status = sys.modules["sinscli.compiled"].status()
+    jit = "numba" in sys.modules
+    if status["built"] and not jit:
+        return ", kernels built ahead of time"
+    return f", kernels on numba's JIT ({status['why'] or 'a call the build does not take'})"
+
+
 def _finish(ctx: click.Context, code: int, error: str | None, start: float) -> None:
     """After a run: with ``-v`` its time and peak memory on stderr; with ``--json`` its
     object on stdout (`methods` and `info` print their own). Once: a subgroup
@@ -234,7 +248,7 @@ def _finish(ctx: click.Context, code: int, error: str | None, start: float) -> N
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0     # KiB on Linux
     if obj.get("verbose"):
         click.echo(f"sinscli {command}: {elapsed:.3g} s, peak memory "
-                   f"{peak_mb:.0f} MB (resident), exit {code}", err=True)
+                   f"{peak_mb:.0f} MB (resident), exit {code}{_kernels_used()}", err=True)
     report = obj.get("json")
     if report is None and ctx.params.get("as_json"):
         report = {"outputs": [], "summary": []}      # refused before the group's callback
