@@ -54,26 +54,28 @@ def test_cgroup_v2_without_a_limit_and_v1_with_one(tmp_path):
 
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="Linux /proc")
 def test_the_address_space_limit_refuses_a_run_up_front():
-    # 5e6 samples need ~3.6 GB; under ulimit -v 2 GB the run used to die with an internal
-    # MemoryError half-way; now refused with both figures before any allocation (Linux:
-    # /proc/self/status)
+    # 5e6 samples need ~3.6 GB in memory; under ulimit -v 2 GB the run used to die with an
+    # internal MemoryError half-way; now refused with both figures before any allocation
+    # (Linux: /proc/self/status). `simulate motion` streams the record now
+    # (tests/test_simulate_stream.py), so the whole-record library call is the one refused.
     # the limit: 1 GB past what the child has mapped once its libraries are loaded (that
     # differs between machines: thread pools reserve address space)
-    code = ("import resource, sys, numpy, pyarrow.parquet, numba; "
-            "from sinscli.cli.main import main; import sinscli.motion; "
+    code = ("import resource, sys, numpy, pyarrow.parquet, numba, pandas\n"
+            "import sinscli\n"
+            "from sinscli.errors import ResourceError\n"
             "vm = [int(l.split()[1]) * 1024 for l in open('/proc/self/status') "
-            "if l.startswith('VmSize:')][0]; "
-            "resource.setrlimit(resource.RLIMIT_AS, (vm + (1 << 30), vm + (1 << 30))); "
-            "sys.argv = ['sinscli', 'simulate', 'motion', '--set', 'duration=50000', '-o', "
-            "sys.argv[1]]; main()")
-    out = Path(os.environ.get("TMPDIR", "/tmp")) / f"sinscli-as-{os.getpid()}.parquet"
+            "if l.startswith('VmSize:')][0]\n"
+            "resource.setrlimit(resource.RLIMIT_AS, (vm + (1 << 30), vm + (1 << 30)))\n"
+            "try:\n"
+            "    sinscli.simulate_motion(overrides={'duration': 50000})\n"
+            "except ResourceError as exc:\n"
+            "    sys.exit(str(exc))\n")
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     env.pop(LIMIT, None)
-    r = subprocess.run([sys.executable, "-c", code, str(out)], capture_output=True, text=True,
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        env=env, timeout=300)
     assert r.returncode == 1, r.stderr
-    assert "ulimit -v" in r.stderr and "internal error" not in r.stderr
-    assert not out.exists()
+    assert "ulimit -v" in r.stderr and "Traceback" not in r.stderr, r.stderr
 
 
 LIMIT = "SINSCLI_MEMORY_LIMIT"

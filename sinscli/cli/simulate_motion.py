@@ -20,8 +20,8 @@ def motion(config, output, overrides, force, quiet):
     """Exact IMU record of a reference motion (coning, cone, rotation, static).
 
     The outputs are ideal (no sensor errors, nothing random), so there is no --seed.
-    μ = ω h may not exceed 3 rad (as in sweep-coning); a record larger than the memory
-    available is refused before anything is computed.
+    μ = ω h may not exceed 3 rad (as in sweep-coning). The record is written as it is
+    computed, so memory stays bounded whatever its length.
 
     \b
     Example:
@@ -32,16 +32,14 @@ def motion(config, output, overrides, force, quiet):
     """
     from sinscli.cli.options import load_with_set, steps, summary
     from sinscli.cli.outputs import prepare_outputs
-    from sinscli.api import simulate_motion
     from sinscli.config import load_config
     from sinscli.motion.config import SimulationConfig
+    from sinscli.motion.record_stream import write_record
 
     cfg = load_with_set(overrides, lambda ov: load_config(config, SimulationConfig, ov), config)
     prepare_outputs([output], [config], force)
-    with steps(quiet, "simulate motion", 2) as advance:
-        rec = simulate_motion(cfg, name=str(config) if config else "simulate motion")
-        advance("simulated")
-        rec.meta["command"] = "simulate motion"
-        rec.save(output, force=force)
-        advance("written")
-    summary(quiet, f"wrote {output} ({len(rec)} samples)", err=True)
+    with steps(quiet, "simulate motion", 1) as advance:
+        # the file of sinscli.api.simulate_motion(cfg).save(output), byte for byte
+        rows = write_record(cfg, output, force=force, command="simulate motion")
+        advance("simulated and written")
+    summary(quiet, f"wrote {output} ({rows} samples)", err=True)

@@ -24,6 +24,9 @@ if TYPE_CHECKING:  # pandas is imported where a table is made: a streamed run ne
     import pandas as pd
 
 META_KEY = b"sinscli"
+#: rows per Parquet row group (pyarrow's default, written out so that a table written in
+#: parts, :mod:`sinscli.stream.parquet_parts`, has the same row groups)
+ROW_GROUP_ROWS = 1024 * 1024
 
 
 @dataclass
@@ -191,7 +194,7 @@ def write_table(path: Path | str, data: pd.DataFrame, schema: Schema | str, unit
     # repeats and costs 4-5x the writing time and slows reading (measured, bench_stream)
     text = [f.name for f in table.schema if arrow_kind(f.type)[0] == "str"]
     with atomic_path(path, force) as tmp:
-        pq.write_table(table, tmp, use_dictionary=text)
+        pq.write_table(table, tmp, use_dictionary=text, row_group_size=ROW_GROUP_ROWS)
     return Path(path)
 
 

@@ -101,6 +101,22 @@ class SimulationConfig:
                        "shorten 'duration' or lengthen 'sample_interval'")
 
 
+def record_layout(cfg: SimulationConfig, motion=None) -> tuple[dict, dict]:
+    """(units, meta) of the record :func:`simulate_record` makes: column -> unit in the
+    table's column order, and its metadata (gyro kind, sample interval, frame, the truth
+    at the start)."""
+    from sinscli.attitude import quat_from_dcm
+    from sinscli.io.schemas import ACCEL, GYRO, T, TRUTH_Q
+
+    motion = cfg.motion.build() if motion is None else motion
+    units = {T: "s", **{k: ("rad" if cfg.gyro_kind == "increment" else "rad/s") for k in GYRO},
+             **{k: "m/s^2" for k in ACCEL}, **{k: "-" for k in TRUTH_Q}}
+    meta = {"gyro_kind": cfg.gyro_kind, "accel_kind": "specific_force",
+            "sample_interval_s": cfg.sample_interval, "frame": "enu-rfu", "t0": 0.0,
+            "truth_initial_q": quat_from_dcm(motion.dcm(0.0)).tolist()}
+    return units, meta
+
+
 def simulate_record(cfg: SimulationConfig, where: str = "config"):
     """An IMU table (pandas) with exact gyro outputs, specific force and truth attitude.
 
@@ -109,8 +125,9 @@ def simulate_record(cfg: SimulationConfig, where: str = "config"):
     Specific force is gravity only (the motions are rotations about a fixed point):
     f_b = Cᵀ [0, 0, g], g = normal gravity at the configured latitude.
 
-    A record larger than the memory available is refused first (``where`` names the
-    config in the message).
+    The whole record is made at once (:mod:`sinscli.motion.record_stream` makes the same
+    record, bit for bit, in bounded memory); a record larger than the memory available is
+    refused first (``where`` names the config in the message).
     """
     import pandas as pd
 
@@ -133,9 +150,5 @@ def simulate_record(cfg: SimulationConfig, where: str = "config"):
     cols.update({name: gyro[:, i] for i, name in enumerate(GYRO)})
     cols.update({name: f[:, i] for i, name in enumerate(ACCEL)})
     cols.update({name: q[:, i] for i, name in enumerate(TRUTH_Q)})
-    units = {T: "s", **{k: ("rad" if cfg.gyro_kind == "increment" else "rad/s") for k in GYRO},
-             **{k: "m/s^2" for k in ACCEL}, **{k: "-" for k in TRUTH_Q}}
-    meta = {"gyro_kind": cfg.gyro_kind, "accel_kind": "specific_force",
-            "sample_interval_s": h, "frame": "enu-rfu", "t0": 0.0,
-            "truth_initial_q": quat_from_dcm(motion.dcm(0.0)).tolist()}
+    units, meta = record_layout(cfg, motion)
     return pd.DataFrame(cols), units, meta

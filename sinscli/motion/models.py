@@ -73,8 +73,8 @@ class ThesisConing(Motion):
         dgamma = self.phi_m * self.omega * np.cos(self.omega * t)
         return np.stack([dtheta * np.cos(gamma), dgamma, dtheta * np.sin(gamma)], axis=-1)
 
-    def increments(self, t0, t1):
-        out = super().increments(t0, t1)
+    def increments(self, t0, t1, span=None):
+        out = super().increments(t0, t1, span)
         out[..., 1] = self.phi_m * (np.sin(self.omega * np.asarray(t1, float))
                                     - np.sin(self.omega * np.asarray(t0, float)))
         return out
@@ -112,7 +112,7 @@ class ClassicalCone(Motion):
         return np.stack([-w * np.sin(a) * np.sin(w * t), w * np.sin(a) * np.cos(w * t),
                          np.full_like(t, -w * (1.0 - np.cos(a)))], axis=-1)
 
-    def increments(self, t0, t1):
+    def increments(self, t0, t1, span=None):  # closed form: no quadrature to choose
         t0 = np.asarray(t0, dtype=float)
         t1 = np.asarray(t1, dtype=float)
         a, w = self.half_angle, self.coning_rate
@@ -139,7 +139,7 @@ class ConstantRotation(Motion):
         t = np.asarray(t, dtype=float)
         return np.broadcast_to(np.asarray(self.rate_body, float), t.shape + (3,)).copy()
 
-    def increments(self, t0, t1):
+    def increments(self, t0, t1, span=None):  # closed form: no quadrature to choose
         dt = np.asarray(t1, dtype=float) - np.asarray(t0, dtype=float)
         return dt[..., None] * np.asarray(self.rate_body, float)
 
@@ -177,7 +177,7 @@ class FixedBase(Motion):
         w = self._c().T @ self.frame_rate()
         return np.broadcast_to(w, t.shape + (3,)).copy()
 
-    def increments(self, t0, t1):
+    def increments(self, t0, t1, span=None):  # closed form: no quadrature to choose
         dt = np.asarray(t1, dtype=float) - np.asarray(t0, dtype=float)
         return dt[..., None] * (self._c().T @ self.frame_rate())
 

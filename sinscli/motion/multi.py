@@ -74,7 +74,7 @@ class MultiConing(Motion):
         _, dtheta, gamma, dgamma = self._sums(t)
         return np.stack([dtheta * np.cos(gamma), dgamma, dtheta * np.sin(gamma)], axis=-1)
 
-    def increments(self, t0, t1):
-        out = super().increments(t0, t1)
+    def increments(self, t0, t1, span=None):
+        out = super().increments(t0, t1, span)
         out[..., 1] = self._sums(t1)[2] - self._sums(t0)[2]
         return out

@@ -1,0 +1,80 @@
+"""The record of `sinscli simulate motion` made and written part by part: the file
+:func:`sinscli.motion.config.simulate_record` and :func:`sinscli.io.write_table` make of
+the whole record, byte for byte, in memory bounded by a part and a few row groups.
+
+Every value is computed elementwise from its sample index alone, by the same numpy
+operations as the whole-record path, so a part's rows are those rows of the whole record
+bit for bit; the one choice made over the whole record, the quadrature rule of the
+increments, is made once before the first part (:func:`sinscli.motion.base.increment_span`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+
+#: rows computed at a time: the temporaries of a part (a few (rows, nodes, 3) arrays)
+#: stay in the caches, which is most of the speed-up over the whole record at once
+CHUNK_ROWS = 1 << 14
+
+
+def record_parts(cfg, chunk_rows: int | None = None) -> Iterator[dict]:
+    """The columns of ``simulate_record(cfg)``, ``chunk_rows`` rows at a time.
+
+    Parameters
+    ----------
+    cfg : :class:`sinscli.motion.config.SimulationConfig`.
+    chunk_rows : rows per part [default :data:`CHUNK_ROWS`].
+
+    Yields
+    ------
+    dict
+        Column name -> (m,) float64: ``t`` (s), ``gyro_x..z`` (rad or rad/s),
+        ``accel_x..z`` (m/s²), ``truth_q0..3``, in the table's order.
+    """
+    from sinscli.attitude import quat_from_dcm
+    from sinscli.earth import normal_gravity
+    from sinscli.io.schemas import ACCEL, GYRO, T, TRUTH_Q
+    from sinscli.motion.base import gyro_samples, increment_span
+
+    chunk = int(chunk_rows or CHUNK_ROWS)
+    if chunk < 1:
+        raise ValueError(f"chunk_rows must be positive, got {chunk_rows!r}")
+    motion = cfg.motion.build()
+    h, n, kind = cfg.sample_interval, cfg.samples, cfg.gyro_kind
+    span = increment_span(h, n) if kind == "increment" else None
+    gz = np.array([0.0, 0.0, float(normal_gravity(cfg.motion.latitude))])
+    shift = 1.0 if kind == "increment" else 0.0
+    for a in range(0, n, chunk):
+        m = min(chunk, n - a)
+        gyro = gyro_samples(motion, h, m, kind, first=a, span=span)
+        t = h * (np.arange(a, a + m) + shift)
+        c = motion.dcm(t)
+        f = np.einsum("kji,j->ki", c, gz)
+        q = quat_from_dcm(c)
+        cols = {T: t}
+        cols.update({name: gyro[:, i] for i, name in enumerate(GYRO)})
+        cols.update({name: f[:, i] for i, name in enumerate(ACCEL)})
+        cols.update({name: q[:, i] for i, name in enumerate(TRUTH_Q)})
+        yield cols
+
+
+def write_record(cfg, path: Path | str, force: bool = False, command: str = "simulate motion",
+                 chunk_rows: int | None = None) -> int:
+    """Write the IMU Parquet of ``cfg`` to ``path`` (atomic; refused if it exists unless
+    ``force``) as it is computed, ``chunk_rows`` rows at a time.
+
+    The file is that of ``sinscli.api.simulate_motion(cfg)`` saved with metadata
+    ``command`` = ``command``, byte for byte. Returns the rows written.
+    """
+    from sinscli.config import to_dict
+    from sinscli.stream.parquet_parts import write_table_parts
+    from sinscli.motion.config import record_layout
+
+    units, meta = record_layout(cfg)
+    meta.update({"command": command, "config": to_dict(cfg)})
+    write_table_parts(path, record_parts(cfg, chunk_rows), cfg.samples, "imu", units, meta,
+                      force=force)
+    return cfg.samples

@@ -1,0 +1,147 @@
+"""The file :func:`sinscli.io.write_table` writes, byte for byte, from a table given in
+parts: each part is validated as it comes and copied into a row group, and each full row
+group is encoded and written in a background thread, so memory holds a few row groups
+whatever the table's length.
+
+Bytes equal because everything that makes them is the same: the Arrow schema (with the
+pandas metadata ``Table.from_pandas`` adds, and the sinscli metadata, known before the
+first row), the writer's options, and row groups of :data:`ROW_GROUP_ROWS` rows, each
+handed to the writer in one piece (the column writers split pages by the rows of each
+call, so a row group written in parts would split them elsewhere).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Iterable
+
+import numpy as np
+
+from sinscli.errors import ArtefactError
+from sinscli.io.atomic import atomic_path
+from sinscli.io.parquet import (META_KEY, ROW_GROUP_ROWS, _jsonable, arrow_kind, check_values,
+                                validate_columns)
+from sinscli.io.schemas import Schema, get_schema
+
+
+def arrow_schema(names, meta: dict):
+    """The Arrow schema ``write_table`` gives a table of float64 columns ``names`` with
+    sinscli metadata ``meta`` (the full dict, as written)."""
+    import pandas as pd
+    import pyarrow as pa
+
+    empty = pd.DataFrame({n: np.empty(0, dtype=np.float64) for n in names})
+    schema = pa.Schema.from_pandas(empty, preserve_index=False)
+    return schema.with_metadata({**(schema.metadata or {}), META_KEY: json.dumps(meta).encode()})
+
+
+class _Groups:
+    """Row groups of float64 columns filled part by part; a full one goes to ``emit``."""
+
+    def __init__(self, names, rows: int, emit, group_rows: int):
+        self.names, self.left, self.emit, self.size = tuple(names), rows, emit, group_rows
+        self.buf, self.fill = None, 0
+
+    def add(self, part: dict) -> None:
+        m = len(part[self.names[0]])
+        done = 0
+        while done < m:
+            if self.buf is None:
+                # a fresh buffer per group: the last one is the writer thread's until written
+                size = min(self.size, self.left)
+                self.buf, self.fill = {n: np.empty(size) for n in self.names}, 0
+            size = len(self.buf[self.names[0]])
+            take = min(m - done, size - self.fill)
+            for n in self.names:
+                self.buf[n][self.fill:self.fill + take] = part[n][done:done + take]
+            self.fill += take
+            done += take
+            if self.fill == size:
+                self.emit(self.buf)
+                self.left -= size
+                self.buf = None
+
+
+def write_table_parts(path: Path | str, parts: Iterable[dict], rows: int,
+                      schema: Schema | str, units: dict, meta: dict | None = None,
+                      force: bool = False) -> Path:
+    """Write a table of ``rows`` rows of float64 columns, given as ``parts``, atomically:
+    the file :func:`sinscli.io.write_table` writes of the whole table.
+
+    Parameters
+    ----------
+    path : output file; refused if it exists and not ``force``.
+    parts : dicts column name -> (m,) float64 values of the next m rows, every part the
+        same columns, in the table's order; together exactly ``rows`` rows.
+    rows : the table's length.
+    schema : a :class:`Schema` or its name.
+    units : column -> unit string for every column.
+    meta : further metadata (frame, sample_interval_s, command, config, ...).
+
+    Raises
+    ------
+    ArtefactError
+        A part with NaN or infinite values, times not strictly increasing, or not
+        ``rows`` rows in all (nothing is left at ``path``).
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from sinscli import __version__
+    from sinscli.stream.threads import Background
+
+    schema = get_schema(schema) if isinstance(schema, str) else schema
+    it = iter(parts)
+    first = next(it)
+    names = list(first)
+    full = {"schema": schema.name, "schema_version": schema.version,
+            "package_version": __version__, **_jsonable(meta or {}),
+            "units": {c: units[c] for c in names if c in units}}
+    validate_columns({n: ("float", "float64") for n in names}, full, schema, str(path))
+    arrow = arrow_schema(names, full)
+    text = [f.name for f in arrow if arrow_kind(f.type)[0] == "str"]
+    time_col = schema.time_column if schema.time_column in names else None
+    with atomic_path(path, force) as tmp:
+        writer = pq.ParquetWriter(tmp, arrow, use_dictionary=text)
+
+        def write(buf):
+            table = pa.Table.from_arrays([pa.array(buf[n]) for n in names], schema=arrow)
+            writer.write_table(table, row_group_size=ROW_GROUP_ROWS)
+
+        # depth 1: one group queued and one being written beside the one being filled
+        stage = Background(write, depth=1)
+        groups = _Groups(names, rows, stage.submit, ROW_GROUP_ROWS)
+        done, last = 0, -np.inf
+        try:
+            part = first
+            while part is not None:
+                for n in names:
+                    check_values(n, np.asarray(part[n]), schema, str(path), done)
+                if time_col is not None and len(part[time_col]):
+                    last = _check_order(part[time_col], last, done, time_col, path)
+                if done + len(part[names[0]]) > rows:
+                    raise ArtefactError(f"{path}: more than the {rows} rows announced")
+                groups.add(part)
+                done += len(part[names[0]])
+                part = next(it, None)
+            if done != rows:
+                raise ArtefactError(f"{path}: {done} rows written of the {rows} announced")
+            stage.close()
+        except BaseException:
+            stage.abandon()
+            writer.close()
+            raise
+        writer.close()
+    return Path(path)
+
+
+def _check_order(t: np.ndarray, last: float, first_row: int, name: str, path) -> float:
+    """Refuse times not strictly increasing, also across the edge with the last part."""
+    t = np.asarray(t, dtype=float)
+    bad = np.diff(t, prepend=last) <= 0
+    if bad.any():
+        row = first_row + int(np.argmax(bad))
+        raise ArtefactError(f"{path}: column {name!r} is not strictly increasing "
+                            f"(at row {row})")
+    return float(t[-1])
