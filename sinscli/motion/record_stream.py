@@ -23,6 +23,9 @@ CHUNK_ROWS = 1 << 14
 def record_parts(cfg, chunk_rows: int | None = None) -> Iterator[dict]:
     """The columns of ``simulate_record(cfg)``, ``chunk_rows`` rows at a time.
 
+    The thesis coning's rows are made by :mod:`sinscli.motion.coning_parts` (the same bits
+    in fewer passes), checked against the general path on the first part.
+
     Parameters
     ----------
     cfg : :class:`sinscli.motion.config.SimulationConfig`.
@@ -34,10 +37,10 @@ def record_parts(cfg, chunk_rows: int | None = None) -> Iterator[dict]:
         Column name -> (m,) float64: ``t`` (s), ``gyro_x..z`` (rad or rad/s),
         ``accel_x..z`` (m/s²), ``truth_q0..3``, in the table's order.
     """
-    from sinscli.attitude import quat_from_dcm
     from sinscli.earth import normal_gravity
     from sinscli.io.schemas import ACCEL, GYRO, T, TRUTH_Q
-    from sinscli.motion.base import gyro_samples, increment_span
+    from sinscli.motion import coning_parts
+    from sinscli.motion.base import increment_span
 
     chunk = int(chunk_rows or CHUNK_ROWS)
     if chunk < 1:
@@ -45,20 +48,43 @@ def record_parts(cfg, chunk_rows: int | None = None) -> Iterator[dict]:
     motion = cfg.motion.build()
     h, n, kind = cfg.sample_interval, cfg.samples, cfg.gyro_kind
     span = increment_span(h, n) if kind == "increment" else None
-    gz = np.array([0.0, 0.0, float(normal_gravity(cfg.motion.latitude))])
-    shift = 1.0 if kind == "increment" else 0.0
+    g = float(normal_gravity(cfg.motion.latitude))
+    names = (T, *GYRO, *ACCEL, *TRUTH_Q)
+    fast = coning_parts.applies(motion)
     for a in range(0, n, chunk):
         m = min(chunk, n - a)
-        gyro = gyro_samples(motion, h, m, kind, first=a, span=span)
-        t = h * (np.arange(a, a + m) + shift)
-        c = motion.dcm(t)
-        f = np.einsum("kji,j->ki", c, gz)
-        q = quat_from_dcm(c)
-        cols = {T: t}
-        cols.update({name: gyro[:, i] for i, name in enumerate(GYRO)})
-        cols.update({name: f[:, i] for i, name in enumerate(ACCEL)})
-        cols.update({name: q[:, i] for i, name in enumerate(TRUTH_Q)})
-        yield cols
+        if not fast:
+            cols = _general_rows(motion, h, a, m, kind, span, g)
+        else:
+            cols = coning_parts.coning_rows(motion, h, a, m, kind, span, g,
+                                            lambda t: _truth(motion, t, g))
+            if a == 0:      # the proof on this numpy: the general path's bits, or its rows
+                general = _general_rows(motion, h, a, m, kind, span, g)
+                fast = all(_same_bits(x, y) for x, y in zip(cols, general))
+                cols = cols if fast else general
+        yield dict(zip(names, cols))
+
+
+def _truth(motion, t: np.ndarray, g: float):
+    """(f (n, 3) m/s², q (n, 4)) at ``t`` (s) as ``simulate_record`` computes them."""
+    from sinscli.attitude import quat_from_dcm
+
+    c = motion.dcm(t)
+    return np.einsum("kji,j->ki", c, np.array([0.0, 0.0, g])), quat_from_dcm(c)
+
+
+def _general_rows(motion, h: float, a: int, m: int, kind: str, span, g: float) -> list:
+    """Rows a … a + m − 1 of the columns, by the operations of ``simulate_record``."""
+    from sinscli.motion.base import gyro_samples
+
+    gyro = gyro_samples(motion, h, m, kind, first=a, span=span)
+    t = h * (np.arange(a, a + m) + (1.0 if kind == "increment" else 0.0))
+    f, q = _truth(motion, t, g)
+    return [t, *gyro.T, *f.T, *q.T]
+
+
+def _same_bits(x: np.ndarray, y: np.ndarray) -> bool:
+    return np.ascontiguousarray(x).tobytes() == np.ascontiguousarray(y).tobytes()
 
 
 def write_record(cfg, path: Path | str, force: bool = False, command: str = "simulate motion",
