@@ -5,7 +5,9 @@ whatever the table's length.
 
 Bytes equal because everything that makes them is the same: the Arrow schema (with the
 pandas metadata ``Table.from_pandas`` adds, and the sinscli metadata, known before the
-first row), the writer's options, and row groups of :data:`ROW_GROUP_ROWS` rows, each
+first row), the writer's options, and row groups of
+:data:`sinscli.io.parquet.ROW_GROUP_ROWS` rows (read at each call, as ``write_table``
+reads it), each
 handed to the writer in one piece (the column writers split pages by the rows of each
 call, so a row group written in parts would split them elsewhere).
 """
@@ -20,8 +22,8 @@ import numpy as np
 
 from sinscli.errors import ArtefactError
 from sinscli.io.atomic import atomic_path
-from sinscli.io.parquet import (META_KEY, ROW_GROUP_ROWS, _jsonable, arrow_kind, check_values,
-                                validate_columns)
+from sinscli.io import parquet
+from sinscli.io.parquet import META_KEY, _jsonable, arrow_kind, check_values, validate_columns
 from sinscli.io.schemas import Schema, get_schema
 
 
@@ -102,16 +104,17 @@ def write_table_parts(path: Path | str, parts: Iterable[dict], rows: int,
     arrow = arrow_schema(names, full)
     text = [f.name for f in arrow if arrow_kind(f.type)[0] == "str"]
     time_col = schema.time_column if schema.time_column in names else None
+    group_rows = parquet.ROW_GROUP_ROWS
     with atomic_path(path, force) as tmp:
         writer = pq.ParquetWriter(tmp, arrow, use_dictionary=text)
 
         def write(buf):
             table = pa.Table.from_arrays([pa.array(buf[n]) for n in names], schema=arrow)
-            writer.write_table(table, row_group_size=ROW_GROUP_ROWS)
+            writer.write_table(table, row_group_size=group_rows)
 
         # depth 1: one group queued and one being written beside the one being filled
         stage = Background(write, depth=1)
-        groups = _Groups(names, rows, stage.submit, ROW_GROUP_ROWS)
+        groups = _Groups(names, rows, stage.submit, group_rows)
         done, last = 0, -np.inf
         try:
             part = first
