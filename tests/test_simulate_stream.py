@@ -15,7 +15,7 @@ import pytest
 
 import sinscli
 from sinscli.api_simulate import load_settings
-from sinscli.errors import ArtefactError
+from sinscli.errors import ArtefactError, OutputError
 from sinscli.io import parquet
 from sinscli.motion import ThesisConing, coning_parts, record_stream
 from sinscli.motion.config import SimulationConfig
@@ -207,8 +207,28 @@ def test_memory_is_bounded_by_the_parts_not_the_record(tmp_path):
     peak = _peak_rss(setup + f"\n        write_record(cfg, {str(tmp_path / 'o.parquet')!r})")
     assert pq.ParquetFile(tmp_path / "o.parquet").metadata.num_rows == rows
     columns = 11 * 8                                        # bytes per row
-    # three row groups (one filling, one queued, one being written), a part's
+    # two row groups (one filling, one being written), a part's
     # temporaries (a few dozen columns), and the writer's encoding buffers
-    bound = 3 * group_rows * columns + record_stream.CHUNK_ROWS * 8 * 80 + (48 << 20)
+    bound = 2 * group_rows * columns + record_stream.CHUNK_ROWS * 8 * 80 + (48 << 20)
     assert peak - base < bound, (peak - base, bound)
     assert bound < rows * columns / 2                      # well below the record itself
+
+
+def test_a_failing_writer_stops_the_run_and_leaves_nothing(tmp_path, monkeypatch):
+    # the writer thread fails on its third row group; the buffers it then never gives back
+    # must not leave the producer waiting
+    monkeypatch.setattr(parquet, "ROW_GROUP_ROWS", 100)
+    real = pq.ParquetWriter.write_table
+    calls = []
+
+    def failing(self, *args, **kw):
+        calls.append(1)
+        if len(calls) == 3:
+            raise OSError("no space left on device")
+        return real(self, *args, **kw)
+
+    monkeypatch.setattr(pq.ParquetWriter, "write_table", failing)
+    cfg = _cfg({"duration": 2.0, "sample_interval": 0.001})
+    with pytest.raises(OutputError, match="o.parquet: cannot write: no space left"):
+        write_record(cfg, tmp_path / "o.parquet", chunk_rows=37)
+    assert [p.name for p in tmp_path.iterdir() if "lock" not in p.name] == []

@@ -34,12 +34,12 @@ def motion(config, output, overrides, force, quiet):
     from sinscli.cli.outputs import prepare_outputs
     from sinscli.config import load_config
     from sinscli.motion.config import SimulationConfig
-    from sinscli.motion.record_stream import write_record
+    from sinscli.motion.record_stream import part_count, write_record
 
     cfg = load_with_set(overrides, lambda ov: load_config(config, SimulationConfig, ov), config)
     prepare_outputs([output], [config], force)
-    with steps(quiet, "simulate motion", 1) as advance:
+    with steps(quiet, "simulate motion", part_count(cfg)) as advance:
         # the file of sinscli.api.simulate_motion(cfg).save(output), byte for byte
-        rows = write_record(cfg, output, force=force, command="simulate motion")
-        advance("simulated and written")
+        rows = write_record(cfg, output, force=force, command="simulate motion",
+                            progress=advance)
     summary(quiet, f"wrote {output} ({rows} samples)", err=True)

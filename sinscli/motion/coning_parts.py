@@ -70,8 +70,8 @@ def _truth(motion: ThesisConing, t: np.ndarray, s: np.ndarray, g: float):
     cx, sx, cy, sy = np.cos(theta), np.sin(theta), np.cos(gamma), np.sin(gamma)
     c00, c02, c11, c21 = cy, sy, cx, sx
     c10, c12, c20, c22 = sx * sy, -(sx * cy), -(cx * sy), cx * cy
-    redo = ((cx == 0) | (sx == 0) | (cy == 0) | (sy == 0) | (c10 == 0) | (c12 == 0)
-            | (c20 == 0) | (c22 == 0))
+    # the four products are non-zero exactly where every factor is (and none underflows)
+    redo = (c10 == 0) | (c12 == 0) | (c20 == 0) | (c22 == 0)
     f = [c20 * g, c21 * g, c22 * g]
     tr = (c00 + c11) + c22
     k01, k02, k13, k23 = c21 - c12, c02 - c20, c02 + c20, c12 + c21
@@ -90,7 +90,9 @@ def _truth(motion: ThesisConing, t: np.ndarray, s: np.ndarray, g: float):
     norm = np.sqrt(((r[0] * r[0] + r[1] * r[1]) + r[2] * r[2]) + r[3] * r[3])
     q = [v / norm for v in r]
     flip = q[0] < 0.0
-    return f, [np.where(flip, -v, v) for v in q], redo
+    if flip.any():
+        q = [np.where(flip, -v, v) for v in q]
+    return f, q, redo
 
 
 def coning_rows(motion: ThesisConing, h: float, a: int, m: int, kind: str,

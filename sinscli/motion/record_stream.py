@@ -87,20 +87,35 @@ def _same_bits(x: np.ndarray, y: np.ndarray) -> bool:
     return np.ascontiguousarray(x).tobytes() == np.ascontiguousarray(y).tobytes()
 
 
+def part_count(cfg, chunk_rows: int | None = None) -> int:
+    """The parts :func:`record_parts` yields for ``cfg``."""
+    chunk = int(chunk_rows or CHUNK_ROWS)
+    return -(-cfg.samples // chunk)
+
+
 def write_record(cfg, path: Path | str, force: bool = False, command: str = "simulate motion",
-                 chunk_rows: int | None = None) -> int:
+                 chunk_rows: int | None = None, progress=None) -> int:
     """Write the IMU Parquet of ``cfg`` to ``path`` (atomic; refused if it exists unless
     ``force``) as it is computed, ``chunk_rows`` rows at a time.
 
     The file is that of ``sinscli.api.simulate_motion(cfg)`` saved with metadata
-    ``command`` = ``command``, byte for byte. Returns the rows written.
+    ``command`` = ``command``, byte for byte. ``progress()`` is called as each of the
+    :func:`part_count` parts is handed to the writer. Returns the rows written.
     """
     from sinscli.config import to_dict
-    from sinscli.stream.parquet_parts import write_table_parts
     from sinscli.motion.config import record_layout
+    from sinscli.stream.parquet_parts import write_table_parts
 
     units, meta = record_layout(cfg)
     meta.update({"command": command, "config": to_dict(cfg)})
-    write_table_parts(path, record_parts(cfg, chunk_rows), cfg.samples, "imu", units, meta,
-                      force=force)
+    parts = record_parts(cfg, chunk_rows)
+    if progress is not None:
+        parts = _counted(parts, progress)
+    write_table_parts(path, parts, cfg.samples, "imu", units, meta, force=force)
     return cfg.samples
+
+
+def _counted(parts, progress):
+    for part in parts:
+        yield part
+        progress()

@@ -1,6 +1,6 @@
 """The file :func:`sinscli.io.write_table` writes, byte for byte, from a table given in
 parts: each part is validated as it comes and copied into a row group, and each full row
-group is encoded and written in a background thread, so memory holds a few row groups
+group is encoded and written in a background thread, so memory holds two row groups
 whatever the table's length.
 
 Bytes equal because everything that makes them is the same: the Arrow schema (with the
@@ -15,6 +15,7 @@ call, so a row group written in parts would split them elsewhere).
 from __future__ import annotations
 
 import json
+import queue
 from pathlib import Path
 from typing import Iterable
 
@@ -39,20 +40,43 @@ def arrow_schema(names, meta: dict):
 
 
 class _Groups:
-    """Row groups of float64 columns filled part by part; a full one goes to ``emit``."""
+    """Row groups of float64 columns filled part by part; a full one goes to ``emit``.
 
-    def __init__(self, names, rows: int, emit, group_rows: int):
+    At most ``buffers`` groups exist: one filling while the last is written, the writer
+    giving each back when written (``give_back``) rather than a new one mapped and faulted
+    in for every group. ``failed()`` tells a writer that will give nothing back.
+    """
+
+    def __init__(self, names, rows: int, emit, group_rows: int, failed, buffers: int = 2):
         self.names, self.left, self.emit, self.size = tuple(names), rows, emit, group_rows
+        self.failed, self.most, self.made = failed, buffers, 0
         self.buf, self.fill = None, 0
+        self.free: queue.Queue = queue.Queue()
+
+    def give_back(self, buf: dict) -> None:
+        self.free.put(buf)
+
+    def _buffer(self, size: int) -> dict:
+        if self.made < self.most:
+            self.made += 1
+            return {n: np.empty(size) for n in self.names}
+        while True:
+            try:
+                buf = self.free.get(timeout=0.05)
+                break
+            except queue.Empty:
+                if self.failed():
+                    return {n: np.empty(size) for n in self.names}  # its error comes next
+        if len(buf[self.names[0]]) != size:                     # the last, shorter group
+            buf = {n: np.empty(size) for n in self.names}
+        return buf
 
     def add(self, part: dict) -> None:
         m = len(part[self.names[0]])
         done = 0
         while done < m:
             if self.buf is None:
-                # a fresh buffer per group: the last one is the writer thread's until written
-                size = min(self.size, self.left)
-                self.buf, self.fill = {n: np.empty(size) for n in self.names}, 0
+                self.buf, self.fill = self._buffer(min(self.size, self.left)), 0
             size = len(self.buf[self.names[0]])
             take = min(m - done, size - self.fill)
             for n in self.names:
@@ -109,12 +133,14 @@ def write_table_parts(path: Path | str, parts: Iterable[dict], rows: int,
         writer = pq.ParquetWriter(tmp, arrow, use_dictionary=text)
 
         def write(buf):
-            table = pa.Table.from_arrays([pa.array(buf[n]) for n in names], schema=arrow)
-            writer.write_table(table, row_group_size=group_rows)
+            try:
+                table = pa.Table.from_arrays([pa.array(buf[n]) for n in names], schema=arrow)
+                writer.write_table(table, row_group_size=group_rows)
+            finally:
+                groups.give_back(buf)
 
-        # depth 1: one group queued and one being written beside the one being filled
         stage = Background(write, depth=1)
-        groups = _Groups(names, rows, stage.submit, group_rows)
+        groups = _Groups(names, rows, stage.submit, group_rows, lambda: stage.failed)
         done, last = 0, -np.inf
         try:
             part = first

@@ -85,6 +85,11 @@ class Background:
                 except BaseException as exc:    # re-raised in the producer's thread
                     self._error = exc
 
+    @property
+    def failed(self) -> bool:
+        """Whether ``consume`` raised (the error not yet re-raised to the producer)."""
+        return self._error is not None
+
     def submit(self, item) -> None:
         if self._error is not None:
             self._raise()
