@@ -202,6 +202,9 @@ def test_memory_is_bounded_by_the_parts_not_the_record(tmp_path):
         parquet.ROW_GROUP_ROWS = {group_rows}
         cfg = load_settings(SimulationConfig, None, {{"duration": {rows} * 0.0005,
                             "sample_interval": 0.0005, "gyro_kind": "increment"}})
+        # the compiled kernel loaded (numba's machinery) before the measured run
+        small = load_settings(SimulationConfig, None, {{"duration": 0.1}})
+        write_record(small, {str(tmp_path / 'small.parquet')!r}, force=True)
     """
     base = _peak_rss(setup)
     peak = _peak_rss(setup + f"\n        write_record(cfg, {str(tmp_path / 'o.parquet')!r})")

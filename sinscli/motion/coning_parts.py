@@ -16,19 +16,28 @@ time. Here each value is computed by the same floating-point operations on colum
 - the quadrature of the increments is the einsum's sum over the nodes, first to last,
   and the closed-form y increment and the truth's roll share sin ω t at each stamp.
 
-Rows where a sine or cosine is exactly zero (signs of zeros then reach the quaternion)
-are made by the general path. :func:`sinscli.motion.record_stream.record_parts` checks
+One compiled loop does all of it sample by sample (numba, no fast-math: no fused
+multiply–add, no reassociation; its sin and cos are the C library's, as numpy's are on
+the machines measured). Rows where a sine or cosine is exactly zero (signs of zeros then
+reach the quaternion) are made by the general path. :func:`sinscli.motion.record_stream.record_parts` checks
 these rows against the general path's on the first part of every record and falls back
-to it if one bit differs, so a numpy whose reductions sum in another order cannot change
-a file.
+to it if one bit differs, so a numpy whose reductions sum in another order, or whose
+sine is not the C library's, cannot change a file.
 """
 
 from __future__ import annotations
 
+import math
+
+import numba as nb
 import numpy as np
 
 from sinscli.motion.base import _gauss_legendre
 from sinscli.motion.models import ThesisConing
+from sinscli.numba_cache import cache_setting
+
+# no fastmath at all: every operation rounds as numpy's ufunc does
+_JIT = dict(cache=cache_setting(__file__), nogil=True, error_model="numpy")
 
 
 def applies(motion) -> bool:
@@ -37,62 +46,67 @@ def applies(motion) -> bool:
     return type(motion) is ThesisConing
 
 
-def _gyro_increments(motion: ThesisConing, k: np.ndarray, h: float, span: float,
-                     s: np.ndarray) -> list[np.ndarray]:
-    """x, y, z increments over [k h, (k+1) h] (rad); ``s`` = sin ω t at t = k h … (k+m) h."""
-    th, ph, om, ep = motion.theta_m, motion.phi_m, motion.omega, motion.epsilon
-    t0 = 0.0 + k * h
-    dt = (0.0 + (k + 1.0) * h) - t0
-    x, w = _gauss_legendre(motion.quadrature_nodes(span))
-    ax = az = 0.0
-    for j in range(len(x)):
-        tt = t0 + dt * x[j]
-        dtheta = th * om * np.cos(om * tt + ep)
-        gamma = ph * np.sin(om * tt)
-        ax = ax + w[j] * (dtheta * np.cos(gamma))
-        az = az + w[j] * (dtheta * np.sin(gamma))
-    return [(ax + 0.0) * dt, ph * (s[1:] - s[:-1]), (az + 0.0) * dt]
-
-
-def _gyro_rates(motion: ThesisConing, t: np.ndarray, s: np.ndarray) -> list[np.ndarray]:
-    """x, y, z rates (rad/s) at ``t``; ``s`` = sin ω t."""
-    th, ph, om, ep = motion.theta_m, motion.phi_m, motion.omega, motion.epsilon
-    dtheta = th * om * np.cos(om * t + ep)
-    gamma = ph * s
-    return [dtheta * np.cos(gamma), ph * om * np.cos(om * t), dtheta * np.sin(gamma)]
-
-
-def _truth(motion: ThesisConing, t: np.ndarray, s: np.ndarray, g: float):
-    """(f columns, q columns, rows to redo): specific force (m/s²) and truth quaternion at
-    ``t`` with ``s`` = sin ω t, and where a zero factor needs the general path."""
-    theta = motion.theta_m * np.sin(motion.omega * t + motion.epsilon)
-    gamma = motion.phi_m * s
-    cx, sx, cy, sy = np.cos(theta), np.sin(theta), np.cos(gamma), np.sin(gamma)
-    c00, c02, c11, c21 = cy, sy, cx, sx
-    c10, c12, c20, c22 = sx * sy, -(sx * cy), -(cx * sy), cx * cy
-    # the four products are non-zero exactly where every factor is (and none underflows)
-    redo = (c10 == 0) | (c12 == 0) | (c20 == 0) | (c22 == 0)
-    f = [c20 * g, c21 * g, c22 * g]
-    tr = (c00 + c11) + c22
-    k01, k02, k13, k23 = c21 - c12, c02 - c20, c02 + c20, c12 + c21
-    rows = ([1.0 + tr, k01, k02, c10], [k01, 1.0 + 2 * c00 - tr, c10, k13],
-            [k02, c10, 1.0 + 2 * c11 - tr, k23], [c10, k13, k23, 1.0 + 2 * c22 - tr])
-    # np.argmax's choice (the first of equal diagonals wins); row 0 nearly everywhere
-    # at the small angles of coning, so the other rows are put in by mask
-    r = [v.copy() for v in rows[0]]
-    top = rows[0][0]
-    for i in (1, 2, 3):
-        more = rows[i][i] > top
-        if more.any():
-            top = np.where(more, rows[i][i], top)
-            for j in range(4):
-                r[j][more] = rows[i][j][more]
-    norm = np.sqrt(((r[0] * r[0] + r[1] * r[1]) + r[2] * r[2]) + r[3] * r[3])
-    q = [v / norm for v in r]
-    flip = q[0] < 0.0
-    if flip.any():
-        q = [np.where(flip, -v, v) for v in q]
-    return f, q, redo
+@nb.njit(**_JIT)
+def _rows(a, m, h, increment, th, ph, om, ep, x, w, g, out, redo):  # pragma: no cover
+    """Fill out[0..10, i] and redo[i] for rows a + i; the operations, in their order, of
+    simulate_record (ThesisConing.increments / rate / dcm, the einsums, quat_from_dcm)."""
+    thom, phom = th * om, ph * om
+    if increment:
+        s0 = math.sin(om * (0.0 + float(a) * h))
+    for i in range(m):
+        k = float(a + i)
+        if increment:
+            t0 = 0.0 + k * h
+            t1 = 0.0 + (k + 1.0) * h
+            dt = t1 - t0
+            ax = 0.0
+            az = 0.0
+            for j in range(x.shape[0]):
+                tt = t0 + dt * x[j]
+                dtheta = thom * math.cos(om * tt + ep)
+                gam = ph * math.sin(om * tt)
+                ax = ax + w[j] * (dtheta * math.cos(gam))
+                az = az + w[j] * (dtheta * math.sin(gam))
+            s1 = math.sin(om * t1)        # the increment's end is the stamp t = (k + 1) h
+            out[1, i] = (ax + 0.0) * dt
+            out[2, i] = ph * (s1 - s0)
+            out[3, i] = (az + 0.0) * dt
+            t = h * (k + 1.0)
+            s = s1
+            s0 = s1
+        else:
+            t = h * (k + 0.0)
+            s = math.sin(om * t)
+            dtheta = thom * math.cos(om * t + ep)
+            gam = ph * s
+            out[1, i] = dtheta * math.cos(gam)
+            out[2, i] = phom * math.cos(om * t)
+            out[3, i] = dtheta * math.sin(gam)
+        out[0, i] = t
+        theta = th * math.sin(om * t + ep)
+        gamma = ph * s
+        cx, sx, cy, sy = math.cos(theta), math.sin(theta), math.cos(gamma), math.sin(gamma)
+        c10, c12, c20, c22 = sx * sy, -(sx * cy), -(cx * sy), cx * cy
+        # the four products are non-zero exactly where every factor is (none underflows)
+        redo[i] = c10 == 0.0 or c12 == 0.0 or c20 == 0.0 or c22 == 0.0
+        out[4, i], out[5, i], out[6, i] = c20 * g, sx * g, c22 * g
+        tr = (cy + cx) + c22
+        k01, k02, k13, k23 = sx - c12, sy - c20, sy + c20, c12 + sx
+        d0, d1 = 1.0 + tr, (1.0 + 2.0 * cy) - tr
+        d2, d3 = (1.0 + 2.0 * cx) - tr, (1.0 + 2.0 * c22) - tr
+        r0, r1, r2, r3 = d0, k01, k02, c10                   # np.argmax: the first max
+        top = d0
+        if d1 > top:
+            r0, r1, r2, r3, top = k01, d1, c10, k13, d1
+        if d2 > top:
+            r0, r1, r2, r3, top = k02, c10, d2, k23, d2
+        if d3 > top:
+            r0, r1, r2, r3, top = c10, k13, k23, d3, d3
+        norm = math.sqrt(((r0 * r0 + r1 * r1) + r2 * r2) + r3 * r3)
+        q0, q1, q2, q3 = r0 / norm, r1 / norm, r2 / norm, r3 / norm
+        if q0 < 0.0:
+            q0, q1, q2, q3 = -q0, -q1, -q2, -q3
+        out[7, i], out[8, i], out[9, i], out[10, i] = q0, q1, q2, q3
 
 
 def coning_rows(motion: ThesisConing, h: float, a: int, m: int, kind: str,
@@ -112,21 +126,13 @@ def coning_rows(motion: ThesisConing, h: float, a: int, m: int, kind: str,
     list of 11 (m,) float64 arrays.
     """
     inc = kind == "increment"
-    k = np.arange(a, a + m + (1 if inc else 0), dtype=float)
-    # t = (k + 1) h is the increment's end, 0 + (k + 1) h, and the next one's start
-    s = np.sin(motion.omega * (0.0 + k * h))
-    if inc:
-        t = h * (np.arange(a, a + m) + 1.0)
-        gyro = _gyro_increments(motion, k[:-1], h, span, s)
-        s = s[1:]
-    else:
-        t = h * (np.arange(a, a + m) + 0.0)
-        gyro = _gyro_rates(motion, t, s)
-    f, q, redo = _truth(motion, t, s, g)
+    x, w = _gauss_legendre(motion.quadrature_nodes(span)) if inc else (np.zeros(0),) * 2
+    out = np.empty((11, m))
+    redo = np.empty(m, dtype=np.bool_)
+    _rows(a, m, float(h), inc, float(motion.theta_m), float(motion.phi_m),
+          float(motion.omega), float(motion.epsilon), x, w, float(g), out, redo)
     if redo.any():
-        f2, q2 = general(t[redo])
-        for i in range(3):
-            f[i][redo] = f2[:, i]
-        for i in range(4):
-            q[i][redo] = q2[:, i]
-    return [t, *gyro, *f, *q]
+        f, q = general(out[0][redo])
+        out[4:7, redo] = f.T
+        out[7:11, redo] = q.T
+    return list(out)
