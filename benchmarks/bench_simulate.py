@@ -100,6 +100,8 @@ def main() -> None:
     duration = hours * 3600
     samples = int(round(duration * RATE_HZ))
     DIR.mkdir(parents=True, exist_ok=True)
+    # compile and cache the kernel once, as any run after the first finds it
+    measure(streamed_cmd, 1.0, "warm", 1)
     # alternate the two so that a change in the machine's load falls on both
     whole, streamed = [], []
     for _ in range(repeats):

@@ -235,3 +235,21 @@ def test_a_failing_writer_stops_the_run_and_leaves_nothing(tmp_path, monkeypatch
     with pytest.raises(OutputError, match="o.parquet: cannot write: no space left"):
         write_record(cfg, tmp_path / "o.parquet", chunk_rows=37)
     assert [p.name for p in tmp_path.iterdir() if "lock" not in p.name] == []
+
+
+def test_the_schema_is_the_one_from_pandas_gives():
+    """The streamed writer builds the Arrow schema without pandas: it must be the bytes
+    ``Table.from_pandas`` gives (the pandas metadata with both versions)."""
+    import pandas as pd
+    import pyarrow as pa
+
+    from sinscli.stream.parquet_parts import arrow_schema
+
+    names = ["t", "gyro_x", "truth_q3"]
+    meta = {"schema": "imu", "units": {"t": "s"}}
+    frame = pd.DataFrame({n: np.arange(3.0) for n in names})
+    want = pa.Table.from_pandas(frame, preserve_index=False).schema
+    got = arrow_schema(names, meta)
+    assert got.metadata[b"pandas"] == want.metadata[b"pandas"]
+    assert got.remove_metadata() == want.remove_metadata()
+    assert got.metadata[b"sinscli"] == b'{"schema": "imu", "units": {"t": "s"}}'

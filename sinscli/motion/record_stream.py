@@ -2,10 +2,12 @@
 :func:`sinscli.motion.config.simulate_record` and :func:`sinscli.io.write_table` make of
 the whole record, byte for byte, in memory bounded by a part and a few row groups.
 
-Every value is computed elementwise from its sample index alone, by the same numpy
-operations as the whole-record path, so a part's rows are those rows of the whole record
-bit for bit; the one choice made over the whole record, the quadrature rule of the
-increments, is made once before the first part (:func:`sinscli.motion.base.increment_span`).
+Every value is computed elementwise from its sample index alone, by the same floating-
+point operations as the whole-record path (its own numpy functions, or for the thesis
+coning :mod:`sinscli.motion.coning_parts`, checked against them on the first part), so a
+part's rows are those rows of the whole record bit for bit. The one choice made over the
+whole record, the quadrature rule of the increments, is made once before the first part
+(:func:`sinscli.motion.base.increment_span`).
 """
 
 from __future__ import annotations

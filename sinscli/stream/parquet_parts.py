@@ -28,15 +28,31 @@ from sinscli.io.parquet import META_KEY, _jsonable, arrow_kind, check_values, va
 from sinscli.io.schemas import Schema, get_schema
 
 
+def pandas_metadata(names) -> bytes:
+    """The ``pandas`` schema metadata ``pyarrow.Table.from_pandas(df, preserve_index=False)``
+    gives a DataFrame of float64 columns ``names``, without importing pandas (0.6 s of a
+    run's start; the versions are read from the installed packages).
+    ``tests/test_simulate_stream.py`` holds it to pyarrow's own."""
+    import importlib.metadata
+
+    import pyarrow as pa
+
+    columns = [{"name": n, "field_name": n, "pandas_type": "float64", "numpy_type": "float64",
+                "metadata": None} for n in names]
+    return json.dumps({"index_columns": [], "column_indexes": [], "columns": columns,
+                       "attributes": {}, "creator": {"library": "pyarrow",
+                                                     "version": pa.__version__},
+                       "pandas_version": importlib.metadata.version("pandas")}).encode("utf8")
+
+
 def arrow_schema(names, meta: dict):
     """The Arrow schema ``write_table`` gives a table of float64 columns ``names`` with
     sinscli metadata ``meta`` (the full dict, as written)."""
-    import pandas as pd
     import pyarrow as pa
 
-    empty = pd.DataFrame({n: np.empty(0, dtype=np.float64) for n in names})
-    schema = pa.Schema.from_pandas(empty, preserve_index=False)
-    return schema.with_metadata({**(schema.metadata or {}), META_KEY: json.dumps(meta).encode()})
+    return pa.schema([(n, pa.float64()) for n in names],
+                     metadata={b"pandas": pandas_metadata(names),
+                               META_KEY: json.dumps(meta).encode()})
 
 
 class _Groups:
@@ -134,7 +150,10 @@ def write_table_parts(path: Path | str, parts: Iterable[dict], rows: int,
 
         def write(buf):
             try:
-                table = pa.Table.from_arrays([pa.array(buf[n]) for n in names], schema=arrow)
+                # from the buffers themselves: pa.array(ndarray) would import pandas
+                table = pa.Table.from_arrays(
+                    [pa.Array.from_buffers(pa.float64(), len(buf[n]), [None, pa.py_buffer(buf[n])])
+                     for n in names], schema=arrow)
                 writer.write_table(table, row_group_size=group_rows)
             finally:
                 groups.give_back(buf)
