@@ -11,7 +11,9 @@ from ``wait4``), medians of repeats:
   in-memory :func:`sinscli.api.simulate_motion`, then one ``Record.save`` (``write_table``)
   of the same metadata;
 
-and whether the two files are the same bytes (sha256). Outputs go to
+and whether the two files are the same bytes (sha256). CPU time (user + system, from
+``wait4``) is printed beside the wall time: on a machine shared with other work the wall
+time of both moves with the load, the CPU time much less. Outputs go to
 ``build/bench/simulate/`` and are removed between runs (so no run pays for unlinking the
 last one's file). ``SINSCLI_BENCH_HOURS=0.1`` runs on a shorter record;
 ``SINSCLI_BENCH_REPEATS`` sets the repeats (default 3).
@@ -51,8 +53,9 @@ def _env() -> dict:
     return {**os.environ, "PYTHONPATH": str(REPO)}
 
 
-def _child(cmd) -> tuple[float, float]:
-    """(wall s, peak RSS MB) of ``cmd`` run as a child; raises if it fails."""
+def _child(cmd) -> tuple[float, float, float]:
+    """(wall s, peak RSS MB, CPU s: user + system) of ``cmd`` run as a child; raises if it
+    fails."""
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=_env())
     _, status, usage = os.wait4(proc.pid, 0)
@@ -60,7 +63,7 @@ def _child(cmd) -> tuple[float, float]:
     if os.waitstatus_to_exitcode(status) != 0:
         raise RuntimeError(f"{' '.join(map(str, cmd))} failed: "
                            f"{proc.stderr.read().decode()[-500:]}")
-    return wall, usage.ru_maxrss / 1024
+    return wall, usage.ru_maxrss / 1024, usage.ru_utime + usage.ru_stime
 
 
 def _sha(path: Path) -> str:
@@ -83,7 +86,7 @@ def whole_cmd(duration: float, out: Path) -> list[str]:
 
 
 def measure(make_cmd, duration: float, name: str, repeats: int):
-    """(median wall s, max peak RSS MB, sha256 of the last file)."""
+    """(median wall s, max peak RSS MB, sha256 of the last file, median CPU s)."""
     out = DIR / f"{name}.parquet"
     runs = []
     for _ in range(repeats):
@@ -91,7 +94,8 @@ def measure(make_cmd, duration: float, name: str, repeats: int):
         runs.append(_child(make_cmd(duration, out)))
     sha = _sha(out)
     out.unlink()
-    return statistics.median(w for w, _ in runs), max(m for _, m in runs), sha
+    return (statistics.median(r[0] for r in runs), max(r[1] for r in runs), sha,
+            statistics.median(r[2] for r in runs))
 
 
 def main() -> None:
@@ -111,16 +115,20 @@ def main() -> None:
     s_wall = statistics.median(r[0] for r in streamed)
     w_peak = max(r[1] for r in whole)
     s_peak = max(r[1] for r in streamed)
+    w_cpu = statistics.median(r[3] for r in whole)
+    s_cpu = statistics.median(r[3] for r in streamed)
     same = {r[2] for r in whole} | {r[2] for r in streamed}
     print(f"simulate motion, {hours:g} h at {RATE_HZ} Hz ({samples:.3g} increments, thesis "
           f"coning), medians of {repeats}:")
     print(f"  whole record (sinscli.api.simulate_motion + Record.save): {w_wall:.2f} s, "
-          f"peak RSS {w_peak:.0f} MB")
+          f"CPU {w_cpu:.2f} s, peak RSS {w_peak:.0f} MB")
     print(f"  streamed (sinscli simulate motion): {s_wall:.2f} s = {samples / s_wall:.3g} "
-          f"samples/s, peak RSS {s_peak:.0f} MB (target 500 MB: "
+          f"samples/s, CPU {s_cpu:.2f} s, peak RSS {s_peak:.0f} MB (target 500 MB: "
           f"{'met' if s_peak <= 500 else 'NOT met'})")
     speed = w_wall / s_wall
-    print(f"  speed-up {speed:.2f}x (target 4x: {'met' if speed >= 4 else 'NOT met'}), memory "
+    print(f"  speed-up {speed:.2f}x in wall time (target 4x: "
+          f"{'met' if speed >= 4 else 'NOT met'}), {w_cpu / s_cpu:.2f}x in CPU time (the "
+          f"figure a busy machine changes least), memory "
           f"{w_peak / s_peak:.1f}x less; sha256 of the outputs "
           f"{'equal' if len(same) == 1 else 'DIFFER'} ({sorted(same)[0][:16]}…"
           f"{'' if len(same) == 1 else f', {len(same)} distinct'})")

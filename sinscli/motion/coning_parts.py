@@ -1,9 +1,9 @@
-"""Rows of the thesis coning record (:class:`sinscli.motion.ThesisConing`) by fewer numpy
-passes than the general path, bit for bit the same values.
+"""Rows of the thesis coning record (:class:`sinscli.motion.ThesisConing`) in one
+compiled loop, bit for bit the values of the general path.
 
 The general path forms (n, 3, 3) DCMs by two stacked matrix products (a BLAS call per
 sample), stacks them into (n, 4, 4) Shepperd matrices and (n, nodes, 3) rates: most of its
-time. Here each value is computed by the same floating-point operations on columns:
+time. Here each value is computed sample by sample by the same floating-point operations:
 
 - C = R_z(0) R_x(θ) R_y(γ): every entry of the product has at most one non-zero term
   (ψ = 0 makes cos ψ = 1 and sin ψ = 0 exactly), so it is that single rounded product
@@ -16,13 +16,13 @@ time. Here each value is computed by the same floating-point operations on colum
 - the quadrature of the increments is the einsum's sum over the nodes, first to last,
   and the closed-form y increment and the truth's roll share sin ω t at each stamp.
 
-One compiled loop does all of it sample by sample (numba, no fast-math: no fused
-multiply–add, no reassociation; its sin and cos are the C library's, as numpy's are on
-the machines measured). Rows where a sine or cosine is exactly zero (signs of zeros then
-reach the quaternion) are made by the general path. :func:`sinscli.motion.record_stream.record_parts` checks
-these rows against the general path's on the first part of every record and falls back
-to it if one bit differs, so a numpy whose reductions sum in another order, or whose
-sine is not the C library's, cannot change a file.
+numba compiles it without fast-math (no fused multiply–add, no reassociation); its sin
+and cos are the C library's, as numpy's are here. Rows where a product is exactly zero
+(signs of zeros then reach the quaternion) are made by the general path.
+:func:`sinscli.motion.record_stream.record_parts` checks the rows against the general
+path's on the first part of every record and falls back to it if one bit differs, so a
+numpy whose reductions sum in another order, or whose sine is not the C library's,
+cannot change a file.
 """
 
 from __future__ import annotations
