@@ -22,7 +22,8 @@ KERNELS     := sinscli/compiled/_kernels.json
 KERNEL_SRCS := sinscli/compiled/__init__.py sinscli/compiled/build.py sinscli/compiled/guard.py \
                sinscli/stream/prepare_kernels.py sinscli/integrators/picard_kernel.py \
                sinscli/integrators/kernels.py sinscli/stream/fused_kernel.py \
-               sinscli/noise/allan_kernel.py sinscli/drift/jets_kernel.py
+               sinscli/noise/allan_kernel.py sinscli/drift/jets_kernel.py \
+               sinscli/motion/coning_parts.py
 
 $(KERNELS): $(STAMP) $(KERNEL_SRCS)
 	$(BIN)/python -m sinscli.compiled.build

@@ -190,3 +190,18 @@ def test_commands_run_on_the_build_alone(tmp_path):
                              text=True, env=env, cwd=tmp_path, timeout=300)
         assert res.returncode == 0, (argv, res.stderr[-2000:])
         assert "NUMBA False" in res.stderr, (argv, res.stderr[-2000:])
+
+
+def test_make_rebuilds_when_any_kernel_source_changes():
+    """The Makefile's KERNEL_SRCS (what make rebuilds the build on) names every module the
+    builder compiles, and the builder's own files."""
+    import re
+
+    from sinscli.compiled import build
+
+    text = (REPO / "Makefile").read_text()
+    block = re.search(r"KERNEL_SRCS := (.*?)\n\n", text, re.S).group(1)
+    listed = set(block.replace("\\", " ").split())
+    wanted = {m.replace(".", "/") + ".py" for m in build.KERNEL_MODULES}
+    wanted |= {f"sinscli/compiled/{f}.py" for f in ("__init__", "build", "guard")}
+    assert listed == wanted

@@ -29,6 +29,7 @@ KERNEL_MODULES = (
     "sinscli.stream.fused_kernel",
     "sinscli.noise.allan_kernel",
     "sinscli.drift.jets_kernel",
+    "sinscli.motion.coning_parts",
 )
 
 

@@ -20,8 +20,8 @@ _SCALARS = {
     "i8": (int, np.integer),
     "b1": (bool, np.bool_),
 }
-_DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64)}
-_ARRAY = re.compile(r"^(f8|i8)\[((?::,)*)::1\]$")
+_DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64), "b1": np.dtype(np.bool_)}
+_ARRAY = re.compile(r"^(f8|i8|b1)\[((?::,)*)::1\]$")
 _TUPLE = re.compile(r"^UniTuple\((f8|i8|b1),\s*(\d+)\)$")
 
 

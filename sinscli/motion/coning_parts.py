@@ -29,9 +29,9 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
+from sinscli.compiled import kernel
 from sinscli.motion.base import _gauss_legendre
 from sinscli.motion.models import ThesisConing
 from sinscli.numba_cache import cache_setting
@@ -46,7 +46,8 @@ def applies(motion) -> bool:
     return type(motion) is ThesisConing
 
 
-@nb.njit(**_JIT)
+@kernel(("i8", "i8", "f8", "b1", "f8", "f8", "f8", "f8", "f8[::1]", "f8[::1]", "f8", "f8[:,::1]",
+         "b1[::1]"), **_JIT)
 def _rows(a, m, h, increment, th, ph, om, ep, x, w, g, out, redo):  # pragma: no cover
     """Fill out[0..10, i] and redo[i] for rows a + i; the operations, in their order, of
     simulate_record (ThesisConing.increments / rate / dcm, the einsums, quat_from_dcm)."""
@@ -129,8 +130,9 @@ def coning_rows(motion: ThesisConing, h: float, a: int, m: int, kind: str,
     x, w = _gauss_legendre(motion.quadrature_nodes(span)) if inc else (np.zeros(0),) * 2
     out = np.empty((11, m))
     redo = np.empty(m, dtype=np.bool_)
-    _rows(a, m, float(h), inc, float(motion.theta_m), float(motion.phi_m),
-          float(motion.omega), float(motion.epsilon), x, w, float(g), out, redo)
+    _rows(int(a), int(m), float(h), inc, float(motion.theta_m), float(motion.phi_m),
+          float(motion.omega), float(motion.epsilon), np.ascontiguousarray(x, dtype=float),
+          np.ascontiguousarray(w, dtype=float), float(g), out, redo)
     if redo.any():
         f, q = general(out[0][redo])
         out[4:7, redo] = f.T

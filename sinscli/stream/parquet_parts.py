@@ -23,6 +23,7 @@ import numpy as np
 
 from sinscli.errors import ArtefactError
 from sinscli.io.atomic import atomic_path
+from sinscli.io.flush import EarlyFlush
 from sinscli.io import parquet
 from sinscli.io.parquet import META_KEY, _jsonable, arrow_kind, check_values, validate_columns
 from sinscli.io.schemas import Schema, get_schema
@@ -147,6 +148,7 @@ def write_table_parts(path: Path | str, parts: Iterable[dict], rows: int,
     group_rows = parquet.ROW_GROUP_ROWS
     with atomic_path(path, force) as tmp:
         writer = pq.ParquetWriter(tmp, arrow, use_dictionary=text)
+        flush = EarlyFlush(tmp)        # to disk as it goes, not all in the rename's fsync
 
         def write(buf):
             try:
@@ -155,6 +157,7 @@ def write_table_parts(path: Path | str, parts: Iterable[dict], rows: int,
                     [pa.Array.from_buffers(pa.float64(), len(buf[n]), [None, pa.py_buffer(buf[n])])
                      for n in names], schema=arrow)
                 writer.write_table(table, row_group_size=group_rows)
+                flush.wrote(8 * len(names) * len(buf[names[0]]))
             finally:
                 groups.give_back(buf)
 
@@ -179,8 +182,10 @@ def write_table_parts(path: Path | str, parts: Iterable[dict], rows: int,
         except BaseException:
             stage.abandon()
             writer.close()
+            flush.close()
             raise
         writer.close()
+        flush.close()
     return Path(path)
 
 

@@ -8,11 +8,11 @@ by the caller, so an interrupted run leaves no partial artefact.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
+from sinscli.io.flush import EarlyFlush
 from sinscli.stream.threads import Background
 
 #: Parquet options of streamed tables. Dictionary encoding of float columns costs 4–5× the
@@ -22,9 +22,6 @@ from sinscli.stream.threads import Background
 #: it after the rows).
 WRITE_OPTIONS = dict(compression="none", use_dictionary=False, write_statistics=False,
                      store_schema=False)
-
-#: bytes of column data written between two flushes to disk (see ``TableSink._write``)
-SYNC_BYTES = 32 << 20
 
 
 class TableSink:
@@ -45,21 +42,15 @@ class TableSink:
         self._arrow = pa.schema([(n, pa.float64()) for n in self.names])
         self._writer = pq.ParquetWriter(str(path), self._arrow, **WRITE_OPTIONS)
         self._pa = pa
-        self._flush_fd = _writeback_fd(path)
-        self._unsynced = 0
+        self._flush = EarlyFlush(path)
         self._stage = Background(self._write, depth=2)
         self.rows = 0
 
     def _write(self, arrays):
         self._writer.write_batch(self._pa.record_batch(arrays, schema=self._arrow))
-        self._unsynced += 8 * len(arrays) * len(arrays[0])
-        if self._flush_fd is not None and self._unsynced >= SYNC_BYTES:
-            # flush to disk as it goes, in this thread, beside the computation: the atomic
-            # rename's fsync then waits for the last few MB only, not the whole file
-            # (0.3–0.4 s of the 1-hour record's 230 MB otherwise, on the critical path;
-            # measured). posix_fadvise(DONTNEED) was tried: ext4 did not start writeback.
-            _datasync(self._flush_fd)
-            self._unsynced = 0
+        # flushed as it goes, in this thread, beside the computation (0.37 s -> 0.03 s of
+        # the rename's fsync on the 1-hour record's 230 MB)
+        self._flush.wrote(8 * len(arrays) * len(arrays[0]))
 
     def write(self, columns: dict, owned: bool = False) -> None:
         """Queue ``columns`` for writing. ``owned``: the arrays are the caller's to give
@@ -84,7 +75,7 @@ class TableSink:
                 "package_version": __version__, **_jsonable(meta), "units": self.units}
         self._writer.add_key_value_metadata({META_KEY.decode(): json.dumps(full)})
         self._writer.close()
-        self._close_fd()
+        self._flush.close()
 
     def abandon(self) -> None:
         self._stage.abandon()
@@ -92,28 +83,8 @@ class TableSink:
             self._writer.close()
         except Exception:       # the temporary is removed by the caller either way
             pass
-        self._close_fd()
+        self._flush.close()
 
-    def _close_fd(self) -> None:
-        if self._flush_fd is not None:
-            os.close(self._flush_fd)
-            self._flush_fd = None
-
-
-def _writeback_fd(path) -> int | None:
-    """A second descriptor of the file being written, to flush it early (None if the file
-    cannot be opened again: the rename's fsync then does it all)."""
-    try:
-        return os.open(path, os.O_RDONLY)
-    except OSError:
-        return None
-
-
-def _datasync(fd: int) -> None:
-    try:
-        (getattr(os, "fdatasync", None) or os.fsync)(fd)
-    except OSError:          # a failure to flush is the final fsync's to report
-        pass
 
 
 class FrameSink:
