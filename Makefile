@@ -3,6 +3,7 @@
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
+BASE   := $(VENV)/.installed-base
 STAMP  := $(VENV)/.installed
 SINS   := $(BIN)/sinscli
 RUNS   := runs/thesis
@@ -10,9 +11,15 @@ RUNS   := runs/thesis
 .PHONY: all test test-all lint reproduce bench clean venv
 all: test
 
-$(STAMP): pyproject.toml
+# Two installs: $(BASE), the package and what its commands need (all `make reproduce`
+# needs), and $(STAMP), with the test tools too (pytest, ruff, Dask, ...: the test extra).
+$(BASE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e .
+	touch $(BASE)
+
+$(STAMP): $(BASE)
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
@@ -25,7 +32,7 @@ KERNEL_SRCS := sinscli/compiled/__init__.py sinscli/compiled/build.py sinscli/co
                sinscli/noise/allan_kernel.py sinscli/drift/jets_kernel.py \
                sinscli/motion/coning_parts.py
 
-$(KERNELS): $(STAMP) $(KERNEL_SRCS)
+$(KERNELS): $(BASE) $(KERNEL_SRCS)
 	$(BIN)/python -m sinscli.compiled.build
 
 venv: $(STAMP) $(KERNELS)
@@ -49,7 +56,7 @@ bench: $(STAMP) $(KERNELS)
 
 # `make reproduce` rebuilds every thesis artefact that is out of date, then the report.
 include reproduce.mk
-reproduce: $(STAMP) $(KERNELS) reproduce-all
+reproduce: $(BASE) $(KERNELS) reproduce-all
 
 clean:
 	rm -rf $(VENV) $(RUNS) sinscli/compiled/_kernels* .pytest_cache .hypothesis build *.egg-info

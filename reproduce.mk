@@ -28,7 +28,7 @@ include $(sort $(wildcard mk/*.mk))
 
 REPORT_INDEX := $(RUNS)/report/index.html
 
-$(REPORT_INDEX): $(THESIS_ARTEFACTS) $(SRC_report) | $(STAMP) $(KERNELS)
+$(REPORT_INDEX): $(THESIS_ARTEFACTS) $(SRC_report) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) report $(RUNS) -o $(@D) --force
 

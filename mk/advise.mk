@@ -6,7 +6,7 @@ ADVISE_FIG7 := configs/advise/fig7.yaml
 ADVISE_OUT := $(ADVISE_DIR)/fig7_advice.yaml $(ADVISE_DIR)/fig7_options.parquet \
 	$(ADVISE_DIR)/fig7_pareto.png
 
-$(ADVISE_OUT) &: $(ADVISE_FIG7) $(REFS_$(ADVISE_FIG7)) $(SRC_advise) | $(STAMP) $(KERNELS)
+$(ADVISE_OUT) &: $(ADVISE_FIG7) $(REFS_$(ADVISE_FIG7)) $(SRC_advise) | $(BASE) $(KERNELS)
 	@mkdir -p $(ADVISE_DIR)
 	$(SINS) advise -e $(ADVISE_FIG7) --verify -o $(ADVISE_DIR)/fig7_advice.yaml \
 		--table $(ADVISE_DIR)/fig7_options.parquet --figure $(ADVISE_DIR)/fig7_pareto.png \

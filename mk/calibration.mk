@@ -8,7 +8,7 @@ REAL_DATA := configs/real
 # $(call cal_study_rule,NAME,CONFIG)
 define cal_study_rule
 $$(CAL_DIR)/$(1)_runs.parquet $$(CAL_DIR)/$(1)_summary.yaml &: $(2) $$(REFS_$(2)) \
-		$$(SRC_calibrate) | $$(STAMP) $$(KERNELS)
+		$$(SRC_calibrate) | $$(BASE) $$(KERNELS)
 	@mkdir -p $$(CAL_DIR)
 	$$(SINS) calibrate --study --config $(2) --seed 1 -o $$(CAL_DIR)/$(1)_runs.parquet \
 		--summary $$(CAL_DIR)/$(1)_summary.yaml --force --quiet
@@ -22,11 +22,11 @@ $(eval $(call cal_study_rule,gyro,configs/thesis/calibration_gyro_rl28.yaml))
 # names the CSV, the section list and the schedule), then calibrate.
 FERRARIS_MAP := $(REAL_DATA)/ferraris_mapping.yaml
 
-$(CAL_DIR)/ferraris_session.parquet: $(FERRARIS_MAP) $(REFS_$(FERRARIS_MAP)) $(SRC_import) | $(STAMP) $(KERNELS)
+$(CAL_DIR)/ferraris_session.parquet: $(FERRARIS_MAP) $(REFS_$(FERRARIS_MAP)) $(SRC_import) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) import $(REAL_DATA)/example_ferraris_session.csv --map $< -o $@ --force --quiet
 
-$(CAL_DIR)/ferraris_calibration.yaml: $(CAL_DIR)/ferraris_session.parquet $(SRC_calibrate) | $(STAMP) $(KERNELS)
+$(CAL_DIR)/ferraris_calibration.yaml: $(CAL_DIR)/ferraris_session.parquet $(SRC_calibrate) | $(BASE) $(KERNELS)
 	$(SINS) calibrate $< -o $@ --force --quiet
 
 THESIS_ARTEFACTS += $(CAL_DIR)/ferraris_session.parquet $(CAL_DIR)/ferraris_calibration.yaml

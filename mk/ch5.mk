@@ -8,11 +8,11 @@ CH5_DIR := $(RUNS)/ch5
 # $(call ch5_session_rule,NAME)
 define ch5_session_rule
 $$(CH5_DIR)/$(1).parquet: configs/thesis/ch5_$(1).yaml $$(REFS_configs/thesis/ch5_$(1).yaml) \
-		$$(SRC_simulate_stand) | $$(STAMP) $$(KERNELS)
+		$$(SRC_simulate_stand) | $$(BASE) $$(KERNELS)
 	@mkdir -p $$(@D)
 	$$(SINS) simulate stand -c $$< --seed 1 -o $$@ --force --quiet
 
-$$(CH5_DIR)/$(1).alignment.yaml: $$(CH5_DIR)/$(1).parquet $$(SRC_align) | $$(STAMP) $$(KERNELS)
+$$(CH5_DIR)/$(1).alignment.yaml: $$(CH5_DIR)/$(1).parquet $$(SRC_align) | $$(BASE) $$(KERNELS)
 	$$(SINS) align $$< --window 0:60 -o $$@ --force --quiet
 THESIS_ARTEFACTS += $$(CH5_DIR)/$(1).parquet $$(CH5_DIR)/$(1).alignment.yaml
 endef
@@ -23,7 +23,7 @@ $(foreach case,fixed_base rotation_x rotation_y rotation_z coning,\
 # Alignment errors against their theoretical limits over many seeds (report table
 # ch5_alignment_accuracy).
 $(CH5_DIR)/alignment_study.yaml: configs/alignment/study.yaml \
-		$(REFS_configs/alignment/study.yaml) $(SRC_align) | $(STAMP) $(KERNELS)
+		$(REFS_configs/alignment/study.yaml) $(SRC_align) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) align --study -c $< --seed 1 -o $@ --force --quiet
 
@@ -35,7 +35,7 @@ THESIS_ARTEFACTS += $(CH5_DIR)/alignment_study.yaml
 # $(call ch5_attitude_rule,NAME,OUTPUT SUFFIX,OPTIONS)
 define ch5_attitude_rule
 $$(CH5_DIR)/$(1).$(2).parquet: $$(CH5_DIR)/$(1).parquet $$(CH5_DIR)/$(1).alignment.yaml \
-		$$(SRC_integrate) | $$(STAMP) $$(KERNELS)
+		$$(SRC_integrate) | $$(BASE) $$(KERNELS)
 	$$(SINS) integrate $$< -m SAKS3h4 --alignment $$(CH5_DIR)/$(1).alignment.yaml $(3) \
 		-o $$@ --force --quiet
 THESIS_ARTEFACTS += $$(CH5_DIR)/$(1).$(2).parquet
@@ -55,12 +55,12 @@ FERRARIS_CAL := $(RUNS)/calibration/ferraris_calibration.yaml
 # $(call ferraris_turn_rule,SECTION)
 define ferraris_turn_rule
 $$(REAL_DIR)/ferraris_$(1).calibrated.parquet: $$(FERRARIS_SESSION) $$(FERRARIS_CAL) \
-		$$(SRC_integrate) | $$(STAMP) $$(KERNELS)
+		$$(SRC_integrate) | $$(BASE) $$(KERNELS)
 	@mkdir -p $$(@D)
 	$$(SINS) integrate $$< -m SAKS3h4 --section $(1) --rate-to-increment cubic \
 		--calibration $$(FERRARIS_CAL) -o $$@ --force --quiet
 
-$$(REAL_DIR)/ferraris_$(1).uncalibrated.parquet: $$(FERRARIS_SESSION) $$(SRC_integrate) | $$(STAMP) $$(KERNELS)
+$$(REAL_DIR)/ferraris_$(1).uncalibrated.parquet: $$(FERRARIS_SESSION) $$(SRC_integrate) | $$(BASE) $$(KERNELS)
 	@mkdir -p $$(@D)
 	$$(SINS) integrate $$< -m SAKS3h4 --section $(1) --rate-to-increment cubic -o $$@ \
 		--force --quiet
@@ -76,20 +76,20 @@ $(foreach section,x_rot y_rot z_rot,$(eval $(call ferraris_turn_rule,$(section))
 # space with the alignment's gyro bias removed and without.
 VQF_MAP := configs/real/vqf_mapping.yaml
 
-$(REAL_DIR)/vqf.parquet: $(VQF_MAP) $(REFS_$(VQF_MAP)) $(SRC_import) | $(STAMP) $(KERNELS)
+$(REAL_DIR)/vqf.parquet: $(VQF_MAP) $(REFS_$(VQF_MAP)) $(SRC_import) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) import configs/real/vqf_imu_data.npz --map $< -o $@ --force --quiet
 
-$(REAL_DIR)/vqf.alignment.yaml: $(REAL_DIR)/vqf.parquet $(SRC_align) | $(STAMP) $(KERNELS)
+$(REAL_DIR)/vqf.alignment.yaml: $(REAL_DIR)/vqf.parquet $(SRC_align) | $(BASE) $(KERNELS)
 	$(SINS) align $< --latitude-deg 49 --heading unknown -o $@ --force --quiet
 
 $(REAL_DIR)/vqf.attitude.parquet: $(REAL_DIR)/vqf.parquet $(REAL_DIR)/vqf.alignment.yaml \
-		$(SRC_integrate) | $(STAMP) $(KERNELS)
+		$(SRC_integrate) | $(BASE) $(KERNELS)
 	$(SINS) integrate $< -m SAKS3h4 --alignment $(REAL_DIR)/vqf.alignment.yaml \
 		--alignment-bias --rate-to-increment cubic -o $@ --force --quiet
 
 $(REAL_DIR)/vqf.attitude_no_bias.parquet: $(REAL_DIR)/vqf.parquet $(REAL_DIR)/vqf.alignment.yaml \
-		$(SRC_integrate) | $(STAMP) $(KERNELS)
+		$(SRC_integrate) | $(BASE) $(KERNELS)
 	$(SINS) integrate $< -m SAKS3h4 --alignment $(REAL_DIR)/vqf.alignment.yaml \
 		--rate-to-increment cubic -o $@ --force --quiet
 

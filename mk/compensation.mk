@@ -2,19 +2,19 @@
 # Each depends on its config (and the files that names) and on the sources of the one
 # command that writes it (see reproduce.mk).
 $(RUNS)/fig9/imu.parquet: configs/thesis/fig9.yaml $(REFS_configs/thesis/fig9.yaml) \
-		$(SRC_simulate_motion) | $(STAMP) $(KERNELS)
+		$(SRC_simulate_motion) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) simulate motion -c $< -o $@ --force
 
-$(RUNS)/fig9/attitude.parquet: $(RUNS)/fig9/imu.parquet $(SRC_integrate) | $(STAMP) $(KERNELS)
+$(RUNS)/fig9/attitude.parquet: $(RUNS)/fig9/imu.parquet $(SRC_integrate) | $(BASE) $(KERNELS)
 	$(SINS) integrate $< -m SAKS3h4 --initial truth -o $@ --force --quiet
 
-$(RUNS)/fig9/attitude_compensated.parquet: $(RUNS)/fig9/imu.parquet $(SRC_integrate) | $(STAMP) $(KERNELS)
+$(RUNS)/fig9/attitude_compensated.parquet: $(RUNS)/fig9/imu.parquet $(SRC_integrate) | $(BASE) $(KERNELS)
 	$(SINS) integrate $< -m SAKS3h4 --initial truth --coning-compensation -o $@ --force --quiet
 
 # the same with model (13) of the Fig. 7 sweep, the thesis's predictor (coning.mk's rule)
 $(RUNS)/fig9/attitude_compensated_model13.parquet: $(RUNS)/fig9/imu.parquet \
-		$(RUNS)/fig7/sweep.fits.yaml $(SRC_integrate) | $(STAMP) $(KERNELS)
+		$(RUNS)/fig7/sweep.fits.yaml $(SRC_integrate) | $(BASE) $(KERNELS)
 	$(SINS) integrate $< -m SAKS3h4 --initial truth \
 		--coning-compensation $(RUNS)/fig7/sweep.fits.yaml -o $@ --force --quiet
 
@@ -22,19 +22,19 @@ $(RUNS)/fig9/attitude_compensated_model13.parquet: $(RUNS)/fig9/imu.parquet \
 # written out here, not with coning.mk's sweep_rule (this file is included before it)
 $(RUNS)/compensation/grid/sweep.parquet $(RUNS)/compensation/grid/sweep.fits.yaml &: \
 		configs/thesis/compensation_grid.yaml $(REFS_configs/thesis/compensation_grid.yaml) \
-		$(SRC_sweep_coning) | $(STAMP) $(KERNELS)
+		$(SRC_sweep_coning) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) sweep-coning -c $< -o $(RUNS)/compensation/grid/sweep.parquet --force --quiet
 
 $(RUNS)/compensation/grid_noise/sweep.parquet $(RUNS)/compensation/grid_noise/sweep.fits.yaml &: \
 		configs/thesis/compensation_grid_noise.yaml \
-		$(REFS_configs/thesis/compensation_grid_noise.yaml) $(SRC_sweep_coning) | $(STAMP) $(KERNELS)
+		$(REFS_configs/thesis/compensation_grid_noise.yaml) $(SRC_sweep_coning) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) sweep-coning -c $< -o $(RUNS)/compensation/grid_noise/sweep.parquet --force --quiet
 
 # the phase-shift estimation study (a library function, not a command: its own modules)
 $(RUNS)/compensation/phase_study.csv: sinscli/drift/phase_study.py \
-		sinscli/drift/coning_estimate.py sinscli/drift/compensation.py | $(STAMP) $(KERNELS)
+		sinscli/drift/coning_estimate.py sinscli/drift/compensation.py | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(BIN)/python -m sinscli.drift.phase_study -o $@ > /dev/null
 

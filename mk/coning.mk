@@ -1,19 +1,19 @@
 # Coning-drift artefacts (thesis chapter 4). Each depends on its config (and the files that
 # names) and on the sources of the one command that writes it (see reproduce.mk).
 $(RUNS)/fig4/imu.parquet: configs/thesis/fig4.yaml $(REFS_configs/thesis/fig4.yaml) \
-		$(SRC_simulate_motion) | $(STAMP) $(KERNELS)
+		$(SRC_simulate_motion) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) simulate motion -c $< -o $@ --force
 
-$(RUNS)/fig4/attitude.parquet: $(RUNS)/fig4/imu.parquet $(SRC_integrate) | $(STAMP) $(KERNELS)
+$(RUNS)/fig4/attitude.parquet: $(RUNS)/fig4/imu.parquet $(SRC_integrate) | $(BASE) $(KERNELS)
 	$(SINS) integrate $< -m poisson-rk4 --initial truth -o $@ --force
 
 $(RUNS)/fig4/imu_hold.parquet: configs/thesis/fig4_hold.yaml $(REFS_configs/thesis/fig4_hold.yaml) \
-		$(SRC_simulate_motion) | $(STAMP) $(KERNELS)
+		$(SRC_simulate_motion) | $(BASE) $(KERNELS)
 	@mkdir -p $(@D)
 	$(SINS) simulate motion -c $< -o $@ --force
 
-$(RUNS)/fig4/attitude_hold.parquet: $(RUNS)/fig4/imu_hold.parquet $(SRC_integrate) | $(STAMP) $(KERNELS)
+$(RUNS)/fig4/attitude_hold.parquet: $(RUNS)/fig4/imu_hold.parquet $(SRC_integrate) | $(BASE) $(KERNELS)
 	$(SINS) integrate $< -m poisson-rk4-hold --initial truth -o $@ --force
 
 # One `sinscli sweep-coning` run writes X/sweep.parquet and X/sweep.fits.yaml: a grouped
@@ -21,7 +21,7 @@ $(RUNS)/fig4/attitude_hold.parquet: $(RUNS)/fig4/imu_hold.parquet $(SRC_integrat
 # $(call sweep_rule,FOLDER,CONFIG)
 define sweep_rule
 $$(RUNS)/$(1)/sweep.parquet $$(RUNS)/$(1)/sweep.fits.yaml &: $(2) $$(REFS_$(2)) \
-		$$(SRC_sweep_coning) | $$(STAMP) $$(KERNELS)
+		$$(SRC_sweep_coning) | $$(BASE) $$(KERNELS)
 	@mkdir -p $$(@D)
 	$$(SINS) sweep-coning -c $(2) -o $$(RUNS)/$(1)/sweep.parquet --force --quiet
 THESIS_ARTEFACTS += $$(RUNS)/$(1)/sweep.parquet $$(RUNS)/$(1)/sweep.fits.yaml

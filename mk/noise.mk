@@ -8,7 +8,7 @@ NOISE_DIR := $(RUNS)/noise
 NOISE_STATIC := configs/noise/static_mems.yaml
 
 $(NOISE_DIR)/static_mems.parquet $(NOISE_DIR)/static_mems.stand.parquet &: $(NOISE_STATIC) \
-		$(REFS_$(NOISE_STATIC)) $(SRC_simulate_calibration) | $(STAMP) $(KERNELS)
+		$(REFS_$(NOISE_STATIC)) $(SRC_simulate_calibration) | $(BASE) $(KERNELS)
 	@mkdir -p $(NOISE_DIR)
 	$(SINS) simulate calibration -c $(NOISE_STATIC) --seed 1 -o $(NOISE_DIR)/static_mems.parquet \
 		--force --quiet
@@ -16,7 +16,7 @@ $(NOISE_DIR)/static_mems.parquet $(NOISE_DIR)/static_mems.stand.parquet &: $(NOI
 # $(call noise_rule,NAME,RECORD,OPTIONS,CONFIG)
 define noise_rule
 $$(NOISE_DIR)/$(1)_noise.yaml $$(NOISE_DIR)/$(1)_noise.curve.parquet &: $(2) $(4) \
-		$$(SRC_noise) | $$(STAMP) $$(KERNELS)
+		$$(SRC_noise) | $$(BASE) $$(KERNELS)
 	@mkdir -p $$(NOISE_DIR)
 	$$(SINS) noise $(2) $(3) $(if $(4),-c $(4)) -o $$(NOISE_DIR)/$(1)_noise.yaml --force --quiet
 THESIS_ARTEFACTS += $$(NOISE_DIR)/$(1)_noise.yaml $$(NOISE_DIR)/$(1)_noise.curve.parquet
