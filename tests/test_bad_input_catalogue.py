@@ -311,9 +311,9 @@ MEMORY_CASES = [
                            "{repo}/configs/real/ferraris_mapping.yaml", "-o", OUT), 1,
          "example_ferraris_session.csv: 0.9955 MB of CSV text: the run needs about 5.97 MB of memory",
          env={"SINSCLI_MEMORY_LIMIT": "1M"}),
-    Case("memory-simulate-motion", (*SIM, "--set", "duration=2e5", "-o", OUT), 1,
-         "2e+07 samples (keys 'duration' 200000 s / 'sample_interval' 0.01 s): the run needs "
-         "about", env=MEMORY),
+    # `simulate motion` streams (issue 21): its memory is a row group's, whatever the record
+    # (tests/test_simulate_stream.py); the in-memory sinscli.simulate_motion is still
+    # refused ahead (tests/test_memory_limits.py)
     Case("memory-simulate-calibration", ("simulate", "calibration", "-c", SPATIAL, "--set",
                                          "sample_rate_hz=1e6", "-o", OUT), 1,
          "2.88e+08 samples (key 'sample_rate_hz' 1e+06 Hz over 288 s of positions): the run "
@@ -389,10 +389,10 @@ FAULT_CASES = [
     Case("internal-error", (*SIM, "--set", "duration=0.1", "-o", OUT), 70,
          "internal error: ZeroDivisionError: boom (a bug of sinscli: please report it; rerun "
          "with --debug for the traceback)",
-         patch=raising("sinscli.motion.config.simulate_record", ZeroDivisionError("boom"))),
+         patch=raising("sinscli.motion.record_stream.record_parts", ZeroDivisionError("boom"))),
     Case("memory-error-slipped-through", (*SIM, "--set", "duration=0.1", "-o", OUT), 70,
          "internal error: MemoryError: out of memory although the memory estimate allowed",
-         patch=raising("sinscli.motion.config.simulate_record", MemoryError())),
+         patch=raising("sinscli.motion.record_stream.record_parts", MemoryError())),
     Case("ctrl-c", ("sweep-coning", "-c", FIG5, "-o", OUT), 130, "interrupted (Ctrl-C)",
          patch=raising("sinscli.drift.sweep.run_sweep", KeyboardInterrupt())),
     Case("ctrl-c-while-writing", ("sweep-coning", "-c", FIG5, "--method", "SAKS3h4", "--set",

@@ -2,8 +2,9 @@
 
 Every kernel is written once, in Python, for numba, and decorated with :func:`kernel`.
 ``python -m sinscli.compiled.build`` (run by ``make venv``) compiles the kernels that
-Python calls (those given an argument ``spec``) into one extension module,
-``sinscli/compiled/_kernels``, with numba's ahead-of-time compiler and the same options
+Python calls (those given an argument ``spec``) into two extension modules,
+``sinscli/compiled/_kernels0`` and ``_kernels1``, with numba's ahead-of-time compiler and
+the same options
 as the JIT, for this machine's CPU, beside a stamp (``_kernels.json``) naming the sources'
 SHA-256, the CPU's feature flags and the Python it was built for. A process that finds
 a valid build imports it alone: numba is never imported (0.3 s) and nothing is compiled
@@ -34,7 +35,6 @@ import sysconfig
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-MODULE = "sinscli.compiled._kernels"
 STAMP = HERE / "_kernels.json"
 
 #: every decorated function, in decoration order: (module, name, py function, spec, options)
@@ -94,19 +94,31 @@ def _stamp() -> dict | None:
     return _state["stamp"]
 
 
-def _module():
-    """The built extension module, or None (the reason in ``_state['why']``)."""
-    if "module" not in _state:
-        mod = None
-        if mode() != "jit" and _stamp() is not None:
-            try:
-                mod = importlib.import_module(MODULE)
-            except ImportError as exc:
-                _state["why"] = f"the build does not load ({exc})"
-        elif mode() == "jit":
-            _state["why"] = "SINSCLI_KERNELS=jit"
-        _state["module"] = mod
-    return _state["module"]
+def extension_name(group: int) -> str:
+    """The extension module that holds the kernels of build group ``group``."""
+    return f"sinscli.compiled._kernels{group}"
+
+
+def _module(module: str):
+    """The built extension holding kernel module ``module``'s kernels, or None (the
+    reason in ``_state['why']``). Each extension is imported when first needed."""
+    if mode() == "jit":
+        _state["why"] = "SINSCLI_KERNELS=jit"
+        return None
+    stamp = _stamp()
+    if stamp is None:
+        return None
+    name = stamp.get("extensions", {}).get(module)
+    if name is None:
+        _state["why"] = f"the build has no kernels of {module}"
+        return None
+    key = ("module", name)
+    if key not in _state:
+        try:
+            _state[key] = importlib.import_module(name)
+        except ImportError as exc:
+            _state["why"], _state[key] = f"the build does not load ({exc})", None
+    return _state[key]
 
 
 def _module_current(module: str, file: str) -> bool:
@@ -152,7 +164,7 @@ def kernel(spec: tuple[str, ...] | None = None, **options):
         file = sys.modules[module].__file__
         REGISTRY.append((module, fn.__name__, fn, spec, options))
         index = len(REGISTRY) - 1
-        built = _module() if mode() != "jit" else None
+        built = _module(module)
         if built is not None and _module_current(module, file):
             if spec is None:
                 public = fn
@@ -203,7 +215,10 @@ def _fallback(index: int):
 
 
 def status() -> dict:
-    """How the kernels run in this process: ``{'mode', 'built', 'why'}`` (for ``info``
-    and the tests)."""
-    mod = _module()
-    return {"mode": mode(), "built": mod is not None, "why": _state.get("why")}
+    """How the kernels run in this process: ``{'mode', 'built', 'why'}`` — built: a
+    current build serves (for ``-v`` and the tests)."""
+    if mode() == "jit":
+        _state["why"] = "SINSCLI_KERNELS=jit"
+    built = mode() != "jit" and _stamp() is not None and not any(
+        key[0] == "current" and not ok for key, ok in _state.items() if isinstance(key, tuple))
+    return {"mode": mode(), "built": built, "why": _state.get("why")}
