@@ -22,10 +22,9 @@ the coefficient errors (bias, scale factors, cross-couplings against the sensor'
 sums of the single-factor RMS values; the procedure time of each method.
 
 The work is split into tasks (:func:`study_tasks`: a batch of runs of one method x case,
-:func:`study_batch` runs one) that :func:`sinscli.distributed.execute` runs in this process
-or on Dask, streaming each to the partial-results store (:func:`study_parts`); each batch
-replays its case's random stream, so the tables are the same, bit for bit, whatever the
-batch size and wherever the batches ran.
+:func:`study_batch` runs one) that :func:`sinscli.distributed.execute` runs here or on Dask,
+streaming each to the partial-results store (:func:`study_parts`); each batch replays its
+case's random stream: the tables are the same, bit for bit, however split and run.
 """
 
 from __future__ import annotations
@@ -68,8 +67,7 @@ def runs_units(triad: str) -> dict[str, str]:
     Returns
     -------
     dict
-        Column -> unit; labels, run numbers, scale-factor and cross-coupling errors are
-        dimensionless (``"-"``).
+        Column -> unit; labels, run numbers, scale-factor and cross-coupling errors: ``"-"``.
     """
     e = UNITS[triad]
     return {"triad": "-", "method": "-", "factor": "-", "run": "-",
@@ -255,7 +253,8 @@ def study_tasks(cfg: StudyConfig, methods: list[PreparedMethod], batch: int | No
     from sinscli.distributed.seeding import split_runs
 
     return [Task(f"m{mi:03d}-c{ci:03d}-r{start:07d}",
-                 f"{pm.label} {case} runs {start}-{stop - 1}", (mi, ci, start, stop))
+                 f"{pm.label} {case} runs {start}-{stop - 1}", (mi, ci, start, stop),
+                 cost=2.5e-6 * len(pm.design.names) * (stop - start))    # s: fitted, 2 cores
             for mi, pm in enumerate(methods) for ci, case in enumerate(cases(cfg))
             for start, stop in split_runs(cfg.runs, batch)]
 
@@ -294,8 +293,8 @@ def study_parts(cfg: StudyConfig, where: Path | str, output: Path | str, seed: i
 
 
 def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator,
-              progress=None, scheduler=None, parts=None, batch: int | None = None
-              ) -> StudyResult:
+              progress=None, scheduler=None, parts=None, batch: int | None = None,
+              report=None) -> StudyResult:
     """Run the whole study.
 
     Parameters
@@ -308,6 +307,7 @@ def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator,
     scheduler : None (this process) or a :class:`sinscli.distributed.Scheduler`.
     parts : a :func:`study_parts` store the finished tasks are streamed to, or None.
     batch : runs per task (None: all the runs of a method x case in one task).
+    report : ``report(line)``: where the tasks ran and why.
 
     Returns
     -------
@@ -327,7 +327,7 @@ def run_study(cfg: StudyConfig, where: Path | str, rng: np.random.Generator,
     seeds = spawn_seeds(rng, len(methods) * len(names))
     tasks = study_tasks(cfg, methods, batch)
     done = execute(tasks, study_batch, (cfg, methods, seeds), Arrays, scheduler=scheduler,
-                   parts=parts, progress=progress)
+                   parts=parts, progress=progress, report=report)
     batches: dict[tuple[int, int], list[dict]] = {}
     for task, res in zip(tasks, done):
         batches.setdefault(task.args[:2], []).append(res)

@@ -195,6 +195,7 @@ def _study(config, output, summary, seed, overrides, force, quiet, scheduler=Non
         study_parts
     from sinscli.cli.distributed_options import kept_hint, prepare, task_progress
     from sinscli.cli.options import load_with_set
+    from sinscli.cli.options import summary as note
     from sinscli.cli.outputs import prepare_outputs, seeded, sibling
     from sinscli.config import to_dict
     from sinscli.distributed.store import parts_path, recorded
@@ -216,7 +217,8 @@ def _study(config, output, summary, seed, overrides, force, quiet, scheduler=Non
     try:
         with task_progress(quiet, "study") as bar:
             result = run_study(cfg, config, rng, progress=bar, scheduler=scheduler,
-                               parts=parts, batch=batch)
+                               parts=parts, batch=batch,
+                               report=lambda line: note(quiet, f"calibrate --study: {line}"))
     except BaseException as exc:
         if not isinstance(exc, Exception):            # Ctrl-C, SIGTERM
             kept_hint(quiet, parts, "calibrate --study")

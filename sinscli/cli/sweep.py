@@ -88,7 +88,8 @@ def sweep_coning(config, output, fits_path, methods, coning_compensation, overri
     parts = sweep_parts(cfg, output, resume, force)
     try:
         with task_progress(quiet, "sweep") as bar:
-            df = run_sweep(cfg, progress=bar, scheduler=scheduler, parts=parts)
+            df = run_sweep(cfg, progress=bar, scheduler=scheduler, parts=parts,
+                           report=lambda line: summary(quiet, f"sweep-coning: {line}"))
     except BaseException as exc:
         if not isinstance(exc, Exception):            # Ctrl-C, SIGTERM
             kept_hint(quiet, parts, "sweep-coning")

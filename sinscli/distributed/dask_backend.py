@@ -96,35 +96,69 @@ def _connect(scheduler: Scheduler, n_tasks: int):
                                value=scheduler.address) from None
 
 
-def run_on_dask(tasks, fn, shared, scheduler: Scheduler) -> Iterator[tuple[object, object]]:
-    """Yield ``(task, result)`` as the tasks finish on the cluster."""
-    require_dask(scheduler)
+@contextlib.contextmanager
+def quiet():
+    """While a run uses Dask: its logs and warnings off stderr (:func:`_quiet_logs`) and
+    this process's environment put back afterwards (:func:`_environ_kept`)."""
     with _quiet_logs(), _environ_kept():
-        client, cluster = _connect(scheduler, len(tasks))
-        futures = {}
-        try:
-            from dask.distributed import as_completed
-            from distributed.scheduler import KilledWorker
+        yield
 
-            run = uuid.uuid4().hex[:10]
-            for task in tasks:
-                fut = client.submit(fn, shared, *task.args, key=f"sinscli-{run}-{task.id}",
-                                    pure=False, retries=0)
-                futures[fut] = task
+
+class Pool:
+    """A client of a cluster (and the cluster itself when this command started it)."""
+
+    def __init__(self, scheduler: Scheduler, client, cluster):
+        self.scheduler, self.client, self.cluster = scheduler, client, cluster
+        self.run = uuid.uuid4().hex[:10]
+
+    def workers(self) -> int:
+        """Worker threads the cluster has now (at least 1)."""
+        return max(1, sum(self.client.nthreads().values()))
+
+    def submit(self, bundles, fn, shared) -> dict:
+        """One Dask task per bundle (:func:`sinscli.distributed.planner.run_bundle`), the
+        dearest first: ``{future: bundle}``."""
+        from sinscli.distributed.planner import run_bundle
+
+        futures = {}
+        for k, bundle in enumerate(bundles):
+            fut = self.client.submit(run_bundle, fn, shared, [t.args for t in bundle],
+                                     key=f"sinscli-{self.run}-{bundle[0].id}-{k}",
+                                     pure=False, retries=0, priority=len(bundles) - k)
+            futures[fut] = bundle
+        return futures
+
+    def gather(self, futures: dict) -> Iterator[tuple[list, object]]:
+        """Yield ``(bundle, result)`` as the bundles finish; a bundle whose workers keep
+        dying is an error (the finished ones are kept)."""
+        from dask.distributed import as_completed
+        from distributed.scheduler import KilledWorker
+
+        try:
             for fut in as_completed(list(futures)):
-                task = futures.pop(fut)
+                bundle = futures.pop(fut)
                 try:
                     result = fut.result()
                 except KilledWorker as exc:
                     raise DistributedError(
-                        f"task {task.id} ({task.label}) killed its workers repeatedly "
-                        f"({exc}); the finished tasks are kept: rerun with <<resume>>",
-                        option="scheduler", value=scheduler.text) from None
+                        f"task {bundle[0].id} ({bundle[0].label}) killed its workers "
+                        f"repeatedly ({exc}); the finished tasks are kept: rerun with "
+                        "<<resume>>", option="scheduler", value=self.scheduler.text) from None
                 fut.release()
-                yield task, result
+                yield bundle, result
         finally:
             for fut in list(futures):
                 fut.cancel()
-            client.close()
-            if cluster is not None:
-                cluster.close()
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def open_pool(scheduler: Scheduler, n_tasks: int) -> Pool:
+    """Start the ``processes`` pool (at most one worker per task) or connect to the
+    ``tcp://`` scheduler."""
+    require_dask(scheduler)
+    client, cluster = _connect(scheduler, n_tasks)
+    return Pool(scheduler, client, cluster)

@@ -121,23 +121,6 @@ class SweepConfig:
         return [(w, f.h) for w in np.linspace(f.min, f.max, f.points)]
 
 
-def sweep_tasks(cfg: SweepConfig):
-    """The sweep's tasks: one per (amplitude, ε, grid point), for all its methods.
-
-    A point is the unit because every method at a point integrates the same gyro record
-    (:func:`sinscli.drift.measure.gyro_for` makes it once per kind and slices it): one
-    task per method would make the record once per method (a quarter of the Fig. 5 sweep's
-    time is making records) and multiply the tasks, hence Dask's per-task cost, by the
-    number of methods. The rows come out exactly as the unsplit loop made them.
-    """
-    from sinscli.distributed import Task
-
-    cases = [(a, e, w, h) for a in cfg.amplitude for e in cfg.epsilon for (w, h) in cfg.points()]
-    return [Task(f"p{i:05d}", f"mu={w * h:.3g} amplitude={a:g} epsilon={e:.3g}",
-                 (float(a), float(e), float(w), float(h)))
-            for i, (a, e, w, h) in enumerate(cases)]
-
-
 def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> list[dict]:
     """One task of the sweep: a row of drift results per method at one point."""
     from sinscli.drift.measure import coning_drift, gyro_for, updates_for
@@ -165,6 +148,19 @@ def sweep_point(cfg: SweepConfig, a: float, eps: float, w: float, h: float) -> l
     return rows
 
 
+def sweep_task(cfg: SweepConfig, kind: str, *args) -> list[dict]:
+    """One task of :func:`sinscli.drift.sweep_tasks.sweep_tasks`: a point's rows
+    (:func:`sweep_point`) or a law's rows ``{"law", "law2"}``, one per μ of the grid."""
+    from sinscli.drift.sweep_tasks import grid_mu
+
+    if kind == "point":
+        return sweep_point(cfg, *args)
+    name, a, e = args
+    method = next(m for m in cfg.method_list() if m.name == name)
+    law, law2 = _laws(method, grid_mu(cfg), e, a)
+    return [{"law": x, "law2": y} for x, y in zip(law.tolist(), law2.tolist())]
+
+
 def sweep_parts(cfg: SweepConfig, output, resume: bool = False, force: bool = False):
     """The partial-results store of a sweep written to ``output`` (checked: refused if it
     may not be used, see :class:`sinscli.distributed.Parts`)."""
@@ -175,47 +171,39 @@ def sweep_parts(cfg: SweepConfig, output, resume: bool = False, force: bool = Fa
 
     parts = Parts(parts_path(output), {"command": "sweep-coning", "version": __version__,
                                        "config": to_dict(cfg), "seed": None,
-                                       "split": "one task per (amplitude, epsilon, point)"},
+                                       "split": SPLIT},
                   resume=resume, force=force)
     parts.check()
     return parts
 
 
-def run_sweep(cfg: SweepConfig, progress=None, scheduler=None, parts=None):
+def run_sweep(cfg: SweepConfig, progress=None, scheduler=None, parts=None, report=None):
     """Every (method, amplitude, ε, grid point): a row of drift results (pandas).
 
     Parameters
     ----------
     cfg : the sweep.
-    progress : ``progress(done, total, label)`` as each task (point) finishes.
+    progress : ``progress(done, total, label)`` as each task (point or law) finishes.
     scheduler : None (this process) or a :class:`sinscli.distributed.Scheduler`.
-    parts : a :func:`sweep_parts` store the finished points are streamed to (and read
+    parts : a :func:`sweep_parts` store the finished tasks are streamed to (and read
         from, with ``resume``), or None.
+    report : ``report(line)``: where the tasks ran and why (see
+        :func:`sinscli.distributed.execute`).
 
-    The table is the same, bit for bit, wherever and in whatever order the points ran.
+    The table is the same, bit for bit, wherever and in whatever order the tasks ran.
     """
-    import threading
-    from concurrent.futures import ThreadPoolExecutor
-
     import pandas as pd
 
     from sinscli.distributed import execute
     from sinscli.distributed.codecs import Rows
+    from sinscli.drift.sweep_tasks import law_results, sweep_tasks
 
-    # the laws depend on the grid alone (μ = ω h): evaluated in a thread while the points
-    # are simulated (most of their time is spent in numpy, which lets the other run)
-    stop = threading.Event()
-    with ThreadPoolExecutor(1, thread_name_prefix="sweep-laws") as pool:
-        laws = pool.submit(law_table, cfg, stop)
-        try:
-            results = execute(sweep_tasks(cfg), sweep_point, cfg, Rows, scheduler=scheduler,
-                              parts=parts, progress=progress)
-        except BaseException:
-            stop.set()
-            raise
-        table = laws.result()
-    df = pd.DataFrame([row for rows in results for row in rows])
-    add_laws(df, cfg, table)
+    tasks = sweep_tasks(cfg)
+    results = execute(tasks, sweep_task, cfg, Rows, scheduler=scheduler, parts=parts,
+                      progress=progress, report=report)
+    points = [rows for t, rows in zip(tasks, results) if t.args[0] == "point"]
+    df = pd.DataFrame([row for rows in points for row in rows])
+    add_laws(df, cfg, law_results(cfg, tasks, results))
     return df
 
 
@@ -236,6 +224,11 @@ def _laws(m, mu, eps, a, stop=None):
         law2[block] = t["d2"]
         law[block] = t["d2"] + t["d4"] + t["d6"] + t["d8"]
     return law, law2
+
+
+#: the split of a sweep into tasks, recorded in its partial-results store (the law tasks
+#: are not kept there: a resumed sweep evaluates them again)
+SPLIT = "one task per (amplitude, epsilon, point)"
 
 
 def law_table(cfg: SweepConfig, stop=None) -> dict | None:
