@@ -1,124 +1,192 @@
-"""Sweeps on Dask: the Fig. 5 sweep (configs/thesis/fig5.yaml: 61 mu points x 5 methods,
-one task per point) and the large one (configs/thesis/all_methods.yaml: 61 points x every
-method) run in this process (the baseline, measured here in the same run) and on
-``--scheduler processes`` (a LocalCluster of one worker per core: 2 here), both through
-run_sweep with the partial-results store as the command uses it; wall times (the pool's
-include starting and closing the cluster) and their ratio. Then what Dask adds: the
-start and close of the pool, and the overhead per task (trivial tasks through the same
-runner on a running cluster), from which the break-even size follows.
+"""Studies on a local Dask pool against this process, whole commands as child processes.
+
+For the Fig. 5 sweep (configs/thesis/fig5.yaml: 61 μ points x 5 methods), the
+all-methods sweep (configs/thesis/all_methods.yaml: 61 x 55) and the gyro calibration
+study (configs/thesis/calibration_gyro_rl28.yaml, ``runs`` raised to :data:`STUDY_RUNS`):
+the wall time of the whole command (interpreter start to exit) without ``--scheduler``
+and with ``--scheduler processes``, measured in the same run, the two interleaved, medians
+of :data:`REPEATS`; their ratio against the targets (>= 1.7x for the large jobs, never
+slower for the small one); the outputs compared byte for byte; the command's peak
+memory (``os.wait4``: the largest of the command and the processes it waited for, the
+Dask workers included) and each worker's own peak, as the command reports it.
+
+Then where the serial all-methods sweep's time goes, in a child that times the phases of
+the very same command: imports, the integration kernels (``advance``), the gyro records,
+the slope fits, the rest of the points (attitude read-out, Python), the drift laws (in a
+thread beside the points), the model fits and the writing; target: the kernels take at
+least half the wall time. Timings are printed, never asserted (a shared machine).
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
+import re
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-FIG5 = REPO / "configs" / "thesis" / "fig5.yaml"
-ALL = REPO / "configs" / "thesis" / "all_methods.yaml"
+THESIS = REPO / "configs" / "thesis"
+REPEATS = 3
+#: runs per method x case of the study (200 in the config: under a second, in-process)
+STUDY_RUNS = 5000
+JOBS = (
+    ("Fig. 5 sweep (fig5.yaml)", ["sweep-coning", "-c", THESIS / "fig5.yaml"],
+     ["out.parquet", "out.fits.yaml"], None),
+    ("all-methods sweep (all_methods.yaml)", ["sweep-coning", "-c", THESIS / "all_methods.yaml"],
+     ["out.parquet", "out.fits.yaml"], 1.7),
+    (f"gyro calibration study (runs={STUDY_RUNS})",
+     ["calibrate", "--study", "-c", THESIS / "calibration_gyro_rl28.yaml", "--seed", "1",
+      "--set", f"runs={STUDY_RUNS}"], ["out.parquet", "out.summary.yaml"], 1.7),
+)
+_POOL = re.compile(r"pool ready after ([0-9.]+) s .*workers' peak memory ([0-9., ]+) MB")
 
 
-def _sweep(config: Path, scheduler) -> tuple[float, object]:
-    from sinscli.config import load_config
-    from sinscli.drift.sweep import SweepConfig, run_sweep, sweep_parts
+def _command(argv, folder: Path, extra=()) -> dict:
+    """Run ``sinscli argv -o out.parquet`` in ``folder``: wall (s), peak RSS (MB, wait4),
+    the pool's start-up and workers' peaks from its report line, the outputs' digests."""
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    cmd = [sys.executable, "-m", "sinscli", *map(str, argv), *extra, "-o", "out.parquet",
+           "--force"]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=folder, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    err = proc.stderr.read().decode()
+    _, status, use = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode:
+        raise RuntimeError(f"{' '.join(map(str, cmd))} failed:\n{err}")
+    m = _POOL.search(err)
+    line = next((ln for ln in err.splitlines() if ": ran " in ln), "")
+    return {"wall": wall, "rss": use.ru_maxrss / 1024, "line": line,
+            "start": float(m[1]) if m else None,
+            "workers": [float(x) for x in m[2].split(",")] if m else []}
 
-    cfg = load_config(config, SweepConfig)
+
+def _digests(folder: Path, names) -> dict:
+    return {n: hashlib.sha256((folder / n).read_bytes()).hexdigest() for n in names}
+
+
+def _compare(name, argv, files, target) -> None:
+    runs = {"serial": [], "processes": []}
+    same = True
     with tempfile.TemporaryDirectory() as d:
-        parts = sweep_parts(cfg, Path(d) / "sweep.parquet")
+        a, b = Path(d) / "serial", Path(d) / "processes"
+        a.mkdir()
+        b.mkdir()
+        for _ in range(REPEATS):                      # interleaved: load drifts alike
+            runs["serial"].append(_command(argv, a))
+            runs["processes"].append(_command(argv, b, ["--scheduler", "processes"]))
+            same = same and _digests(a, files) == _digests(b, files)
+    t_s = statistics.median(r["wall"] for r in runs["serial"])
+    t_p = statistics.median(r["wall"] for r in runs["processes"])
+    ratio = t_s / t_p
+    verdict = (f"target >= {target}x: {'met' if ratio >= target else 'NOT met'}" if target
+               else f"target: not slower ({'met' if ratio >= 0.95 else 'NOT met'}, 5% noise)")
+    print(f"{name}: serial {t_s:6.2f} s, processes {t_p:6.2f} s -> {ratio:4.2f}x "
+          f"(median of {REPEATS}, whole command) {verdict}; outputs identical: {same}")
+    last = runs["processes"][-1]
+    print(f"  processes: {last['line'].split(': ', 1)[-1]}")
+    starts = [r["start"] for r in runs["processes"] if r["start"] is not None]
+    if starts:
+        s = statistics.median(starts)
+        print(f"  pool start-up (cluster and workers' imports and kernels) {s:.2f} s = "
+              f"{s / t_p:.0%} of the processes wall")
+    rss_s = statistics.median(r["rss"] for r in runs["serial"])
+    rss_p = statistics.median(r["rss"] for r in runs["processes"])
+    workers = last["workers"]
+    print(f"  peak RSS (wait4: the largest of the command and its waited-for descendants): "
+          f"serial {rss_s:.0f} MB, processes {rss_p:.0f} MB; the workers' own peaks "
+          f"{', '.join(f'{w:.0f}' for w in workers) or '-'} MB (sum with the command: "
+          f"<= {rss_p + sum(workers):.0f} MB)")
+
+
+#: run in a child: the serial all-methods command with its phases timed
+PHASES = r"""
+import importlib, sys, threading, time, collections
+t_start = time.perf_counter()
+T = collections.defaultdict(float)
+
+def wrap(mod, name, key):
+    real = getattr(mod, name)
+    def timed(*a, **k):
         t0 = time.perf_counter()
-        df = run_sweep(cfg, scheduler=scheduler, parts=parts)
+        try:
+            return real(*a, **k)
+        finally:
+            T[key, threading.current_thread().name == "MainThread"] += time.perf_counter() - t0
+    setattr(mod, name, timed)
+
+import sinscli.cli.main
+for m in ("sinscli.drift.sweep", "sinscli.drift.measure", "sinscli.motion", "sinscli.io"):
+    importlib.import_module(m)
+T["imports", True] = time.perf_counter() - t_start
+sw = sys.modules["sinscli.drift.sweep"]
+wrap(importlib.import_module("sinscli.integrators.integrate"), "advance", "kernels")
+wrap(sys.modules["sinscli.motion"], "gyro_samples", "gyro records")
+wrap(sys.modules["sinscli.drift.measure"], "fit_slope", "slope fits")
+wrap(sw, "sweep_point", "points")
+wrap(sw, "_laws", "laws")
+wrap(sw, "fit_models", "model fits")
+import sinscli.io as io
+wrap(io, "write_table", "writing")
+wrap(io, "write_yaml_artefact", "writing")
+sys.argv = ["sinscli", *sys.argv[1:]]
+try:
+    sinscli.cli.main.main()
+except SystemExit:
+    pass
+T["total", True] = time.perf_counter() - t_start
+print(repr(dict(T)))
+"""
+
+
+def _phases() -> None:
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        res = subprocess.run([sys.executable, "-c", PHASES, "sweep-coning", "-c",
+                              str(THESIS / "all_methods.yaml"), "-o", "out.parquet", "-q"],
+                             cwd=d, env=env, capture_output=True, text=True)
         wall = time.perf_counter() - t0
-        parts.discard()
-    return wall, df
-
-
-def _noop(shared, i):
-    return [{"i": i}]
-
-
-def _trivial(address: str, n: int) -> float:
-    """Wall time of ``n`` trivial tasks through sinscli's runner on a running cluster."""
-    from sinscli.distributed import Task, execute, parse_scheduler
-    from sinscli.distributed.codecs import Rows
-
-    tasks = [Task(f"t{i:05d}", str(i), (i,)) for i in range(n)]
-    t0 = time.perf_counter()
-    execute(tasks, _noop, None, Rows, scheduler=parse_scheduler(address))
-    return time.perf_counter() - t0
-
-
-def _pool_start_close() -> tuple[float, float, str]:
-    import logging
-
-    import dask
-    from dask.distributed import Client, LocalCluster
-
-    from sinscli.distributed.scheduler import local_cores
-
-    from sinscli.distributed.dask_backend import NANNY_ENV
-
-    t0 = time.perf_counter()
-    with dask.config.set(NANNY_ENV):                     # as the command starts its pool
-        cluster = LocalCluster(n_workers=local_cores(), threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None,
-                               silence_logs=logging.ERROR,
-                               scheduler_kwargs={"dashboard": False,
-                                                 "dashboard_address": "127.0.0.1:0"})
-    client = Client(cluster)
-    client.wait_for_workers(local_cores())
-    start = time.perf_counter() - t0
-    return start, cluster, client
+    if res.returncode:
+        raise RuntimeError(res.stderr)
+    t = eval(res.stdout.strip().splitlines()[-1])         # our own child's repr
+    main = {k: v for (k, here), v in t.items() if here}
+    side = {k: v for (k, here), v in t.items() if not here}
+    kernels = main.get("kernels", 0.0)
+    rest_points = main["points"] - kernels - main.get("gyro records", 0) - main.get("slope fits", 0)
+    named = (main["imports"] + main["points"] + main.get("model fits", 0)
+             + main.get("writing", 0))
+    print(f"serial all-methods sweep, whole command {wall:.2f} s (child's own clock "
+          f"{main['total']:.2f} s): kernels {kernels:.2f} s = {kernels / wall:.0%} of the "
+          f"wall (target >= 50%: {'met' if kernels >= wall / 2 else 'NOT met'})")
+    print(f"  the rest: interpreter + imports {main['imports'] + wall - main['total']:.2f} s, "
+          f"gyro records {main.get('gyro records', 0):.2f} s, slope fits "
+          f"{main.get('slope fits', 0):.2f} s, the points' other work (attitude read-out, "
+          f"windows, Python) {rest_points:.2f} s, model fits {main.get('model fits', 0):.2f} s, "
+          f"writing {main.get('writing', 0):.2f} s, the rest (store, law waits, "
+          f"assembling) {main['total'] - named:.2f} s")
+    print(f"  beside, in a thread: the drift laws {side.get('laws', 0):.2f} s "
+          f"(their time in the points' thread's wall shows as GIL contention)")
 
 
 def main() -> None:
-    from sinscli.distributed import parse_scheduler
+    from sinscli.distributed.scheduler import local_cores
 
-    pool = parse_scheduler("processes")
-    print(f"{pool.workers} worker process(es) on {os.cpu_count()} core(s); load average "
+    print(f"{local_cores()} worker process(es) on {os.cpu_count()} core(s); load average "
           f"{os.getloadavg()[0]:.2f} at the start (other work on the machine skews the times)")
-    _sweep(FIG5, None)                                        # warm imports and kernels
-    rows = {}
-    for name, config, repeats in (("Fig. 5 sweep (fig5.yaml)", FIG5, 3),
-                                  ("large sweep (all_methods.yaml)", ALL, 1)):
-        inproc = [_sweep(config, None) for _ in range(repeats)]
-        local = [_sweep(config, pool) for _ in range(repeats)]
-        t_in = statistics.median(t for t, _ in inproc)
-        t_pool = statistics.median(t for t, _ in local)
-        same = all(df.equals(inproc[0][1]) for _, df in local)
-        n_tasks = inproc[0][1][["amplitude", "epsilon", "mu"]].drop_duplicates().shape[0]
-        rows[name] = (t_in, t_pool, n_tasks)
-        print(f"{name}: {len(inproc[0][1])} drifts in {n_tasks} tasks; in-process "
-              f"{t_in:6.2f} s (baseline), processes {t_pool:6.2f} s -> speed-up "
-              f"{t_in / t_pool:4.2f}x (median of {repeats}); tables identical: {same}")
-
-    start, cluster, client = _pool_start_close()
-    try:
-        address = cluster.scheduler_address
-        _trivial(address, 20)                                 # warm the workers
-        t_few = statistics.median(_trivial(address, 10) for _ in range(3))
-        t_many = statistics.median(_trivial(address, 410) for _ in range(3))
-    finally:
-        t0 = time.perf_counter()
-        client.close()
-        cluster.close()
-        close = time.perf_counter() - t0
-    per_task = (t_many - t_few) / 400
-    print(f"Dask adds: pool start {start:.2f} s + close {close:.2f} s, and "
-          f"{per_task * 1e3:.2f} ms per task (400 trivial tasks through the runner: "
-          f"submit, run, gather, decode)")
-    t_in, t_pool, n = rows["Fig. 5 sweep (fig5.yaml)"]
-    fixed = t_pool - t_in / pool.workers
-    print(f"Fig. 5: {t_in / n * 1e3:.1f} ms of work per task on average; the pool's fixed "
-          f"cost in that run (its wall minus the in-process wall / {pool.workers}) "
-          f"{fixed:.2f} s, worker start-up (imports, cached kernels) included")
-    if pool.workers > 1:
-        gain = 1 - 1 / pool.workers
-        print(f"break-even: the pool pays once the in-process run takes more than about "
-              f"{fixed / gain:.1f} s (fixed cost / (1 - 1/{pool.workers})), with tasks well "
-              f"above {per_task * 1e3:.1f} ms each")
+    with tempfile.TemporaryDirectory() as d:
+        _command(JOBS[0][1], Path(d))                           # warm the kernel cache
+    for name, argv, files, target in JOBS:
+        _compare(name, argv, files, target)
+    _phases()
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
 
 
 if __name__ == "__main__":

@@ -57,6 +57,32 @@ def drift_slope(t: np.ndarray, err: np.ndarray, period: float | None,
 
 def fit_slope(t: np.ndarray, err: np.ndarray, period: float | None, harmonics: int = 3):
     """:func:`drift_slope` on instants already chosen (:func:`slope_rows`)."""
+    design, gram, gram_pinv = _design(t, period, harmonics)
+    try:
+        coef = np.linalg.solve(gram, design.T @ err)
+    except np.linalg.LinAlgError:
+        coef = np.linalg.lstsq(design, err, rcond=None)[0]
+    resid = err - design @ coef
+    dof = max(len(t) - design.shape[1], 1)
+    cov = gram_pinv * (resid @ resid) / dof
+    return float(coef[1]), float(np.sqrt(max(cov[1, 1], 0.0)))
+
+
+#: :func:`_design` of the last instants fitted: the methods of a sweep point that share
+#: an update interval fit on the very same instants (a third of a point's time otherwise)
+_DESIGNS: dict = {}
+_DESIGNS_MAX = 16
+
+
+def _design(t: np.ndarray, period: float | None, harmonics: int):
+    """(design (n, 2 + 2·harmonics kept), its Gram matrix, the Gram's pseudo-inverse) of
+    the slope fit on instants ``t`` (read-only; computed as the fit always did, so the
+    fit's numbers are the same whether they were kept or not)."""
+    t = np.asarray(t, float)
+    key = (t.tobytes(), period, harmonics)
+    hit = _DESIGNS.get(key)
+    if hit is not None:
+        return hit
     cols = []
     if period is not None:
         w = 2.0 * np.pi / period
@@ -71,14 +97,13 @@ def fit_slope(t: np.ndarray, err: np.ndarray, period: float | None, harmonics: i
     # normal equations: the columns (1, centred t, harmonics over whole periods) are
     # nearly orthogonal, so this is as accurate as an SVD and ~10x cheaper
     gram = design.T @ design
-    try:
-        coef = np.linalg.solve(gram, design.T @ err)
-    except np.linalg.LinAlgError:
-        coef = np.linalg.lstsq(design, err, rcond=None)[0]
-    resid = err - design @ coef
-    dof = max(len(t) - design.shape[1], 1)
-    cov = np.linalg.pinv(gram) * (resid @ resid) / dof
-    return float(coef[1]), float(np.sqrt(max(cov[1, 1], 0.0)))
+    hit = (design, gram, np.linalg.pinv(gram))
+    for a in hit:
+        a.setflags(write=False)
+    while len(_DESIGNS) >= _DESIGNS_MAX:
+        _DESIGNS.pop(next(iter(_DESIGNS)), None)
+    _DESIGNS[key] = hit
+    return hit
 
 
 @dataclass(frozen=True)
