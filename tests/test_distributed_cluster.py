@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from children import default_sigint
+from sinscli.distributed.scheduler import local_cores
 
 pytest.importorskip("distributed")           # `make test` installs it (the test extra)
 
@@ -35,11 +36,17 @@ STUDY_FILES = ["st.parquet", "st.summary.yaml"]
 STEP_S = 120
 
 
-def sinscli(folder: Path, *argv) -> None:
+#: a pool even for the small jobs here (they would run in-process: too small to pay)
+POOL = dict(os.environ, SINSCLI_POOL_MIN_S="0")
+
+
+def sinscli(folder: Path, *argv, env=None) -> str:
     res = subprocess.run([sys.executable, "-m", "sinscli", *map(str, argv)], cwd=folder,
-                         capture_output=True, text=True, timeout=STEP_S * 3)
+                         capture_output=True, text=True, timeout=STEP_S * 3, env=env)
     assert res.returncode == 0, res.stderr
-    assert res.stderr == "", res.stderr                # -q: no Dask chatter either
+    if "-q" in argv:
+        assert res.stderr == "", res.stderr            # -q: no Dask chatter either
+    return res.stderr
 
 
 def digests(folder: Path, names) -> dict:
@@ -100,11 +107,31 @@ def reference(tmp_path_factory):
 
 
 def test_processes_pool_gives_the_in_process_bytes(reference, tmp_path):
-    sinscli(tmp_path, *SWEEP, "--scheduler", "processes")
-    sinscli(tmp_path, *STUDY, "--scheduler", "processes", "--batch", "4")
+    sinscli(tmp_path, *SWEEP, "--scheduler", "processes", env=POOL)
+    sinscli(tmp_path, *STUDY, "--scheduler", "processes", "--batch", "4", env=POOL)
     assert digests(tmp_path, SWEEP_FILES) == reference["sweep"]
     assert digests(tmp_path, STUDY_FILES) == reference["study"]
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(SWEEP_FILES + STUDY_FILES)
+
+
+def test_the_pool_runs_bundles_and_this_process_helps_while_it_starts(reference, tmp_path):
+    """The report line of a pool run: its workers, how many tasks this process ran while
+    the pool started, the rest in bundles (each task still its own part), the workers'
+    peak memory; and the bytes of the in-process run."""
+    import re
+
+    err = sinscli(tmp_path, *[a for a in SWEEP if a != "-q"], "--scheduler", "processes",
+                  env=POOL)
+    line = next((ln for ln in err.splitlines() if ln.startswith("sweep-coning: ran on ")), err)
+    m = re.fullmatch(r"sweep-coning: ran on processes: (\d) worker\(s\) \((\d) used\), pool ready after "
+                     r"[0-9.]+ s \(this process ran (\d+) of (\d+) tasks meanwhile\), then "
+                     r"(\d+) tasks in (\d+) bundles; workers' peak memory [0-9, ]+ MB", line)
+    assert m, line
+    workers, used, here, total, rest, n_bundles = map(int, m.groups())
+    assert 1 <= used <= workers <= local_cores()
+    assert here + rest == total == 8 + 2                        # the points, the laws
+    assert 1 <= n_bundles <= max(rest, 1)
+    assert digests(tmp_path, SWEEP_FILES) == reference["sweep"]
 
 
 def test_tcp_scheduler_gives_the_in_process_bytes(cluster, reference, tmp_path):

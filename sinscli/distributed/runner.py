@@ -161,7 +161,8 @@ def on_dask(tasks: list[Task], fn, shared, scheduler, accept) -> str:
             state["pool"], state["start_s"] = pool, time.perf_counter() - t0
             with lock:
                 rest, queue[:] = list(queue), []
-            state["bundles"] = bundles(rest, pool.workers())
+            state["workers"] = pool.workers()
+            state["bundles"] = bundles(rest, state["workers"])
             state["futures"] = pool.submit(state["bundles"], fn, shared)
         except BaseException as exc:
             state["error"] = exc
@@ -200,7 +201,8 @@ def on_dask(tasks: list[Task], fn, shared, scheduler, accept) -> str:
                 state["pool"].close()
     n = sum(len(b) for b in state["bundles"])
     rss = ", ".join(f"{w['rss_mb']:.0f}" for w in sorted(use.values(), key=lambda w: w["pid"]))
-    return (f"ran on {scheduler.text}: {len(use)} worker(s), pool ready after "
+    return (f"ran on {scheduler.text}: {state['workers']} worker(s) ({len(use)} used), "
+            f"pool ready after "
             f"{state['start_s']:.2f} s (this process ran {here} of {len(tasks)} tasks "
             f"meanwhile), then {n} tasks in {len(state['bundles'])} bundles; workers' peak "
             f"memory {rss or '-'} MB")
