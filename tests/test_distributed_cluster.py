@@ -123,7 +123,8 @@ def test_the_pool_runs_bundles_and_this_process_helps_while_it_starts(reference,
     err = sinscli(tmp_path, *[a for a in SWEEP if a != "-q"], "--scheduler", "processes",
                   env=POOL)
     line = next((ln for ln in err.splitlines() if ln.startswith("sweep-coning: ran on ")), err)
-    m = re.fullmatch(r"sweep-coning: ran on processes: (\d) worker\(s\) \((\d) used\), pool ready after "
+    m = re.fullmatch(r"sweep-coning: ran on processes: (\d) worker\(s\) \((\d) used\), "
+                     r"pool ready after "
                      r"[0-9.]+ s \(this process ran (\d+) of (\d+) tasks meanwhile\), then "
                      r"(\d+) tasks in (\d+) bundles; workers' peak memory [0-9, ]+ MB", line)
     assert m, line

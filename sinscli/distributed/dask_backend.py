@@ -5,7 +5,8 @@ and only when a scheduler is asked for.
 worker process per core, at most one per task, no dashboard, workers ignoring SIGINT and
 without Dask's malloc setting, see :data:`NANNY_ENV`) and closes it at the end;
 ``tcp://HOST:PORT`` connects a client to an existing scheduler and leaves it running.
-Tasks are submitted at once and collected as they finish (``as_completed``); a task whose
+The runner's bundles of tasks (:func:`sinscli.distributed.planner.bundles`) are submitted
+at once, the dearest first, and collected as they finish (``as_completed``); a bundle whose
 worker dies is run again by Dask on another worker (its first result is the one kept).
 """
 
