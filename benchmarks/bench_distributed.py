@@ -3,7 +3,7 @@
 For the Fig. 5 sweep (configs/thesis/fig5.yaml: 61 μ points x 5 methods), the
 all-methods sweep (configs/thesis/all_methods.yaml: 61 x 55) and the gyro calibration
 study (configs/thesis/calibration_gyro_rl28.yaml, ``runs`` raised to :data:`STUDY_RUNS`):
-the wall time of the whole command (interpreter start to exit) without ``--scheduler``
+the wall time (and CPU time: cores used) of the whole command without ``--scheduler``
 and with ``--scheduler processes``, measured in the same run, the two interleaved, medians
 of :data:`REPEATS`; their ratio against the targets (>= 1.7x for the large jobs, never
 slower for the small one); the outputs compared byte for byte; the command's peak
@@ -64,6 +64,7 @@ def _command(argv, folder: Path, extra=()) -> dict:
     m = _POOL.search(err)
     line = next((ln for ln in err.splitlines() if ": ran " in ln), "")
     return {"wall": wall, "rss": use.ru_maxrss / 1024, "line": line,
+            "cpu": use.ru_utime + use.ru_stime,
             "start": float(m[1]) if m else None,
             "workers": [float(x) for x in m[2].split(",")] if m else []}
 
@@ -90,8 +91,14 @@ def _compare(name, argv, files, target) -> None:
                else f"target: not slower ({'met' if ratio >= 0.95 else 'NOT met'}, 5% noise)")
     print(f"{name}: serial {t_s:6.2f} s, processes {t_p:6.2f} s -> {ratio:4.2f}x "
           f"(median of {REPEATS}, whole command) {verdict}; outputs identical: {same}")
-    last = runs["processes"][-1]
-    print(f"  processes: {last['line'].split(': ', 1)[-1]}")
+    pooled = [r for r in runs["processes"] if r["start"] is not None]
+    last = (pooled or runs["processes"])[-1]
+    print(f"  processes: the pool ran {len(pooled)} of {REPEATS} times; "
+          f"{last['line'].split(': ', 1)[-1]}")
+    for key, rs in runs.items():
+        cpu = statistics.median(r["cpu"] for r in rs)
+        print(f"  {key}: CPU {cpu:.2f} s (the command and its workers, wait4) = "
+              f"{cpu / statistics.median(r['wall'] for r in rs):.2f} cores used on average")
     starts = [r["start"] for r in runs["processes"] if r["start"] is not None]
     if starts:
         s = statistics.median(starts)

@@ -10,7 +10,8 @@ import pytest
 
 from sinscli.distributed import Task, execute
 from sinscli.distributed.codecs import Rows
-from sinscli.distributed.planner import POOL_MIN_S, bundles, pool_min_seconds, use_pool
+from sinscli.distributed.planner import POOL_MIN_S, bundles, idle_cores, pool_min_seconds, \
+    use_pool
 from test_distributed import STUDY, STUDY_FILES, SWEEP, SWEEP_FILES, digests, invoke
 
 
@@ -41,16 +42,27 @@ def test_cheap_tasks_make_fewer_bundles():
 def test_pool_threshold_and_its_override(monkeypatch):
     monkeypatch.delenv("SINSCLI_POOL_MIN_S", raising=False)
     assert pool_min_seconds() == POOL_MIN_S
+    monkeypatch.setattr("sinscli.distributed.planner.idle_cores", lambda: 2.0)
     small, large = _tasks([0.1] * 5), _tasks([1.0] * 5)
     assert use_pool(large)[0] and not use_pool(small)[0]
     assert use_pool(small)[1].startswith("ran in this process: ~0.5 s of work")
+    monkeypatch.setattr("sinscli.distributed.planner.idle_cores", lambda: 0.4)
+    busy = use_pool(large)
+    assert not busy[0] and "only 0.4 core(s) of" in busy[1]
     monkeypatch.setenv("SINSCLI_POOL_MIN_S", "0")
-    assert use_pool(small)[0]
+    assert use_pool(small)[0] and use_pool(large)[0]
     monkeypatch.setenv("SINSCLI_POOL_MIN_S", "soon")
     from sinscli.distributed.scheduler import DistributedError
 
     with pytest.raises(DistributedError, match="SINSCLI_POOL_MIN_S='soon'"):
         pool_min_seconds()
+
+
+def test_idle_cores_are_a_share_of_the_cores():
+    import os
+
+    idle = idle_cores(0.05)
+    assert idle is None or 0.0 <= idle <= (os.cpu_count() or 1)
 
 
 def _square(shared, i):

@@ -5,9 +5,9 @@ this process's time (its command's cost model, e.g. gyro samples x methods for a
 point). From them:
 
 - :func:`use_pool`: a ``processes`` pool is started only when the whole job is worth
-  more than :func:`pool_min_seconds` of work; a smaller one runs in this process (a pool
-  costs ~1.5 s to start on 2 cores — its workers' imports and cached kernels — and would
-  make it slower, never faster);
+  more than :func:`pool_min_seconds` of work and the machine has idle cores for it; else
+  the job runs in this process (a pool costs ~1.5 s to start on 2 cores — its workers'
+  imports and cached kernels — and would make a small job slower, never faster);
 - :func:`bundles`: the tasks handed to Dask are grouped into bundles of about equal cost
   (longest task first to the least loaded bundle), a few per worker — so each Dask task is
   far above its ~4 ms overhead, and the workers still finish together;
@@ -55,13 +55,52 @@ def total_cost(tasks) -> float:
     return float(sum(t.cost for t in tasks))
 
 
-def use_pool(tasks) -> tuple[bool, str]:
-    """(start the ``processes`` pool?, why) for the tasks still to run."""
+def use_pool(tasks, workers: int = 2) -> tuple[bool, str]:
+    """(start the ``processes`` pool of ``workers``?, why) for the tasks still to run.
+
+    No pool for less than :func:`pool_min_seconds` of estimated work, nor when the
+    machine's cores are busy with other work (fewer than :data:`MIN_IDLE_CORES` idle over
+    :data:`IDLE_WINDOW_S`): the workers would only share this command's cores, at the cost
+    of their start-up. SINSCLI_POOL_MIN_S=0 always starts it."""
     est, least = total_cost(tasks), pool_min_seconds()
-    if est >= least:
-        return True, f"~{est:.1f} s of work"
-    return False, (f"ran in this process: ~{est:.1f} s of work, too little to pay for a "
-                   f"local pool (it pays from ~{least:g} s; SINSCLI_POOL_MIN_S=0 forces it)")
+    if least == 0:
+        return True, ""
+    if est < least:
+        return False, (f"ran in this process: ~{est:.1f} s of work, too little to pay for a "
+                       f"local pool (it pays from ~{least:g} s; SINSCLI_POOL_MIN_S=0 "
+                       "forces it)")
+    idle = idle_cores()
+    if workers > 1 and idle is not None and idle < MIN_IDLE_CORES:
+        return False, (f"ran in this process: ~{est:.1f} s of work, but only {idle:.1f} "
+                       f"core(s) of {os.cpu_count()} idle (other work on the machine): a "
+                       "pool would share them (SINSCLI_POOL_MIN_S=0 forces it)")
+    return True, ""
+
+
+#: a pool is started only if at least this many cores are idle
+MIN_IDLE_CORES = 1.5
+#: over this long (s), from /proc/stat
+IDLE_WINDOW_S = 0.15
+
+
+def idle_cores(window: float = IDLE_WINDOW_S) -> float | None:
+    """Cores left idle by every process over the next ``window`` s (/proc/stat), or None
+    where that cannot be read."""
+    import time
+
+    def sample():
+        with open("/proc/stat") as f:
+            fields = [float(x) for x in f.readline().split()[1:]]
+        return fields[3] + fields[4], sum(fields[:8])     # idle + iowait, all but guests
+    try:
+        idle0, total0 = sample()
+        time.sleep(window)
+        idle1, total1 = sample()
+    except (OSError, ValueError, IndexError):
+        return None
+    if total1 <= total0:
+        return None
+    return (idle1 - idle0) / (total1 - total0) * (os.cpu_count() or 1)
 
 
 def bundles(tasks, workers: int, per_worker: int = BUNDLES_PER_WORKER) -> list[list]:

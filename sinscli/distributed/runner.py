@@ -91,7 +91,8 @@ def execute(tasks: list[Task], fn: Callable, shared, codec, scheduler=None, part
         elif todo:
             from sinscli.distributed.planner import use_pool
 
-            pool, line = use_pool(todo) if scheduler.kind == "processes" else (True, "")
+            pool, line = (use_pool(todo, scheduler.workers or 1)
+                          if scheduler.kind == "processes" else (True, ""))
             if pool:
                 line = on_dask(todo, fn, shared, scheduler, accept)
             else:
