@@ -134,13 +134,14 @@ def bundles(tasks, workers: int, per_worker: int = BUNDLES_PER_WORKER) -> list[l
 def run_bundle(fn, shared, arg_lists) -> tuple[list, dict]:
     """On a worker: ``[fn(shared, *args) for args in arg_lists]`` and the worker's own
     resource use so far (``pid``, ``rss_mb`` peak resident memory in MB, ``cpu_s`` user +
-    system CPU seconds) and the bundle's wall time (``busy_s``), so the command can report what its workers used."""
+    system CPU seconds) and the bundle's wall and CPU time (``busy_s``, ``busy_cpu_s``), so the command can report what its workers used."""
     import resource
     import time
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     results = [fn(shared, *args) for args in arg_lists]
     use = resource.getrusage(resource.RUSAGE_SELF)
     return results, {"pid": os.getpid(), "rss_mb": use.ru_maxrss / 1024.0,
                      "cpu_s": use.ru_utime + use.ru_stime,
-                     "busy_s": time.perf_counter() - t0}
+                     "busy_s": time.perf_counter() - t0,
+                     "busy_cpu_s": time.process_time() - c0}
