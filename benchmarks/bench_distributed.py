@@ -4,8 +4,9 @@ For the Fig. 5 sweep (configs/thesis/fig5.yaml: 61 μ points x 5 methods), the
 all-methods sweep (configs/thesis/all_methods.yaml: 61 x 55) and the gyro calibration
 study (configs/thesis/calibration_gyro_rl28.yaml, ``runs`` raised to :data:`STUDY_RUNS`):
 the wall time (and CPU time: cores used) of the whole command without ``--scheduler``
-and with ``--scheduler processes``, measured in the same run, the two interleaved, medians
-of :data:`REPEATS`; their ratio against the targets (>= 1.7x for the large jobs, never
+and with ``--scheduler processes`` (which may decide to run in-process: too small a job,
+or no idle cores) and with the pool forced (``SINSCLI_POOL_MIN_S=0``), measured in the
+same run, interleaved, medians of :data:`REPEATS`; their ratio against the targets (>= 1.7x for the large jobs, never
 slower for the small one); the outputs compared byte for byte; the command's peak
 memory (``os.wait4``: the largest of the command and the processes it waited for, the
 Dask workers included) and each worker's own peak, as the command reports it.
@@ -46,10 +47,10 @@ JOBS = (
 _POOL = re.compile(r"pool ready after ([0-9.]+) s .*workers' peak memory ([0-9., ]+) MB")
 
 
-def _command(argv, folder: Path, extra=()) -> dict:
+def _command(argv, folder: Path, extra=(), **env) -> dict:
     """Run ``sinscli argv -o out.parquet`` in ``folder``: wall (s), peak RSS (MB, wait4),
     the pool's start-up and workers' peaks from its report line, the outputs' digests."""
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = dict(os.environ, PYTHONPATH=str(REPO), **env)
     cmd = [sys.executable, "-m", "sinscli", *map(str, argv), *extra, "-o", "out.parquet",
            "--force"]
     t0 = time.perf_counter()
@@ -74,23 +75,28 @@ def _digests(folder: Path, names) -> dict:
 
 
 def _compare(name, argv, files, target) -> None:
-    runs = {"serial": [], "processes": []}
+    runs = {"serial": [], "processes": [], "pool forced": []}
     same = True
+    pool = ["--scheduler", "processes"]
     with tempfile.TemporaryDirectory() as d:
-        a, b = Path(d) / "serial", Path(d) / "processes"
-        a.mkdir()
-        b.mkdir()
+        a, b, c = Path(d) / "serial", Path(d) / "processes", Path(d) / "forced"
+        for x in (a, b, c):
+            x.mkdir()
         for _ in range(REPEATS):                      # interleaved: load drifts alike
             runs["serial"].append(_command(argv, a))
-            runs["processes"].append(_command(argv, b, ["--scheduler", "processes"]))
-            same = same and _digests(a, files) == _digests(b, files)
+            runs["processes"].append(_command(argv, b, pool))
+            runs["pool forced"].append(_command(argv, c, pool, SINSCLI_POOL_MIN_S="0"))
+            same = same and _digests(a, files) == _digests(b, files) == _digests(c, files)
     t_s = statistics.median(r["wall"] for r in runs["serial"])
     t_p = statistics.median(r["wall"] for r in runs["processes"])
+    t_f = statistics.median(r["wall"] for r in runs["pool forced"])
     ratio = t_s / t_p
     verdict = (f"target >= {target}x: {'met' if ratio >= target else 'NOT met'}" if target
                else f"target: not slower ({'met' if ratio >= 0.95 else 'NOT met'}, 5% noise)")
     print(f"{name}: serial {t_s:6.2f} s, processes {t_p:6.2f} s -> {ratio:4.2f}x "
           f"(median of {REPEATS}, whole command) {verdict}; outputs identical: {same}")
+    print(f"  the pool forced (SINSCLI_POOL_MIN_S=0, whatever the size and the machine's "
+          f"load): {t_f:6.2f} s -> {t_s / t_f:4.2f}x")
     pooled = [r for r in runs["processes"] if r["start"] is not None]
     last = (pooled or runs["processes"])[-1]
     print(f"  processes: the pool ran {len(pooled)} of {REPEATS} times; "
@@ -99,16 +105,16 @@ def _compare(name, argv, files, target) -> None:
         cpu = statistics.median(r["cpu"] for r in rs)
         print(f"  {key}: CPU {cpu:.2f} s (the command and its workers, wait4) = "
               f"{cpu / statistics.median(r['wall'] for r in rs):.2f} cores used on average")
-    starts = [r["start"] for r in runs["processes"] if r["start"] is not None]
+    starts = [r["start"] for r in runs["pool forced"] if r["start"] is not None]
     if starts:
         s = statistics.median(starts)
         print(f"  pool start-up (cluster and workers' imports and kernels) {s:.2f} s = "
-              f"{s / t_p:.0%} of the processes wall")
+              f"{s / t_f:.0%} of the forced pool's wall")
     rss_s = statistics.median(r["rss"] for r in runs["serial"])
-    rss_p = statistics.median(r["rss"] for r in runs["processes"])
-    workers = last["workers"]
+    rss_p = statistics.median(r["rss"] for r in runs["pool forced"])
+    workers = runs["pool forced"][-1]["workers"]
     print(f"  peak RSS (wait4: the largest of the command and its waited-for descendants): "
-          f"serial {rss_s:.0f} MB, processes {rss_p:.0f} MB; the workers' own peaks "
+          f"serial {rss_s:.0f} MB, pool forced {rss_p:.0f} MB; the workers' own peaks "
           f"{', '.join(f'{w:.0f}' for w in workers) or '-'} MB (sum with the command: "
           f"<= {rss_p + sum(workers):.0f} MB)")
 

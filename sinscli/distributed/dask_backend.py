@@ -160,6 +160,6 @@ class Pool:
 def open_pool(scheduler: Scheduler, n_tasks: int) -> Pool:
     """Start the ``processes`` pool (at most one worker per task) or connect to the
     ``tcp://`` scheduler."""
-    require_dask(scheduler)
+    require_dask(scheduler, load=True)
     client, cluster = _connect(scheduler, n_tasks)
     return Pool(scheduler, client, cluster)

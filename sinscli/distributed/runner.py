@@ -147,7 +147,8 @@ def in_process(tasks: list[Task], fn, shared, accept) -> None:
 
 def on_dask(tasks: list[Task], fn, shared, scheduler, accept) -> str:
     """The tasks on Dask: this process runs the dearest ones while the pool starts (in
-    a thread, which then hands the rest to the workers in bundles); the report line."""
+    a thread, which then hands the rest to the workers in bundles), at most a worker's
+    share of the estimated cost; the report line."""
     from sinscli.distributed import dask_backend
     from sinscli.distributed.planner import bundles
 
@@ -178,13 +179,15 @@ def on_dask(tasks: list[Task], fn, shared, scheduler, accept) -> str:
             if "error" in state:
                 raise state["error"]
         try:
-            while True:
+            # at most a worker's share: the pool, once up, gets the rest of the job
+            cap, done = sum(t.cost for t in tasks) / ((scheduler.workers or 1) + 1), 0.0
+            while "error" not in state and done < cap:   # a failed start: said at once
                 with lock:
                     task = queue.pop(0) if queue else None
                 if task is None:
                     break
                 accept(task, fn(shared, *task.args))
-                here += 1
+                here, done = here + 1, done + task.cost
             if thread.is_alive():
                 thread.join()
             if "error" in state:

@@ -150,13 +150,20 @@ def probe_tcp(address: str, timeout: float) -> None:
                "scheduler greets at once): not a Dask scheduler, or a hung one")
 
 
-def require_dask(scheduler: Scheduler) -> None:
-    """Refuse, before any work, a scheduler when Dask (with ``distributed``) is missing."""
-    try:
-        import dask  # noqa: F401
-        import distributed  # noqa: F401
-    except ImportError as exc:
-        raise DistributedError(
-            f"Dask is not installed ({exc.name or 'dask'} missing); install it with pip "
-            "install 'sinscli[dask]', or give no scheduler to run in this process",
-            option="scheduler", value=scheduler.text) from None
+def require_dask(scheduler: Scheduler, load: bool = False) -> None:
+    """Refuse, before any work, a scheduler when Dask (with ``distributed``) is missing:
+    found on the path without being imported (a ``processes`` job too small for a pool
+    never pays for importing it), or with ``load`` imported."""
+    import importlib.util
+
+    for name in ("dask", "distributed"):
+        try:
+            if load:
+                __import__(name)
+            elif importlib.util.find_spec(name) is None:      # sys.modules first
+                raise ModuleNotFoundError(name=name)
+        except (ImportError, ValueError) as exc:
+            raise DistributedError(
+                f"Dask is not installed ({getattr(exc, 'name', None) or name} missing); "
+                "install it with pip install 'sinscli[dask]', or give no scheduler to run "
+                "in this process", option="scheduler", value=scheduler.text) from None
