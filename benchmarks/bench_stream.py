@@ -72,8 +72,14 @@ def integrate_cmd(src: Path, out: Path) -> list[str]:
 
 
 def end_to_end(src: Path, repeats: int = 3, extra=()) -> tuple[float, float]:
+    """(median wall s, peak RSS MB) of fresh runs writing a new output each time (the last
+    run's file is removed before, untimed: replacing it would add the file system's
+    freeing of its blocks, ~0.12 s for 230 MB, to the figure)."""
     out = DIR / "attitude.parquet"
-    runs = [_child([*integrate_cmd(src, out), *extra]) for _ in range(repeats)]
+    runs = []
+    for _ in range(repeats):
+        out.unlink(missing_ok=True)
+        runs.append(_child([*integrate_cmd(src, out), *extra]))
     return statistics.median(w for w, _ in runs), max(m for _, m in runs)
 
 

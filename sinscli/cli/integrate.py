@@ -73,7 +73,7 @@ _FILE = click.Path(dir_okay=False, path_type=Path)
               metavar="K", help="Write every K-th update (update 0, the initial attitude, "
                                 "and each K-th after it).")
 @click.option("--batch-rows", type=click.IntRange(min=1024), default=None, metavar="N",
-              help="Rows read per batch (memory is bounded by it) [default: 65536].")
+              help="Rows read per batch (memory is bounded by it) [default: 131072].")
 @click.option("--coning-compensation", "coning_compensation", is_flag=False,
               flag_value="law", default=None, metavar="[MODEL.yaml]",
               help="Estimate coning from the gyros (sliding windows) and subtract the "

@@ -12,8 +12,11 @@ import numpy as np
 
 from sinscli.errors import ArtefactError
 
-#: rows per batch read (a row group of the file is decoded at most once per batch)
-BATCH_ROWS = 1 << 16
+#: rows per batch read (a row group of the file is decoded at most once per batch). 2¹⁷:
+#: on the 1-hour 2 kHz record, `integrate` takes 1.37 s at 252 MB against 1.54 s at 192 MB
+#: with 2¹⁶ (fewer Python steps beside the compiled ones, each taking the GIL) and 1.31 s at
+#: 355 MB with 2¹⁸ (measured, two cores)
+BATCH_ROWS = 1 << 17
 
 
 class TableStream:
