@@ -17,8 +17,9 @@ peak RSS from ``wait4``), medians of repeats:
   seconds of each stage (reading, integrating, output columns, encoding and writing),
   which overlap on two cores;
 - a whole-history stage, ``--coning-compensation`` (a pass of the gyros for the coning
-  estimates, one for the cone axis, then the one that writes): its time against the plain
-  run's in the same process, and its peak RSS on the record and on one twice as long;
+  estimates, one for the cone axis, then the one that writes), on a tenth of the record:
+  its time against the plain run's on that record, and its peak RSS there and on a record
+  twice as long;
 - the kernels with the package folder and ~/.cache read-only (a bind mount in a private
   mount namespace, where the machine allows one).
 
@@ -196,12 +197,16 @@ def main() -> None:
     growth = peak2 / peak - 1
     print(f"twice as long ({2 * hours:g} h): {wall2:.3f} s, peak RSS {peak2:.0f} MB, growth "
           f"{100 * growth:+.1f} % (target < 10 %: {'met' if growth < 0.10 else 'NOT met'})")
+    # the sliding-window coning estimates cost ~10 ms a window (a bounded scalar search of
+    # least-squares fits): a tenth of the record is enough to see time and memory
     comp = ("--coning-compensation",)
-    wall_c, peak_c = end_to_end(src, extra=comp)
-    _, peak_c2 = end_to_end(src2, repeats=1, extra=comp)
-    print(f"with --coning-compensation (three streamed passes): median {wall_c:.3f} s = "
-          f"{wall_c / wall:.2f}x the plain run, peak RSS {peak_c:.0f} MB, twice as long "
-          f"{peak_c2:.0f} MB ({100 * (peak_c2 / peak_c - 1):+.1f} %)")
+    short, short2 = record(hours / 10), record(hours / 5)
+    wall_s, _ = end_to_end(short, repeats=1)
+    wall_c, peak_c = end_to_end(short, repeats=1, extra=comp)
+    _, peak_c2 = end_to_end(short2, repeats=1, extra=comp)
+    print(f"with --coning-compensation (three streamed passes), on {hours / 10:g} h: "
+          f"{wall_c:.3f} s = {wall_c / wall_s:.2f}x the plain run's {wall_s:.3f} s, peak RSS "
+          f"{peak_c:.0f} MB, twice as long {peak_c2:.0f} MB ({100 * (peak_c2 / peak_c - 1):+.1f} %)")
     sys.path.insert(0, str(HERE))
     from peers.pyins_peer import measure_pyins
 
