@@ -13,14 +13,16 @@ all: test
 
 # Two installs: $(BASE), the package and what its commands need (all `make reproduce`
 # needs), and $(STAMP), with the test tools too (pytest, ruff, Dask, ...: the test extra).
+# --no-compile: pip's byte-compiling of every installed module took 22 of 34 s; Python
+# compiles (and caches) only the modules a command imports, once.
 $(BASE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e .
+	$(BIN)/python -m pip install --quiet --no-compile -e .
 	touch $(BASE)
 
 $(STAMP): $(BASE)
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet --no-compile -e '.[test]'
 	touch $(STAMP)
 
 # The kernels compiled ahead of time (sinscli/compiled): rebuilt when a kernel's source, the

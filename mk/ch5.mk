@@ -22,8 +22,10 @@ $(foreach case,fixed_base rotation_x rotation_y rotation_z coning,\
 
 # Alignment errors against their theoretical limits over many seeds (report table
 # ch5_alignment_accuracy).
+# It uses no compiled kernel (tests/test_compiled_kernels.py checks), so with `make -j2` it
+# runs while they are built: the longest artefact (~45 s) off the critical path.
 $(CH5_DIR)/alignment_study.yaml: configs/alignment/study.yaml \
-		$(REFS_configs/alignment/study.yaml) $(SRC_align) | $(BASE) $(KERNELS)
+		$(REFS_configs/alignment/study.yaml) $(SRC_align) | $(BASE)
 	@mkdir -p $(@D)
 	$(SINS) align --study -c $< --seed 1 -o $@ --force --quiet
 

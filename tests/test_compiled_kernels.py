@@ -205,3 +205,21 @@ def test_make_rebuilds_when_any_kernel_source_changes():
     wanted = {m.replace(".", "/") + ".py" for m in build.KERNEL_MODULES}
     wanted |= {f"sinscli/compiled/{f}.py" for f in ("__init__", "build", "guard")}
     assert listed == wanted
+
+
+def test_the_alignment_study_uses_no_kernel(tmp_path):
+    """mk/ch5.mk lets `align --study` run while the kernels are built (make -j2): it must
+    not load any kernel module (it would compile them on numba's JIT meanwhile)."""
+    script = (
+        "import sys\n"
+        "from sinscli.cli.main import cli\n"
+        "cli.main(['align', '--study', '-c', sys.argv[1], '--seed', '1', '--set', 'runs=3',\n"
+        "          '-o', sys.argv[2], '-q'], standalone_mode=False)\n"
+        "import sinscli.compiled as c\n"
+        "print('KERNEL MODULES', sorted({m for m, *_ in c.REGISTRY}))\n")
+    res = subprocess.run([sys.executable, "-c", script, str(REPO / "configs/alignment/study.yaml"),
+                          str(tmp_path / "a.yaml")], capture_output=True, text=True, cwd=REPO,
+                         timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "KERNEL MODULES []" in res.stdout
+    assert "| $(BASE)\n" in (REPO / "mk/ch5.mk").read_text()
