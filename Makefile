@@ -17,7 +17,6 @@ all: test
 # compiles (and caches) only the modules a command imports, once.
 $(BASE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet --no-compile -e .
 	touch $(BASE)
 

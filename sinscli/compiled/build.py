@@ -23,11 +23,11 @@ from pathlib import Path
 
 #: the modules that define kernels (imported by name: they sit in higher layers), in two
 #: groups compiled at once by two processes into one extension each (the compile is
-#: single-threaded: 45 s → 25 s on a bare clone of two cores, measured)
+#: single-threaded: on a bare clone of two cores, 45 s in one process)
 KERNEL_GROUPS = (
     ("sinscli.stream.prepare_kernels", "sinscli.integrators.picard_kernel",
-     "sinscli.integrators.kernels"),
-    ("sinscli.stream.fused_kernel", "sinscli.noise.allan_kernel", "sinscli.drift.jets_kernel",
+     "sinscli.noise.allan_kernel"),
+    ("sinscli.integrators.kernels", "sinscli.stream.fused_kernel", "sinscli.drift.jets_kernel",
      "sinscli.motion.coning_parts"),
 )
 KERNEL_MODULES = tuple(m for group in KERNEL_GROUPS for m in group)
