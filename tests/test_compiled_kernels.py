@@ -223,3 +223,21 @@ def test_the_alignment_study_uses_no_kernel(tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     assert "KERNEL MODULES []" in res.stdout
     assert "| $(BASE)\n" in (REPO / "mk/ch5.mk").read_text()
+
+
+@needs_build
+@pytest.mark.slow
+def test_a_fallback_compiles_the_helpers_it_calls():
+    """A built kernel called with a strided array goes to the JIT, which must find numba
+    dispatchers for the helpers it calls (here chain_dcm -> picard_kernel._is_identity, a
+    plain function while the build serves): the same result as the build's, bit for bit."""
+    from sinscli.integrators import kernels
+
+    rng = np.random.default_rng(3)
+    a = np.linalg.qr(rng.normal(size=(40, 3, 3)))[0]
+    left = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    built = kernels.chain_dcm(np.eye(3), np.ascontiguousarray(a), np.ascontiguousarray(left))
+    strided = np.zeros((40, 3, 6))
+    strided[:, :, ::2] = a
+    jit = kernels.chain_dcm(np.eye(3), strided[:, :, ::2], np.ascontiguousarray(left))
+    assert np.array_equal(built, jit)

@@ -202,15 +202,19 @@ def _fallback(index: int):
     if mode() == "aot":
         raise RuntimeError(f"SINSCLI_KERNELS=aot but {module}.{name} was called with "
                            "arguments its build does not take")
-    if not _state.get("jitted"):
+    # every kernel module imported so far (a module imported after a fallback is pointed
+    # at dispatchers by the next one); a module may hold another's kernels by name
+    done = _state.setdefault("jitted", set())
+    modules = {entry[0] for entry in REGISTRY}
+    if modules - done:
         dispatchers = {i: _jit(i) for i in range(len(REGISTRY))}
-        for mod_name in {entry[0] for entry in REGISTRY}:
+        for mod_name in modules:
             space = vars(sys.modules[mod_name])
             for attr, value in list(space.items()):
                 i = _PUBLIC.get(id(value))
-                if i is not None and REGISTRY[i][0] in sys.modules:
+                if i is not None:
                     space[attr] = dispatchers[i]
-        _state["jitted"] = True
+        done.update(modules)
     return _jit(index)
 
 
