@@ -16,10 +16,8 @@ from __future__ import annotations
 import os
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -29,13 +27,10 @@ REPEATS = 7
 
 
 def _child(cmd, env=None) -> tuple[float, float]:
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise RuntimeError(f"{' '.join(map(str, cmd))} failed: {proc.stderr.read().decode()[-400:]}")
-    return wall, usage.ru_maxrss / 1024
+    sys.path.insert(0, str(HERE))
+    from timing import child
+
+    return child(cmd, env)
 
 
 def main() -> None:

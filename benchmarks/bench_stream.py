@@ -45,14 +45,10 @@ RATE_HZ = 2000
 
 
 def _child(cmd, env=None) -> tuple[float, float]:
-    """(wall s, peak RSS MB) of ``cmd`` run as a child; raises if it fails."""
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise RuntimeError(f"{' '.join(map(str, cmd))} failed: {proc.stderr.read().decode()[-500:]}")
-    return wall, usage.ru_maxrss / 1024
+    sys.path.insert(0, str(HERE))
+    from timing import child
+
+    return child(cmd, env)
 
 
 def record(hours: float) -> Path:

@@ -21,7 +21,6 @@ kept (and stored) by its own id.
 from __future__ import annotations
 
 import heapq
-import math
 import os
 
 #: below this many seconds of estimated work a ``processes`` pool is not started (env
@@ -36,18 +35,9 @@ MIN_BUNDLE_S = 0.05
 
 def pool_min_seconds() -> float:
     """:data:`POOL_MIN_S`, or SINSCLI_POOL_MIN_S (seconds >= 0) when set."""
-    from sinscli.distributed.scheduler import DistributedError
+    from sinscli.distributed.scheduler import env_seconds
 
-    raw = os.environ.get("SINSCLI_POOL_MIN_S")
-    if not raw:
-        return POOL_MIN_S
-    try:
-        value = float(raw)
-    except ValueError:
-        value = -1.0
-    if not (value >= 0 and math.isfinite(value)):
-        raise DistributedError(f"SINSCLI_POOL_MIN_S={raw!r}: give a number of seconds >= 0")
-    return value
+    return env_seconds("SINSCLI_POOL_MIN_S", POOL_MIN_S, zero_ok=True)
 
 
 def total_cost(tasks) -> float:

@@ -69,18 +69,24 @@ def local_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def connect_timeout() -> float:
-    raw = os.environ.get("SINSCLI_SCHEDULER_TIMEOUT")
+def env_seconds(name: str, default: float, zero_ok: bool = False) -> float:
+    """Seconds from environment variable ``name`` (``default`` when unset or empty): a
+    finite number > 0 (≥ 0 with ``zero_ok``), else DistributedError naming the variable."""
+    raw = os.environ.get(name)
     if not raw:
-        return CONNECT_TIMEOUT_S
+        return default
     try:
         value = float(raw)
     except ValueError:
         value = -1.0
-    if not (value > 0 and math.isfinite(value)):
-        raise DistributedError(f"SINSCLI_SCHEDULER_TIMEOUT={raw!r}: give a number of seconds > 0 "
-                               "(finite)")
+    if not ((value >= 0 if zero_ok else value > 0) and math.isfinite(value)):
+        raise DistributedError(f"{name}={raw!r}: give a number of seconds "
+                               f"{'>=' if zero_ok else '>'} 0 (finite)")
     return value
+
+
+def connect_timeout() -> float:
+    return env_seconds("SINSCLI_SCHEDULER_TIMEOUT", CONNECT_TIMEOUT_S)
 
 
 #: what answers at a port, told from its first bytes
