@@ -25,8 +25,10 @@ $(STAMP): $(BASE)
 	touch $(STAMP)
 
 # The kernels compiled ahead of time (sinscli/compiled): rebuilt when a kernel's source, the
-# builder or the install changes, so that no command compiles on its first call.
-KERNELS     := sinscli/compiled/_kernels.json
+# builder or the install changes, so that no command compiles on its first call. numba's
+# ahead-of-time compiler needs a C compiler: without one (or if it fails) the commands run
+# on numba's JIT, as before, and make says so instead of stopping.
+KERNELS     := $(VENV)/.kernels
 KERNEL_SRCS := sinscli/compiled/__init__.py sinscli/compiled/build.py sinscli/compiled/guard.py \
                sinscli/stream/prepare_kernels.py sinscli/integrators/picard_kernel.py \
                sinscli/integrators/kernels.py sinscli/stream/fused_kernel.py \
@@ -34,7 +36,9 @@ KERNEL_SRCS := sinscli/compiled/__init__.py sinscli/compiled/build.py sinscli/co
                sinscli/motion/coning_parts.py
 
 $(KERNELS): $(BASE) $(KERNEL_SRCS)
-	$(BIN)/python -m sinscli.compiled.build
+	$(BIN)/python -m sinscli.compiled.build || echo "sinscli: the kernels were not built" \
+		"ahead of time; commands compile them on numba's JIT on first use instead"
+	touch $(KERNELS)
 
 venv: $(STAMP) $(KERNELS)
 
