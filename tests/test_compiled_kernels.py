@@ -241,3 +241,15 @@ def test_a_fallback_compiles_the_helpers_it_calls():
     strided[:, :, ::2] = a
     jit = kernels.chain_dcm(np.eye(3), strided[:, :, ::2], np.ascontiguousarray(left))
     assert np.array_equal(built, jit)
+
+
+def test_a_bad_kernels_setting_is_one_clear_line(tmp_path):
+    rec = tmp_path / "r.parquet"
+    env = {**os.environ, "SINSCLI_KERNELS": "fast"}
+    res = subprocess.run([sys.executable, "-m", "sinscli", "simulate", "motion", "--set",
+                          "duration=0.1", "-o", str(rec), "-q"], capture_output=True, text=True,
+                         env=env, cwd=tmp_path, timeout=120)
+    assert res.returncode == 1
+    assert res.stderr.strip().splitlines() == [
+        "Error: SINSCLI_KERNELS='fast': use auto, jit or aot (or leave it unset)"]
+    assert not rec.exists()

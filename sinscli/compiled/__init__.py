@@ -46,9 +46,12 @@ _state: dict = {}
 
 def mode() -> str:
     """``auto`` (default), ``jit`` or ``aot``, from ``SINSCLI_KERNELS``."""
-    value = os.environ.get("SINSCLI_KERNELS", "auto").strip().lower() or "auto"
+    raw = os.environ.get("SINSCLI_KERNELS", "auto")
+    value = raw.strip().lower() or "auto"
     if value not in ("auto", "jit", "aot"):
-        raise RuntimeError(f"SINSCLI_KERNELS={value!r}: use auto, jit or aot")
+        from sinscli.errors import ConfigError
+
+        raise ConfigError(f"SINSCLI_KERNELS={raw!r}: use auto, jit or aot (or leave it unset)")
     return value
 
 
