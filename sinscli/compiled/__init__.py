@@ -63,8 +63,8 @@ def cpu_signature() -> str:
             for line in fh:
                 key = line.split(":", 1)[0].strip().lower()
                 if key in ("flags", "features"):
-                    return hashlib.sha256(line.split(":", 1)[1].split().__str__().encode()
-                                          ).hexdigest()[:16]
+                    flags = " ".join(sorted(line.split(":", 1)[1].split()))
+                    return hashlib.sha256(flags.encode()).hexdigest()[:16]
     except OSError:
         pass
     import platform

@@ -76,6 +76,17 @@ def _source(module: str) -> Path:
     return compiled.HERE.parent.parent / (module.replace(".", "/") + ".py")
 
 
+def _host_features() -> None:
+    """numba's AOT codegen takes its ISA from the CPU model's name alone, where the JIT
+    asks LLVM for the host's features: a virtual machine may hide some its model has
+    (AVX-512 on a "skylake-avx512"), and the built code would then fault there. Patch the
+    AOT codegen for this build to the JIT's feature set: the same instructions as the JIT,
+    which is also what makes the two bit for bit the same."""
+    from numba.core import codegen
+
+    codegen.AOTCPUCodegen._customize_tm_features = codegen.JITCPUCodegen._get_host_cpu_features
+
+
 def sources() -> dict[str, str]:
     """{kernel module: SHA-256 of its source}."""
     from sinscli.compiled import source_digest
@@ -98,6 +109,7 @@ def build_group(group: int, into: Path) -> dict:
         warnings.simplefilter("ignore")         # pycc's pending deprecation
         from numba.pycc import CC
     _release_gil_flags()
+    _host_features()
     cc = CC(compiled.extension_name(group).rsplit(".", 1)[-1])
     cc.output_dir = str(into)
     cc.target_cpu = "host"

@@ -86,7 +86,6 @@ class TableSink:
         self._flush.close()
 
 
-
 class FrameSink:
     """The same table gathered in memory (a whole record integrated for a caller in Python):
     ``write`` as :class:`TableSink`, ``close(meta)`` keeps the metadata, :meth:`frame`
